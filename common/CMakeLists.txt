@@ -1,0 +1,29 @@
+configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
+
+# The Bonnet library every stage links. No LibTorch here: it lives in learn/ only.
+add_library(bonnet_common STATIC
+  mesh/mesh.cpp
+  mesh/io.cpp
+  mesh/topology.cpp
+  geometry/curvature.cpp
+  geometry/quality.cpp
+  geometry/triangle_tree.cpp
+  io/sha256.cpp
+  io/hdf5.cpp
+  io/manifest.cpp
+  io/staged_outputs.cpp
+  cli/progress.cpp
+  cli/stage_app.cpp
+  remesh/remesh.cpp
+)
+target_include_directories(bonnet_common PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/generated
+  ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(bonnet_common PUBLIC _USE_MATH_DEFINES)
+target_link_libraries(bonnet_common PUBLIC
+  OpenMeshCore
+  Eigen3::Eigen
+  nlohmann_json::nlohmann_json
+  CLI11::CLI11
+  ${HDF5_C_LIBRARIES})

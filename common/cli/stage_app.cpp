@@ -1,0 +1,122 @@
+#include "cli/stage_app.h"
+
+#include <Eigen/Core>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "cli/progress.h"
+#include "core/errors.h"
+#include "core/version.h"
+
+namespace bonnet {
+
+void StageRun::add_input(const std::string& path) { manifest.inputs.push_back(file_record(path)); }
+
+StageApp::StageApp(std::string stage, std::string description)
+    : stage_(std::move(stage)), app_(std::move(description), "bonnet-" + stage_) {
+  app_.set_version_flag("--version", std::string("bonnet-") + stage_ + " " + kVersion);
+  app_.add_option("-o,--output", run_.output, "output file")->required();
+  app_.add_option("--params", params_file_, "JSON file with parameters (flags override it)");
+  param("--seed", run_.seed, "random seed (runs are deterministic given the seed)");
+  app_.add_option("--threads", run_.threads, "worker threads (0 = library default)");
+  app_.add_flag("--quiet", run_.quiet, "no progress or log lines on stderr");
+}
+
+std::string StageApp::key_of(const CLI::Option* opt) {
+  std::string key = opt->get_lnames().empty() ? opt->get_name() : opt->get_lnames().front();
+  for (auto& c : key)
+    if (c == '-') c = '_';
+  return key;
+}
+
+CLI::Option* StageApp::input(const std::string& name, std::string& path, const std::string& help) {
+  return app_.add_option(name, path, help)->required();
+}
+
+int StageApp::resolve_params() {
+  if (params_file_.empty()) return kExitOk;
+  const std::string prog = "bonnet-" + stage_;
+  std::ifstream in(params_file_);
+  if (!in) {
+    std::fprintf(stderr, "%s: error: %s: cannot open params file\n", prog.c_str(), params_file_.c_str());
+    return kExitUsage;
+  }
+  Json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s: not valid JSON\n", prog.c_str(), params_file_.c_str());
+    return kExitUsage;
+  }
+  if (!j.is_object()) {
+    std::fprintf(stderr, "%s: error: %s: expected a JSON object\n", prog.c_str(), params_file_.c_str());
+    return kExitUsage;
+  }
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    std::string key = it.key();
+    for (auto& c : key)
+      if (c == '-') c = '_';
+    const Binding* b = nullptr;
+    for (const auto& p : params_)
+      if (p.key == key) b = &p;
+    if (!b) {
+      std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(), params_file_.c_str(),
+                   it.key().c_str());
+      return kExitUsage;
+    }
+    if (b->option->count() > 0) continue;  // the flag wins
+    try {
+      b->from_json(it.value());
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "%s: error: %s: parameter '%s' has the wrong type\n", prog.c_str(),
+                   params_file_.c_str(), it.key().c_str());
+      return kExitUsage;
+    }
+  }
+  return kExitOk;
+}
+
+int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& body) {
+  const std::string prog = "bonnet-" + stage_;
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app_.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (const int rc = resolve_params(); rc != kExitOk) return rc;
+  Log::configure(prog, run_.quiet);
+  if (run_.threads > 0) Eigen::setNbThreads(run_.threads);
+
+  const auto start = std::chrono::steady_clock::now();
+  Manifest& m = run_.manifest;
+  m.stage = stage_;
+  m.version = kVersion;
+  for (int i = 0; i < argc; ++i) m.command_line.emplace_back(argv[i]);
+  for (const auto& p : params_) m.params[p.key] = p.to_json();
+
+  auto error = [&](int code, const std::string& what) {
+    std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), what.c_str());
+    return code;
+  };
+  try {
+    body(run_);
+    m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m.peak_rss_mib = peak_rss_mib();
+    run_.outputs.commit(m);
+    Log::info("wrote " + run_.outputs.manifest_path() + " (" + std::to_string(m.wall_time_s) + " s)");
+  } catch (const InvalidInputError& e) {
+    return error(kExitInvalidInput, e.what());
+  } catch (const SolverError& e) {
+    return error(kExitNumerical, e.what());
+  } catch (const IOError& e) {
+    return error(kExitError, e.what());
+  } catch (const std::exception& e) {
+    return error(kExitError, std::string("internal error: ") + e.what());
+  }
+  return kExitOk;
+}
+
+}  // namespace bonnet

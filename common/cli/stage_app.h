@@ -1,0 +1,73 @@
+#pragma once
+// The command-line convention shared by every stage binary:
+//   --help, --version, -o/--output, --params FILE.json (any parameter; flags override),
+//   --seed, --threads, --quiet.
+// Exit codes: 0 ok, 1 file-system or internal error, 2 usage, 3 invalid input,
+// 4 numerical failure. Errors are one line on stderr naming the file and the problem.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "io/manifest.h"
+#include "io/staged_outputs.h"
+
+namespace bonnet {
+
+enum ExitCode : int { kExitOk = 0, kExitError = 1, kExitUsage = 2, kExitInvalidInput = 3, kExitNumerical = 4 };
+
+/// What a stage body gets: resolved common options, the staged outputs and the manifest.
+struct StageRun {
+  std::string output;    ///< -o/--output
+  uint64_t seed = 0;     ///< --seed
+  int threads = 0;       ///< --threads (0 = library default)
+  bool quiet = false;    ///< --quiet
+  StagedOutputs outputs; ///< call outputs.stage(path) to get the temporary to write
+  Manifest manifest;     ///< fill manifest.quality; inputs via add_input()
+
+  /// Records an input file (hashed into the manifest).
+  void add_input(const std::string& path);
+};
+
+class StageApp {
+ public:
+  StageApp(std::string stage, std::string description);
+
+  CLI::App& cli() { return app_; }
+
+  /// A parameter: a CLI option whose value may also come from the --params JSON file (key =
+  /// flag name without leading dashes, '-' -> '_') and is recorded in the manifest.
+  template <class T>
+  CLI::Option* param(const std::string& flag, T& value, const std::string& help) {
+    CLI::Option* opt = app_.add_option(flag, value, help)->capture_default_str();
+    params_.push_back({key_of(opt), opt, [&value](const Json& j) { value = j.get<T>(); },
+                       [&value]() { return Json(value); }});
+    return opt;
+  }
+
+  /// A required positional input file.
+  CLI::Option* input(const std::string& name, std::string& path, const std::string& help);
+
+  /// Parses argv, resolves parameters, runs `body`, then commits outputs and the manifest.
+  /// Returns the process exit code.
+  int run(int argc, char** argv, const std::function<void(StageRun&)>& body);
+
+ private:
+  struct Binding {
+    std::string key;
+    CLI::Option* option;
+    std::function<void(const Json&)> from_json;
+    std::function<Json()> to_json;
+  };
+  static std::string key_of(const CLI::Option* opt);
+  int resolve_params();
+
+  std::string stage_;
+  CLI::App app_;
+  std::vector<Binding> params_;
+  std::string params_file_;
+  StageRun run_;
+};
+
+}  // namespace bonnet

@@ -1,0 +1,39 @@
+#pragma once
+// Discrete curvature quantities of DESIGN.md §3 (face based, Ye et al. 2018).
+//
+// Conventions: faces are counter-clockwise seen from outside (outward normals). The bending
+// angle θ_e of an interior edge is the signed angle between the two face normals, positive
+// where the surface is convex (a sphere with outward normals has θ > 0 everywhere).
+// Boundary edges do not bend: θ = 0, H = 0.
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+/// Triangle areas, #F.
+Eigen::VectorXd face_areas(const Mesh& mesh);
+
+/// Barycentric vertex areas (one third of the adjacent triangle areas), #V.
+Eigen::VectorXd vertex_areas(const Mesh& mesh);
+
+/// Unit face normals, #F x 3.
+Eigen::MatrixXd face_normals(const Mesh& mesh);
+
+/// Signed bending angle θ_e in radians per edge, #E, in (-π, π); 0 on the boundary.
+Eigen::VectorXd dihedral_angles(const Mesh& mesh);
+
+/// Integrated mean curvature of each edge, H_e = ½|e| tan(θ_e/2), #E (length units).
+Eigen::VectorXd edge_mean_curvature(const Mesh& mesh);
+
+/// H_i = Σ_{e ∈ ∂T_i} H_e per face, #F (length units).
+Eigen::VectorXd face_mean_curvature(const Mesh& mesh);
+
+/// Mean curvature half-density h_i = H_i / √A_i per face, #F (dimensionless), (P:dis_mchd).
+/// Invariant under rigid motion and uniform scaling; W = Σ h_i² ≈ 4π on a fine round sphere.
+Eigen::VectorXd mean_curvature_half_density(const Mesh& mesh);
+
+/// Discrete Willmore-type energy W = Σ h_i².
+inline double willmore_energy(const Eigen::VectorXd& h) { return h.squaredNorm(); }
+
+}  // namespace bonnet

@@ -1,0 +1,229 @@
+#include "io/hdf5.h"
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace bonnet {
+
+namespace {
+
+// HDF5 prints its error stack by default; we report one line ourselves.
+struct SilenceHdf5 {
+  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const SilenceHdf5 silence_hdf5;
+
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer close) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  Closer close_;
+};
+
+hid_t no_time_tracking(hid_t plist) {
+  H5Pset_obj_track_times(plist, 0);
+  return plist;
+}
+
+}  // namespace
+
+int64_t Tensor::size() const {
+  int64_t n = 1;
+  for (auto s : shape) n *= s;
+  return n;
+}
+
+std::string Tensor::shape_string() const {
+  std::ostringstream s;
+  s << "[";
+  for (size_t i = 0; i < shape.size(); ++i) s << (i ? ", " : "") << shape[i];
+  s << "]";
+  return s.str();
+}
+
+H5File H5File::create(const std::string& path) {
+  Handle fcpl(no_time_tracking(H5Pcreate(H5P_FILE_CREATE)), H5Pclose);
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+  if (id < 0) throw IOError(file_message(path, "cannot create HDF5 file"));
+  return H5File(path, id);
+}
+
+H5File H5File::open(const std::string& path) {
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw InvalidInputError(file_message(path, "not an HDF5 file (missing, empty or truncated)"));
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw InvalidInputError(file_message(path, "cannot open HDF5 file (truncated?)"));
+  return H5File(path, id);
+}
+
+H5File::H5File(H5File&& other) noexcept : path_(std::move(other.path_)), id_(other.id_) {
+  other.id_ = -1;
+}
+
+H5File::~H5File() {
+  if (id_ >= 0) H5Fclose(id_);
+}
+
+bool H5File::has(const std::string& name) const {
+  return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+void H5File::write_tensor(const std::string& name, const Tensor& t, bool compress) {
+  if (static_cast<int64_t>(t.data.size()) != t.size())
+    throw InvalidInputError(file_message(path_, "tensor '" + name + "' data does not match shape " +
+                                                    t.shape_string()));
+  std::vector<hsize_t> dims(t.shape.begin(), t.shape.end());
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  Handle dcpl(no_time_tracking(H5Pcreate(H5P_DATASET_CREATE)), H5Pclose);
+  if (compress && t.data.size() * sizeof(float) > (64u << 10) && !dims.empty()) {
+    // Chunk = one slice along the first axis (one icosphere face, one sample), capped.
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = 1;
+    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_deflate(dcpl.get(), 4);
+  }
+  Handle ds(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                       H5P_DEFAULT),
+            H5Dclose);
+  if (!ds.ok() || H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
+    throw IOError(file_message(path_, "cannot write dataset '" + name + "'"));
+}
+
+Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& expected,
+                           bool allow_nonfinite) const {
+  if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
+  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw InvalidInputError(file_message(path_, "bad dataspace for '" + name + "'"));
+  std::vector<hsize_t> dims(rank);
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  Tensor t;
+  t.shape.assign(dims.begin(), dims.end());
+  if (!expected.empty()) {
+    bool match = expected.size() == t.shape.size();
+    for (size_t i = 0; match && i < expected.size(); ++i)
+      match = expected[i] < 0 || expected[i] == t.shape[i];
+    if (!match) {
+      Tensor want;
+      want.shape = expected;
+      throw InvalidInputError(file_message(path_, "dataset '" + name + "' has shape " +
+                                                      t.shape_string() + ", expected " +
+                                                      want.shape_string() + " (-1 = any)"));
+    }
+  }
+  t.data.resize(static_cast<size_t>(t.size()));
+  if (H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
+    throw InvalidInputError(file_message(path_, "cannot read dataset '" + name + "' (truncated?)"));
+  if (!allow_nonfinite)
+    for (size_t i = 0; i < t.data.size(); ++i)
+      if (!std::isfinite(t.data[i]))
+        throw InvalidInputError(file_message(
+            path_, "dataset '" + name + "' has a non-finite value at flat index " + std::to_string(i)));
+  return t;
+}
+
+void H5File::write_strings(const std::string& name, const std::vector<std::string>& values) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Handle dcpl(no_time_tracking(H5Pcreate(H5P_DATASET_CREATE)), H5Pclose);
+  Handle ds(H5Dcreate2(id_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+            H5Dclose);
+  std::vector<const char*> ptrs;
+  for (const auto& s : values) ptrs.push_back(s.c_str());
+  if (!ds.ok() || H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+    throw IOError(file_message(path_, "cannot write dataset '" + name + "'"));
+}
+
+std::vector<std::string> H5File::read_strings(const std::string& name) const {
+  if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
+  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  std::vector<char*> ptrs(static_cast<size_t>(n), nullptr);
+  if (H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+    throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));
+  std::vector<std::string> out;
+  for (char* p : ptrs) out.emplace_back(p ? p : "");
+  H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptrs.data());
+  return out;
+}
+
+namespace {
+void write_attr(const std::string& path, hid_t file, const std::string& object, const std::string& key,
+                hid_t type, const void* value) {
+  Handle obj(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!obj.ok()) throw IOError(file_message(path, "no object '" + object + "' for attribute"));
+  if (H5Aexists(obj.get(), key.c_str()) > 0) H5Adelete(obj.get(), key.c_str());
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attr(H5Acreate2(obj.get(), key.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Awrite(attr.get(), type, value) < 0)
+    throw IOError(file_message(path, "cannot write attribute '" + key + "'"));
+}
+}  // namespace
+
+void H5File::set_attribute(const std::string& object, const std::string& key, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), value.size() + 1);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  write_attr(path_, id_, object, key, type.get(), value.c_str());
+}
+
+void H5File::set_attribute(const std::string& object, const std::string& key, double value) {
+  write_attr(path_, id_, object, key, H5T_NATIVE_DOUBLE, &value);
+}
+
+void H5File::set_attribute(const std::string& object, const std::string& key, int64_t value) {
+  write_attr(path_, id_, object, key, H5T_NATIVE_INT64, &value);
+}
+
+bool H5File::has_attribute(const std::string& object, const std::string& key) const {
+  return H5Aexists_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::string H5File::string_attribute(const std::string& object, const std::string& key) const {
+  if (!has_attribute(object, key))
+    throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
+  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle type(H5Aget_type(attr.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not a fixed string"));
+  std::string value(H5Tget_size(type.get()), '\0');
+  H5Aread(attr.get(), type.get(), value.data());
+  value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+  return value;
+}
+
+double H5File::number_attribute(const std::string& object, const std::string& key) const {
+  if (!has_attribute(object, key))
+    throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
+  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle type(H5Aget_type(attr.get()), H5Tclose);
+  const auto cls = H5Tget_class(type.get());
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+    throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not a number"));
+  double v = 0;
+  H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v);
+  return v;
+}
+
+}  // namespace bonnet

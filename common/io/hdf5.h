@@ -1,0 +1,61 @@
+#pragma once
+// HDF5 tensors: named float32 datasets with shape checks and attributes. Object time tracking
+// is off, so equal content gives byte-identical files (the pipeline hashes them).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bonnet {
+
+/// A dense row-major float32 tensor.
+struct Tensor {
+  std::vector<int64_t> shape;
+  std::vector<float> data;
+
+  int64_t size() const;
+  /// "[320, 2, 32, 32]"
+  std::string shape_string() const;
+};
+
+/// RAII handle on an HDF5 file. Errors are InvalidInputError (missing dataset, wrong shape,
+/// not an HDF5 file or truncated) or IOError (cannot create), all naming the file.
+class H5File {
+ public:
+  /// Creates (truncating) a file for writing.
+  static H5File create(const std::string& path);
+  /// Opens an existing file read-only.
+  static H5File open(const std::string& path);
+
+  H5File(H5File&& other) noexcept;
+  H5File& operator=(H5File&&) = delete;
+  H5File(const H5File&) = delete;
+  ~H5File();
+
+  const std::string& path() const { return path_; }
+  bool has(const std::string& name) const;
+
+  /// Writes a float32 dataset; chunked + deflate(4) when larger than 64 KiB and `compress`.
+  void write_tensor(const std::string& name, const Tensor& t, bool compress = true);
+  /// Reads a dataset as float32. `expected_shape` (if non-empty) must match; -1 matches any
+  /// extent. Non-finite values are rejected unless allow_nonfinite.
+  Tensor read_tensor(const std::string& name, const std::vector<int64_t>& expected_shape = {},
+                     bool allow_nonfinite = false) const;
+
+  void write_strings(const std::string& name, const std::vector<std::string>& values);
+  std::vector<std::string> read_strings(const std::string& name) const;
+
+  /// Attributes on an object ("/" for the file, or a dataset name).
+  void set_attribute(const std::string& object, const std::string& key, const std::string& value);
+  void set_attribute(const std::string& object, const std::string& key, double value);
+  void set_attribute(const std::string& object, const std::string& key, int64_t value);
+  bool has_attribute(const std::string& object, const std::string& key) const;
+  std::string string_attribute(const std::string& object, const std::string& key) const;
+  double number_attribute(const std::string& object, const std::string& key) const;
+
+ private:
+  H5File(std::string path, int64_t id) : path_(std::move(path)), id_(id) {}
+  std::string path_;
+  int64_t id_ = -1;
+};
+
+}  // namespace bonnet

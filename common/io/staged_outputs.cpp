@@ -1,0 +1,76 @@
+#include "io/staged_outputs.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+
+namespace bonnet {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string temp_name(const std::string& final_path) {
+  return final_path + ".tmp." + std::to_string(::getpid());
+}
+void make_parent(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  if (ec) throw IOError(file_message(parent.string(), "cannot create directory: " + ec.message()));
+}
+void rename_or_throw(const std::string& from, const std::string& to) {
+  if (std::rename(from.c_str(), to.c_str()) != 0)
+    throw IOError(file_message(to, "cannot rename temporary into place"));
+}
+}  // namespace
+
+StagedOutputs::~StagedOutputs() {
+  if (committed_) return;
+  for (const auto& t : temps_) std::remove(t.c_str());
+}
+
+std::string StagedOutputs::stage(const std::string& final_path) {
+  make_parent(final_path);
+  finals_.push_back(final_path);
+  temps_.push_back(temp_name(final_path));
+  return temps_.back();
+}
+
+std::string StagedOutputs::manifest_path() const {
+  return finals_.empty() ? std::string() : finals_.front() + ".manifest.json";
+}
+
+void StagedOutputs::commit(Manifest& manifest) {
+  for (size_t i = 0; i < temps_.size(); ++i) {
+    std::error_code ec;
+    if (!fs::is_regular_file(temps_[i], ec) || fs::file_size(temps_[i], ec) == 0)
+      throw IOError(file_message(finals_[i], "stage produced no output"));
+  }
+  // A stale manifest from an earlier run must not vouch for the new outputs mid-rename.
+  std::remove(manifest_path().c_str());
+  manifest.outputs.clear();
+  for (size_t i = 0; i < temps_.size(); ++i) {
+    rename_or_throw(temps_[i], finals_[i]);
+    manifest.outputs.push_back(file_record(finals_[i]));
+  }
+  committed_ = true;
+  write_text_atomically(manifest_path(), manifest.to_json().dump(2) + "\n");
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  make_parent(path);
+  const std::string tmp = temp_name(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IOError(file_message(tmp, "cannot open for writing"));
+    out << text;
+    if (!out) throw IOError(file_message(tmp, "write failed"));
+  }
+  rename_or_throw(tmp, path);
+}
+
+}  // namespace bonnet

@@ -1,0 +1,53 @@
+#pragma once
+// Mesh files. Readers for OFF, OBJ, PLY (ascii and binary) and STL are our own rather than
+// OpenMesh's: OpenMesh's readers silently drop faces that would make the mesh non-manifold
+// and accept truncated files, and we must reject both with a message naming the file.
+// OpenMesh is the half-edge structure the soup is built into (topology.h).
+//
+// Output is always binary little-endian PLY (MeshLab and Blender open it): x, y, z as
+// double, then any named per-vertex / per-face scalar fields as double.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+/// A named scalar per vertex or per face (e.g. "h", "density", "quality").
+struct ScalarField {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// Named scalar fields that travel with a mesh in a PLY file.
+struct MeshFields {
+  std::vector<ScalarField> vertex;
+  std::vector<ScalarField> face;
+
+  /// The field of that name, or nullptr.
+  const ScalarField* find_vertex(const std::string& name) const;
+  const ScalarField* find_face(const std::string& name) const;
+  /// Adds or replaces a field.
+  void set_vertex(const std::string& name, std::vector<double> values);
+  void set_face(const std::string& name, std::vector<double> values);
+};
+
+/// Triangles exactly as the file has them (polygons fan-triangulated), before any checks.
+struct PolygonSoup {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 3>> triangles;
+  MeshFields fields;  ///< only PLY carries fields; face fields follow fan triangulation
+};
+
+/// Reads OFF/OBJ/PLY/STL by extension. Throws InvalidInputError (empty, truncated, unparsable,
+/// bad index) or IOError (cannot open). Does not check geometry; see validate_soup().
+PolygonSoup read_polygon_soup(const std::string& path);
+
+/// Writes a binary PLY directly at `path` (use StagedOutputs for the write-then-rename rule).
+/// Field sizes must match the vertex / face counts.
+void write_ply(const std::string& path, const Mesh& mesh, const MeshFields& fields = {});
+
+}  // namespace bonnet

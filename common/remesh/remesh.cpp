@@ -1,0 +1,438 @@
+#include "remesh/remesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/errors.h"
+#include "geometry/curvature.h"
+#include "geometry/triangle_tree.h"
+
+namespace bonnet {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+class Remesher {
+ public:
+  Remesher(const Mesh& input, const RemeshOptions& opt)
+      : opt_(opt), tree_(input), mesh_(input) {
+    for (auto h : input.halfedges())
+      if (input.is_boundary(h))
+        boundary_.push_back({to_eigen(input.point(input.from_vertex_handle(h))),
+                             to_eigen(input.point(input.to_vertex_handle(h)))});
+    const double area = face_areas(input).sum();
+    // F ≈ 2N triangles of area √3/4·L² cover the surface.
+    length_ = std::sqrt(4.0 * area / (std::sqrt(3.0) * 2.0 * opt_.target_vertices));
+  }
+
+  Mesh run(const RemeshProgress& progress) {
+    const int total = opt_.iterations + opt_.equalize_iterations + 1;
+    for (int it = 0; it < opt_.iterations; ++it) {
+      split_long_edges();
+      collapse_short_edges();
+      flip_edges();
+      smooth(0.5);
+      // V ∝ 1/L²: steer the target length toward the requested vertex count.
+      const double ratio = static_cast<double>(mesh_.n_vertices()) / opt_.target_vertices;
+      length_ *= std::pow(ratio, 0.5);
+      if (progress) progress(it + 1, total);
+    }
+    fix_vertex_count();
+    flip_edges();
+    smooth(0.5);
+    smooth(0.5);
+    if (progress) progress(opt_.iterations + 1, total);
+    for (int it = 0; it < opt_.equalize_iterations; ++it) {
+      equalize_areas(opt_.equalize_step);
+      flip_delaunay();
+      if (progress) progress(opt_.iterations + 2 + it, total);
+    }
+    mesh_.garbage_collection();
+    return mesh_;
+  }
+
+ private:
+  Vec3 pos(VertexHandle v) const { return to_eigen(mesh_.point(v)); }
+  void set_pos(VertexHandle v, const Vec3& p) { mesh_.set_point(v, to_openmesh(p)); }
+  double length(EdgeHandle e) const { return mesh_.calc_edge_length(e); }
+
+  Vec3 face_normal_raw(FaceHandle f) const {
+    auto it = mesh_.cfv_begin(f);
+    const Vec3 a = pos(*it++), b = pos(*it++), c = pos(*it);
+    return (b - a).cross(c - a);
+  }
+
+  Vec3 vertex_normal(VertexHandle v) const {
+    Vec3 n = Vec3::Zero();
+    for (auto f : mesh_.vf_range(v)) n += face_normal_raw(f);
+    const double len = n.norm();
+    return len > 0 ? Vec3(n / len) : Vec3::UnitZ();
+  }
+
+  Vec3 project(VertexHandle v, const Vec3& p) const {
+    if (!opt_.project) return p;
+    if (mesh_.is_boundary(v)) {
+      Vec3 best = p;
+      double bd = std::numeric_limits<double>::infinity();
+      for (const auto& s : boundary_) {
+        const Vec3 q = closest_point_on_segment(p, s.first, s.second);
+        const double d = (q - p).squaredNorm();
+        if (d < bd) {
+          bd = d;
+          best = q;
+        }
+      }
+      return best;
+    }
+    return tree_.closest(p).point;
+  }
+
+  // Would moving v to p flip or nearly degenerate one of its triangles?
+  bool move_ok(VertexHandle v, const Vec3& p, VertexHandle ignore = VertexHandle()) const {
+    for (auto f : mesh_.vf_range(v)) {
+      Vec3 q[3];
+      int k = 0;
+      bool skip = false;
+      for (auto w : mesh_.fv_range(f)) {
+        if (w == ignore) skip = true;
+        q[k++] = w == v ? p : pos(w);
+      }
+      if (skip) continue;  // face vanishes in the collapse
+      const Vec3 n_old = face_normal_raw(f);
+      const Vec3 n_new = (q[1] - q[0]).cross(q[2] - q[0]);
+      if (n_old.dot(n_new) <= 0.2 * n_old.norm() * n_new.norm()) return false;
+    }
+    return true;
+  }
+
+  void split_long_edges() {
+    const double hi = 4.0 / 3.0 * length_;
+    for (bool changed = true; changed;) {
+      changed = false;
+      const size_t n = mesh_.n_edges();
+      for (size_t i = 0; i < n; ++i) {
+        const EdgeHandle e(static_cast<int>(i));
+        if (mesh_.status(e).deleted() || length(e) <= hi) continue;
+        split(e);
+        changed = true;
+      }
+    }
+  }
+
+  void split(EdgeHandle e) {
+    const auto h = mesh_.halfedge_handle(e, 0);
+    const Vec3 mid =
+        0.5 * (pos(mesh_.from_vertex_handle(h)) + pos(mesh_.to_vertex_handle(h)));
+    mesh_.split(e, to_openmesh(mid));
+  }
+
+  // Chooses the halfedge to collapse (from -> to) so that boundaries stay in place.
+  // Returns an invalid handle when the edge must not collapse.
+  HalfedgeHandle collapse_direction(EdgeHandle e) {
+    auto h = mesh_.halfedge_handle(e, 0);
+    const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
+    const bool ba = mesh_.is_boundary(a), bb = mesh_.is_boundary(b);
+    if (ba && bb && !mesh_.is_boundary(e)) return HalfedgeHandle();  // would pinch the surface
+    if (ba && !bb) h = mesh_.opposite_halfedge_handle(h);            // move the interior end
+    return mesh_.is_collapse_ok(h) ? h : HalfedgeHandle();
+  }
+
+  // Collapses h (from into to) if the result keeps edges short and triangles unflipped.
+  bool try_collapse(HalfedgeHandle h, double max_len) {
+    const auto from = mesh_.from_vertex_handle(h), to = mesh_.to_vertex_handle(h);
+    const bool keep_to = mesh_.is_boundary(to) && !mesh_.is_boundary(from);
+    const Vec3 target = keep_to ? pos(to) : 0.5 * (pos(from) + pos(to));
+    for (auto w : mesh_.vv_range(from))
+      if ((pos(w) - target).norm() > max_len) return false;
+    for (auto w : mesh_.vv_range(to))
+      if ((pos(w) - target).norm() > max_len) return false;
+    if (!move_ok(from, target, to) || !move_ok(to, target, from)) return false;
+    mesh_.collapse(h);
+    set_pos(to, target);
+    return true;
+  }
+
+  void collapse_short_edges() {
+    const double lo = 4.0 / 5.0 * length_, hi = 4.0 / 3.0 * length_;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (auto e : mesh_.edges()) {
+        if (mesh_.status(e).deleted() || length(e) >= lo) continue;
+        const auto h = collapse_direction(e);
+        if (h.is_valid() && try_collapse(h, hi)) changed = true;
+      }
+    }
+  }
+
+  int target_valence(VertexHandle v) const { return mesh_.is_boundary(v) ? 4 : 6; }
+
+  // Faces around a flip: (a, b) the edge, c and d the opposite corners.
+  bool flip_geometry_ok(EdgeHandle e) const {
+    const auto h0 = mesh_.halfedge_handle(e, 0), h1 = mesh_.halfedge_handle(e, 1);
+    const Vec3 a = pos(mesh_.to_vertex_handle(h0)), b = pos(mesh_.to_vertex_handle(h1));
+    const Vec3 c = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0)));
+    const Vec3 d = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1)));
+    // Old faces (b, a, c) and (a, b, d); new faces (c, d, a)... use consistent orientation:
+    const Vec3 n_old = (a - b).cross(c - b) + (b - a).cross(d - a);
+    const Vec3 n1 = (d - c).cross(a - c);  // face (c, d, a)
+    const Vec3 n2 = (c - d).cross(b - d);  // face (d, c, b)
+    const double tol = 0.2;
+    return n1.dot(n_old) > tol * n1.norm() * n_old.norm() &&
+           n2.dot(n_old) > tol * n2.norm() * n_old.norm() && n1.dot(n2) > 0;
+  }
+
+  void flip_edges() {
+    for (auto e : mesh_.edges()) {
+      if (mesh_.status(e).deleted() || mesh_.is_boundary(e) || !mesh_.is_flip_ok(e)) continue;
+      const auto h0 = mesh_.halfedge_handle(e, 0), h1 = mesh_.halfedge_handle(e, 1);
+      const auto a = mesh_.to_vertex_handle(h0), b = mesh_.to_vertex_handle(h1);
+      const auto c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
+      const auto d = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1));
+      auto dev = [&](VertexHandle v, int delta) {
+        const int x = static_cast<int>(mesh_.valence(v)) + delta - target_valence(v);
+        return x * x;
+      };
+      const int before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
+      const int after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
+      if (after < before && flip_geometry_ok(e)) mesh_.flip(e);
+    }
+  }
+
+  // Flips non-Delaunay interior edges (opposite angles summing over π), which restores angle
+  // quality after the equalization moves.
+  void flip_delaunay() {
+    for (auto e : mesh_.edges()) {
+      if (mesh_.status(e).deleted() || mesh_.is_boundary(e) || !mesh_.is_flip_ok(e)) continue;
+      const auto h0 = mesh_.halfedge_handle(e, 0), h1 = mesh_.halfedge_handle(e, 1);
+      const Vec3 a = pos(mesh_.to_vertex_handle(h0)), b = pos(mesh_.to_vertex_handle(h1));
+      const Vec3 c = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0)));
+      const Vec3 d = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1)));
+      auto angle = [](const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
+        const Vec3 u = q - p, w = r - p;
+        return std::atan2(u.cross(w).norm(), u.dot(w));
+      };
+      if (angle(c, a, b) + angle(d, a, b) > M_PI + 1e-6 && flip_geometry_ok(e)) mesh_.flip(e);
+    }
+  }
+
+  // Tangential smoothing toward the one-ring centroid, then projection (Botsch–Kobbelt).
+  void smooth(double lambda) {
+    std::vector<Vec3> next(mesh_.n_vertices());
+    for (auto v : mesh_.vertices()) {
+      const Vec3 p = pos(v);
+      if (mesh_.is_boundary(v)) {
+        // Slide along the boundary toward the midpoint of the two boundary neighbours.
+        Vec3 nb[2];
+        int k = 0;
+        for (auto h : mesh_.voh_range(v)) {
+          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h))) nb[k++] = pos(mesh_.to_vertex_handle(h));
+        }
+        if (k < 2) {
+          next[v.idx()] = p;
+          continue;
+        }
+        const Vec3 t = (nb[1] - nb[0]).normalized();
+        const Vec3 c = 0.5 * (nb[0] + nb[1]);
+        next[v.idx()] = p + lambda * t.dot(c - p) * t;
+        continue;
+      }
+      Vec3 c = Vec3::Zero();
+      int n = 0;
+      for (auto w : mesh_.vv_range(v)) {
+        c += pos(w);
+        ++n;
+      }
+      c /= n;
+      const Vec3 nrm = vertex_normal(v);
+      const Vec3 d = c - p;
+      next[v.idx()] = p + lambda * (d - nrm.dot(d) * nrm);
+    }
+    for (auto v : mesh_.vertices()) {
+      const Vec3 q = project(v, next[v.idx()]);
+      if (move_ok(v, q)) set_pos(v, q);
+    }
+  }
+
+  // Single splits of the longest / collapses of the shortest edges until V == N.
+  void fix_vertex_count() {
+    const int target = opt_.target_vertices;
+    for (int guard = 0; guard < 4 * target; ++guard) {
+      mesh_.garbage_collection();
+      const int n = static_cast<int>(mesh_.n_vertices());
+      if (n == target) return;
+      std::vector<std::pair<double, int>> edges;
+      edges.reserve(mesh_.n_edges());
+      for (auto e : mesh_.edges()) edges.push_back({length(e), e.idx()});
+      const int todo = std::abs(n - target);
+      if (n < target) {
+        // Longest first; each split adds one vertex. Edges that share a face are split in
+        // later rounds so that splits stay well spread.
+        std::sort(edges.begin(), edges.end(), std::greater<>());
+        std::vector<char> touched(mesh_.n_faces(), 0);
+        int done = 0;
+        for (const auto& [len, idx] : edges) {
+          if (done == todo) break;
+          const EdgeHandle e(idx);
+          // Faces created by this round's splits count as touched.
+          auto is_touched = [&](FaceHandle f) {
+            return f.is_valid() && (f.idx() >= static_cast<int>(touched.size()) || touched[f.idx()]);
+          };
+          const auto f0 = mesh_.face_handle(mesh_.halfedge_handle(e, 0));
+          const auto f1 = mesh_.face_handle(mesh_.halfedge_handle(e, 1));
+          if (is_touched(f0) || is_touched(f1)) continue;
+          if (f0.is_valid()) touched[f0.idx()] = 1;
+          if (f1.is_valid()) touched[f1.idx()] = 1;
+          split(e);
+          ++done;
+        }
+      } else {
+        std::sort(edges.begin(), edges.end());
+        std::vector<char> touched(mesh_.n_vertices(), 0);
+        int done = 0;
+        for (const auto& [len, idx] : edges) {
+          if (done == todo) break;
+          const EdgeHandle e(idx);
+          if (mesh_.status(e).deleted()) continue;
+          const auto h = collapse_direction(e);
+          if (!h.is_valid()) continue;
+          const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
+          bool clash = touched[a.idx()] || touched[b.idx()];
+          for (auto w : mesh_.vv_range(b)) clash = clash || touched[w.idx()];
+          if (clash) continue;
+          touched[a.idx()] = touched[b.idx()] = 1;
+          for (auto w : mesh_.vv_range(b)) touched[w.idx()] = 1;
+          if (try_collapse(h, 2.0 * length_)) ++done;
+        }
+        if (done == 0) return;  // nothing collapsible left: accept the count we have
+      }
+      flip_edges();
+    }
+  }
+
+  // One Jacobi round of tangential moves toward equal triangle areas: each vertex takes the
+  // damped Gauss–Newton step of Σ_f (log A_f − log Ā)² over its one-ring, restricted to its
+  // tangent plane (boundary vertices to the boundary tangent), then projects.
+  void equalize_areas(double step) {
+    Eigen::VectorXd A(mesh_.n_faces());
+    for (auto f : mesh_.faces()) A[f.idx()] = 0.5 * face_normal_raw(f).norm();
+    const double mean = A.mean();
+    std::vector<Vec3> next(mesh_.n_vertices());
+    for (auto v : mesh_.vertices()) {
+      const Vec3 p = pos(v);
+      Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();  // columns: tangent directions (1 for boundary, 2 for interior)
+      int dims;
+      if (mesh_.is_boundary(v)) {
+        Vec3 nb[2];
+        int k = 0;
+        for (auto h : mesh_.voh_range(v))
+          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h))) nb[k++] = pos(mesh_.to_vertex_handle(h));
+        if (k < 2) {
+          next[v.idx()] = p;
+          continue;
+        }
+        basis.col(0) = (nb[1] - nb[0]).normalized();
+        dims = 1;
+      } else {
+        const Vec3 n = vertex_normal(v);
+        Vec3 t1 = n.unitOrthogonal();
+        basis.col(0) = t1;
+        basis.col(1) = n.cross(t1);
+        dims = 2;
+      }
+      Eigen::Matrix2d JtJ = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d Jtr = Eigen::Vector2d::Zero();
+      for (auto h : mesh_.voh_range(v)) {
+        const auto f = mesh_.face_handle(h);
+        if (!f.is_valid()) continue;
+        // Face (v, q, r) counter-clockwise: ∂A/∂p = ½ n × (r − q).
+        const Vec3 q = pos(mesh_.to_vertex_handle(h));
+        const Vec3 r = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)));
+        const Vec3 nf = face_normal_raw(f).normalized();
+        const Vec3 g = 0.5 * nf.cross(r - q) / A[f.idx()];
+        Eigen::Vector2d j(g.dot(basis.col(0)), dims == 2 ? g.dot(basis.col(1)) : 0.0);
+        const double res = std::log(mean / A[f.idx()]);
+        JtJ += j * j.transpose();
+        Jtr += j * res;
+      }
+      // Levenberg damping keeps steps short where the one-ring is already balanced.
+      const double damp = 0.1 * JtJ.trace() + 1e-12;
+      if (dims == 1) {
+        JtJ(1, 1) = 1.0;
+        JtJ(0, 1) = JtJ(1, 0) = 0.0;
+      }
+      const Eigen::Vector2d delta = (JtJ + damp * Eigen::Matrix2d::Identity()).ldlt().solve(Jtr);
+      Vec3 move = basis.col(0) * delta[0];
+      if (dims == 2) move += basis.col(1) * delta[1];
+      // Never move more than a fraction of the local edge length.
+      const double cap = 0.25 * length_;
+      if (move.norm() > cap) move *= cap / move.norm();
+      next[v.idx()] = p + step * move;
+    }
+    for (auto v : mesh_.vertices()) {
+      const Vec3 q = project(v, next[v.idx()]);
+      if (move_ok(v, q)) set_pos(v, q);
+    }
+  }
+
+  RemeshOptions opt_;
+  TriangleTree tree_;
+  std::vector<std::pair<Vec3, Vec3>> boundary_;
+  Mesh mesh_;
+  double length_;
+};
+
+}  // namespace
+
+Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgress& progress) {
+  if (options.target_vertices < 4)
+    throw InvalidInputError("remesh: target vertex count must be at least 4");
+  if (options.iterations < 0 || options.equalize_iterations < 0)
+    throw InvalidInputError("remesh: iteration counts must be non-negative");
+  if (!(options.equalize_step > 0 && options.equalize_step <= 1))
+    throw InvalidInputError("remesh: equalize_step must be in (0, 1]");
+  Remesher r(input, options);
+  return r.run(progress);
+}
+
+}  // namespace bonnet
+
+namespace bonnet {
+
+RemeshQuality evaluate_remesh(const Mesh& input, const Mesh& output) {
+  RemeshQuality q;
+  q.input_topology = topology(input);
+  q.output_topology = topology(output);
+  q.triangles = triangle_quality(output);
+  const double diag = bounding_box_diagonal(input);
+  const double spacing = 0.5 * std::min(mean_edge_length(input), mean_edge_length(output));
+  const SurfaceDistance d = surface_distance(input, output, spacing);
+  q.hausdorff_relative = d.hausdorff() / diag;
+  q.mean_distance_relative = 0.5 * (d.a_to_b_mean + d.b_to_a_mean) / diag;
+  return q;
+}
+
+nlohmann::json to_json(const RemeshQuality& q) {
+  auto topo = [](const TopologyInfo& t) {
+    return nlohmann::json{{"vertices", t.vertices}, {"faces", t.faces},
+                          {"genus", t.genus},       {"boundary_loops", t.boundary_loops},
+                          {"components", t.components}};
+  };
+  return {{"input", topo(q.input_topology)},
+          {"output", topo(q.output_topology)},
+          {"vertices", q.output_topology.vertices},
+          {"min_angle_deg", q.triangles.min_angle_deg},
+          {"mean_min_angle_deg", q.triangles.mean_min_angle_deg},
+          {"p01_min_angle_deg", q.triangles.p01_min_angle_deg},
+          {"fraction_min_angle_ge_20", q.triangles.fraction_min_angle_ge_20},
+          {"area_log_std", q.triangles.area_log_std},
+          {"hausdorff_relative", q.hausdorff_relative},
+          {"mean_distance_relative", q.mean_distance_relative},
+          {"distance_note", "surface samples, relative to the input bounding-box diagonal"}};
+}
+
+}  // namespace bonnet

@@ -1,0 +1,7 @@
+# One binary per stage: build/bin/bonnet-<stage>. Stages not implemented yet are absent.
+function(bonnet_stage name)
+  add_executable(bonnet-${name} ${name}/main.cpp)
+  target_link_libraries(bonnet-${name} PRIVATE bonnet_common)
+endfunction()
+
+bonnet_stage(remesh)
