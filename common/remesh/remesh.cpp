@@ -1,6 +1,8 @@
 #include "remesh/remesh.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -9,6 +11,7 @@
 
 #include "core/errors.h"
 #include "geometry/curvature.h"
+#include "geometry/quality.h"
 #include "geometry/triangle_tree.h"
 
 namespace bonnet {
@@ -16,6 +19,11 @@ namespace bonnet {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
+
+// F ≈ 2N triangles of area √3/4·L² cover the surface.
+double length_guess(const Mesh& input, const RemeshOptions& opt) {
+  return std::sqrt(4.0 * face_areas(input).sum() / (std::sqrt(3.0) * 2.0 * opt.target_vertices));
+}
 
 class Remesher {
  public:
@@ -25,9 +33,13 @@ class Remesher {
       if (input.is_boundary(h))
         boundary_.push_back({to_eigen(input.point(input.from_vertex_handle(h))),
                              to_eigen(input.point(input.to_vertex_handle(h)))});
-    const double area = face_areas(input).sum();
-    // F ≈ 2N triangles of area √3/4·L² cover the surface.
-    length_ = std::sqrt(4.0 * area / (std::sqrt(3.0) * 2.0 * opt_.target_vertices));
+    // Vertices inserted to pin features that uniform remeshing missed stay put.
+    mesh_.add_property(locked_);
+    for (auto v : mesh_.vertices()) mesh_.property(locked_, v) = false;
+    diagonal_ = bounding_box_diagonal(input);
+    guard_tolerance_ = 0.5 * opt.hausdorff_tolerance * diagonal_;
+    input_samples_ = sample_surface(input, 0.25 * std::min(length_guess(input, opt), mean_edge_length(input)));
+    length_ = length_guess(input, opt);
   }
 
   Mesh run(const RemeshProgress& progress) {
@@ -37,6 +49,7 @@ class Remesher {
       collapse_short_edges();
       flip_edges();
       smooth(0.5);
+      mesh_.garbage_collection();
       // V ∝ 1/L²: steer the target length toward the requested vertex count.
       const double ratio = static_cast<double>(mesh_.n_vertices()) / opt_.target_vertices;
       length_ *= std::pow(ratio, 0.5);
@@ -47,16 +60,36 @@ class Remesher {
     smooth(0.5);
     smooth(0.5);
     if (progress) progress(opt_.iterations + 1, total);
-    for (int it = 0; it < opt_.equalize_iterations; ++it) {
-      equalize_areas(opt_.equalize_step);
+    // Equalize, then pin what the uniform mesh misses (thin features) and equalize again.
+    const int rounds = opt_.refine_rounds + 1;
+    int done = 0;
+    for (int r = 0; r < rounds; ++r) {
+      if (r > 0) {
+        if (refine_to_tolerance() == 0) {
+          if (progress) progress(total, total);
+          break;
+        }
+        fix_vertex_count();
+        flip_delaunay();
+      }
+      const int n = (opt_.equalize_iterations * (r + 1)) / rounds - (opt_.equalize_iterations * r) / rounds;
+      for (int it = 0; it < n; ++it) {
+        equalize_areas(opt_.equalize_step);
+        flip_delaunay();
+        if (progress) progress(opt_.iterations + 2 + done++, total);
+      }
+    }
+    // Equalization may have pulled a little off features again: a last pinning pass.
+    if (opt_.refine_rounds > 0 && refine_to_tolerance() > 0) {
+      fix_vertex_count();
       flip_delaunay();
-      if (progress) progress(opt_.iterations + 2 + it, total);
     }
     mesh_.garbage_collection();
     return mesh_;
   }
 
  private:
+  bool locked(VertexHandle v) const { return mesh_.property(locked_, v); }
   Vec3 pos(VertexHandle v) const { return to_eigen(mesh_.point(v)); }
   void set_pos(VertexHandle v, const Vec3& p) { mesh_.set_point(v, to_openmesh(p)); }
   double length(EdgeHandle e) const { return mesh_.calc_edge_length(e); }
@@ -110,6 +143,39 @@ class Remesher {
     return true;
   }
 
+  // Triangles around v, with v moved to p, skipping faces that also contain `skip`.
+  void moved_fan(VertexHandle v, const Vec3& p, VertexHandle skip, std::vector<std::array<Vec3, 3>>& out) const {
+    for (auto f : mesh_.vf_range(v)) {
+      std::array<Vec3, 3> t;
+      int k = 0;
+      bool drop = false;
+      for (auto w : mesh_.fv_range(f)) {
+        drop = drop || w == skip;
+        t[k++] = w == v ? p : pos(w);
+      }
+      if (!drop) out.push_back(t);
+    }
+  }
+
+  // Does every point stay within the tolerance of the triangles? Guards collapses and
+  // moves so that thin features (horns, tails, fingers) survive: the points given are
+  // vertex positions on the input surface that the operation would remove or move.
+  bool stays_close(const std::vector<std::array<Vec3, 3>>& tris, std::initializer_list<Vec3> points) const {
+    const double tol2 = guard_tolerance_ * guard_tolerance_;
+    for (const Vec3& x : points) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& t : tris) best = std::min(best, (closest_point_on_triangle(x, t[0], t[1], t[2]) - x).squaredNorm());
+      if (best > tol2) return false;
+    }
+    return true;
+  }
+
+  bool move_keeps_shape(VertexHandle v, const Vec3& p) const {
+    std::vector<std::array<Vec3, 3>> tris;
+    moved_fan(v, p, VertexHandle(), tris);
+    return stays_close(tris, {pos(v)});
+  }
+
   void split_long_edges() {
     const double hi = 4.0 / 3.0 * length_;
     for (bool changed = true; changed;) {
@@ -128,7 +194,9 @@ class Remesher {
     const auto h = mesh_.halfedge_handle(e, 0);
     const Vec3 mid =
         0.5 * (pos(mesh_.from_vertex_handle(h)) + pos(mesh_.to_vertex_handle(h)));
-    mesh_.split(e, to_openmesh(mid));
+    const VertexHandle v = mesh_.split(e, to_openmesh(mid));
+    const Vec3 q = project(v, mid);
+    if (move_ok(v, q)) set_pos(v, q);
   }
 
   // Chooses the halfedge to collapse (from -> to) so that boundaries stay in place.
@@ -137,23 +205,35 @@ class Remesher {
     auto h = mesh_.halfedge_handle(e, 0);
     const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
     const bool ba = mesh_.is_boundary(a), bb = mesh_.is_boundary(b);
+    const bool la = locked(a), lb = locked(b);
     if (ba && bb && !mesh_.is_boundary(e)) return HalfedgeHandle();  // would pinch the surface
-    if (ba && !bb) h = mesh_.opposite_halfedge_handle(h);            // move the interior end
+    if (la && lb) return HalfedgeHandle();
+    // Move the interior / unlocked end into the fixed one.
+    if ((ba && !bb) || (la && !lb)) {
+      if ((bb && !ba) || (lb && !la)) return HalfedgeHandle();  // both ends must stay
+      h = mesh_.opposite_halfedge_handle(h);
+    }
     return mesh_.is_collapse_ok(h) ? h : HalfedgeHandle();
   }
 
   // Collapses h (from into to) if the result keeps edges short and triangles unflipped.
   bool try_collapse(HalfedgeHandle h, double max_len) {
     const auto from = mesh_.from_vertex_handle(h), to = mesh_.to_vertex_handle(h);
-    const bool keep_to = mesh_.is_boundary(to) && !mesh_.is_boundary(from);
+    const bool keep_to = (mesh_.is_boundary(to) && !mesh_.is_boundary(from)) || locked(to);
     const Vec3 target = keep_to ? pos(to) : 0.5 * (pos(from) + pos(to));
     for (auto w : mesh_.vv_range(from))
       if ((pos(w) - target).norm() > max_len) return false;
     for (auto w : mesh_.vv_range(to))
       if ((pos(w) - target).norm() > max_len) return false;
     if (!move_ok(from, target, to) || !move_ok(to, target, from)) return false;
+    std::vector<std::array<Vec3, 3>> tris;
+    moved_fan(from, target, to, tris);
+    moved_fan(to, target, from, tris);
+    if (!stays_close(tris, {pos(from), pos(to)})) return false;
     mesh_.collapse(h);
     set_pos(to, target);
+    const Vec3 q = project(to, target);
+    if (!locked(to) && move_ok(to, q)) set_pos(to, q);
     return true;
   }
 
@@ -225,6 +305,10 @@ class Remesher {
     std::vector<Vec3> next(mesh_.n_vertices());
     for (auto v : mesh_.vertices()) {
       const Vec3 p = pos(v);
+      if (locked(v)) {
+        next[v.idx()] = p;
+        continue;
+      }
       if (mesh_.is_boundary(v)) {
         // Slide along the boundary toward the midpoint of the two boundary neighbours.
         Vec3 nb[2];
@@ -253,8 +337,9 @@ class Remesher {
       next[v.idx()] = p + lambda * (d - nrm.dot(d) * nrm);
     }
     for (auto v : mesh_.vertices()) {
+      if (locked(v)) continue;
       const Vec3 q = project(v, next[v.idx()]);
-      if (move_ok(v, q)) set_pos(v, q);
+      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
     }
   }
 
@@ -314,6 +399,78 @@ class Remesher {
     }
   }
 
+  // A vertex of face f to move onto point s: the nearest corner if s projects close to one,
+  // else a new vertex on the nearest edge or inside f (no slivers either way).
+  VertexHandle insert_vertex_near(FaceHandle f, const Vec3& s) {
+    HalfedgeHandle h[3];
+    Vec3 p[3];
+    int k = 0;
+    for (auto he : mesh_.fh_range(f)) {
+      h[k] = he;
+      p[k++] = pos(mesh_.from_vertex_handle(he));
+    }
+    // Barycentric coordinates of the projection of s onto the plane of f.
+    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area2 = n.squaredNorm();
+    if (area2 == 0) return VertexHandle();
+    double b[3];
+    for (int i = 0; i < 3; ++i)
+      b[i] = (p[(i + 2) % 3] - p[(i + 1) % 3]).cross(s - p[(i + 1) % 3]).dot(n) / area2;
+    int imax = 0, imin = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (b[i] > b[imax]) imax = i;
+      if (b[i] < b[imin]) imin = i;
+    }
+    if (b[imax] > 0.75) {
+      const VertexHandle v = mesh_.from_vertex_handle(h[imax]);
+      return locked(v) ? VertexHandle() : v;
+    }
+    if (b[imin] < 0.15) {
+      // The edge opposite corner imin runs from corner imin+1 to imin+2.
+      const EdgeHandle e = mesh_.edge_handle(h[(imin + 1) % 3]);
+      split(e);
+      return mesh_.to_vertex_handle(mesh_.halfedge_handle(e, 0)) ==
+                     mesh_.from_vertex_handle(h[(imin + 2) % 3])
+                 ? VertexHandle()  // split did not happen as expected
+                 : newest_vertex();
+    }
+    const Vec3 c = (p[0] + p[1] + p[2]) / 3.0;
+    return mesh_.split(f, to_openmesh(c));
+  }
+
+  VertexHandle newest_vertex() const {
+    return VertexHandle(static_cast<int>(mesh_.n_vertices()) - 1);
+  }
+
+  // Inserts a fixed vertex at input samples farther than the tolerance from the remeshed
+  // surface (greedily, at least one edge length apart). Returns how many were inserted.
+  int refine_to_tolerance() {
+    mesh_.garbage_collection();
+    const double tol = opt_.hausdorff_tolerance * diagonal_;
+    const TriangleTree tree(mesh_);
+    std::vector<std::pair<double, int>> far;
+    for (Eigen::Index i = 0; i < input_samples_.rows(); ++i) {
+      const double d2 = tree.closest(input_samples_.row(i).transpose()).squared_distance;
+      if (d2 > tol * tol) far.push_back({d2, static_cast<int>(i)});
+    }
+    std::sort(far.begin(), far.end(), std::greater<>());
+    std::vector<Vec3> picked;
+    int inserted = 0;
+    for (const auto& [d2, i] : far) {
+      const Vec3 s = input_samples_.row(i).transpose();
+      bool near = false;
+      for (const auto& p : picked) near = near || (p - s).norm() < length_;
+      if (near) continue;
+      picked.push_back(s);
+      const VertexHandle v = insert_vertex_near(FaceHandle(tree.closest(s).face), s);
+      if (!v.is_valid() || !move_ok(v, s)) continue;
+      set_pos(v, s);
+      mesh_.property(locked_, v) = true;
+      ++inserted;
+    }
+    return inserted;
+  }
+
   // One Jacobi round of tangential moves toward equal triangle areas: each vertex takes the
   // damped Gauss–Newton step of Σ_f (log A_f − log Ā)² over its one-ring, restricted to its
   // tangent plane (boundary vertices to the boundary tangent), then projects.
@@ -324,6 +481,10 @@ class Remesher {
     std::vector<Vec3> next(mesh_.n_vertices());
     for (auto v : mesh_.vertices()) {
       const Vec3 p = pos(v);
+      if (locked(v)) {
+        next[v.idx()] = p;
+        continue;
+      }
       Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();  // columns: tangent directions (1 for boundary, 2 for interior)
       int dims;
       if (mesh_.is_boundary(v)) {
@@ -374,8 +535,9 @@ class Remesher {
       next[v.idx()] = p + step * move;
     }
     for (auto v : mesh_.vertices()) {
+      if (locked(v)) continue;
       const Vec3 q = project(v, next[v.idx()]);
-      if (move_ok(v, q)) set_pos(v, q);
+      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
     }
   }
 
@@ -384,6 +546,10 @@ class Remesher {
   std::vector<std::pair<Vec3, Vec3>> boundary_;
   Mesh mesh_;
   double length_;
+  double diagonal_;
+  double guard_tolerance_;
+  Eigen::MatrixXd input_samples_;
+  OpenMesh::VPropHandleT<bool> locked_;
 };
 
 }  // namespace
@@ -412,6 +578,8 @@ RemeshQuality evaluate_remesh(const Mesh& input, const Mesh& output) {
   const double spacing = 0.5 * std::min(mean_edge_length(input), mean_edge_length(output));
   const SurfaceDistance d = surface_distance(input, output, spacing);
   q.hausdorff_relative = d.hausdorff() / diag;
+  q.input_to_output_relative = d.a_to_b_max / diag;
+  q.output_to_input_relative = d.b_to_a_max / diag;
   q.mean_distance_relative = 0.5 * (d.a_to_b_mean + d.b_to_a_mean) / diag;
   return q;
 }
@@ -431,6 +599,8 @@ nlohmann::json to_json(const RemeshQuality& q) {
           {"fraction_min_angle_ge_20", q.triangles.fraction_min_angle_ge_20},
           {"area_log_std", q.triangles.area_log_std},
           {"hausdorff_relative", q.hausdorff_relative},
+          {"input_to_output_relative", q.input_to_output_relative},
+          {"output_to_input_relative", q.output_to_input_relative},
           {"mean_distance_relative", q.mean_distance_relative},
           {"distance_note", "surface samples, relative to the input bounding-box diagonal"}};
 }

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.param("--iterations", opt.iterations, "split/collapse/flip/smooth rounds");
   app.param("--equalize-iterations", opt.equalize_iterations, "area-equalization rounds");
   app.param("--equalize-step", opt.equalize_step, "relaxation of equalization moves, (0, 1]");
+  app.param("--hausdorff-tolerance", opt.hausdorff_tolerance,
+            "pin a vertex where the input is farther than this (relative to the diagonal)");
+  app.param("--refine-rounds", opt.refine_rounds, "rounds of pinning (0 disables)");
 
   return app.run(argc, argv, [&](StageRun& run) {
     const Mesh mesh = read_mesh(input);
