@@ -5,6 +5,7 @@ add_library(bonnet_common STATIC
   mesh/mesh.cpp
   mesh/io.cpp
   mesh/topology.cpp
+  mesh/primitives.cpp
   geometry/curvature.cpp
   geometry/quality.cpp
   geometry/triangle_tree.cpp

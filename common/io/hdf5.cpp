@@ -159,6 +159,7 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
   std::vector<char*> ptrs(static_cast<size_t>(n), nullptr);
   if (H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
     throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));

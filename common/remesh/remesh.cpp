@@ -300,6 +300,16 @@ class Remesher {
     }
   }
 
+  // Moves each vertex to the projection of next[v] unless that flips a triangle or pulls
+  // the surface away from where the vertex was. Pinned vertices stay.
+  void apply_moves(const std::vector<Vec3>& next) {
+    for (auto v : mesh_.vertices()) {
+      if (locked(v)) continue;
+      const Vec3 q = project(v, next[v.idx()]);
+      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
+    }
+  }
+
   // Tangential smoothing toward the one-ring centroid, then projection (Botsch–Kobbelt).
   void smooth(double lambda) {
     std::vector<Vec3> next(mesh_.n_vertices());
@@ -336,11 +346,7 @@ class Remesher {
       const Vec3 d = c - p;
       next[v.idx()] = p + lambda * (d - nrm.dot(d) * nrm);
     }
-    for (auto v : mesh_.vertices()) {
-      if (locked(v)) continue;
-      const Vec3 q = project(v, next[v.idx()]);
-      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
-    }
+    apply_moves(next);
   }
 
   // Single splits of the longest / collapses of the shortest edges until V == N.
@@ -534,11 +540,7 @@ class Remesher {
       if (move.norm() > cap) move *= cap / move.norm();
       next[v.idx()] = p + step * move;
     }
-    for (auto v : mesh_.vertices()) {
-      if (locked(v)) continue;
-      const Vec3 q = project(v, next[v.idx()]);
-      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
-    }
+    apply_moves(next);
   }
 
   RemeshOptions opt_;

@@ -1,0 +1,64 @@
+#include "mesh/primitives.h"
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace bonnet {
+
+Mesh icosphere(int level, double radius) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (auto& p : P) p.normalize();
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      P.push_back((P[a] + P[b]).normalized());
+      return mid[key] = static_cast<int>(P.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& f : F) {
+      const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
+      next.push_back({f[0], ab, ca});
+      next.push_back({f[1], bc, ab});
+      next.push_back({f[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    F = std::move(next);
+  }
+  Mesh mesh;
+  std::vector<VertexHandle> vh;
+  for (const auto& p : P) vh.push_back(mesh.add_vertex(to_openmesh(radius * p)));
+  for (const auto& f : F) mesh.add_face(vh[f[0]], vh[f[1]], vh[f[2]]);
+  return mesh;
+}
+
+Mesh torus(int n_major, int n_minor, double R, double r) {
+  Mesh mesh;
+  std::vector<VertexHandle> vh;
+  for (int i = 0; i < n_major; ++i)
+    for (int j = 0; j < n_minor; ++j) {
+      const double u = 2 * M_PI * i / n_major, v = 2 * M_PI * j / n_minor;
+      vh.push_back(mesh.add_vertex({(R + r * std::cos(v)) * std::cos(u),
+                                    (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)}));
+    }
+  auto id = [&](int i, int j) { return vh[(i % n_major) * n_minor + (j % n_minor)]; };
+  for (int i = 0; i < n_major; ++i)
+    for (int j = 0; j < n_minor; ++j) {
+      mesh.add_face(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      mesh.add_face(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  return mesh;
+}
+
+}  // namespace bonnet

@@ -1,0 +1,15 @@
+#pragma once
+// Generated shapes for tests and examples.
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+/// Icosahedron subdivided `level` times 1-to-4, vertices projected to the sphere of `radius`.
+/// 10·4^level + 2 vertices, 20·4^level faces, outward orientation. (The hierarchical face
+/// numbering of the representation grid lives in raster/, not here.)
+Mesh icosphere(int level, double radius = 1.0);
+
+/// Torus with `n_major` x `n_minor` quads split into triangles (genus 1).
+Mesh torus(int n_major, int n_minor, double major_radius = 1.0, double minor_radius = 0.3);
+
+}  // namespace bonnet

@@ -1,0 +1,32 @@
+find_package(Catch2 2 REQUIRED)
+
+# Fast unit tests (label "fast") run by default and under the sanitizer build; tests on the
+# full real-mesh set carry the label "real"; long ones "slow" (not run by CI by default).
+add_executable(bonnet_tests
+  main.cpp
+  mesh/test_io.cpp
+  mesh/test_topology.cpp
+  geometry/test_curvature.cpp
+  geometry/test_quaternion.cpp
+  geometry/test_triangle_tree.cpp
+  io/test_sha256.cpp
+  io/test_hdf5.cpp
+  io/test_staged_outputs.cpp
+  cli/test_stage_app.cpp
+  remesh/test_remesh.cpp
+)
+target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
+target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
+
+# Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
+add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]")
+set_tests_properties(unit PROPERTIES LABELS fast)
+add_test(NAME real_meshes COMMAND bonnet_tests "[real]~[slow]")
+set_tests_properties(real_meshes PROPERTIES LABELS real)
+add_test(NAME slow COMMAND bonnet_tests "[slow]")
+set_tests_properties(slow PROPERTIES LABELS slow)
+
+# Stage binaries end to end: exit codes, messages, manifests, atomic outputs.
+add_test(NAME stage_remesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_remesh_cli.sh
+         $<TARGET_FILE:bonnet-remesh> ${BONNET_MESH_DIR})
+set_tests_properties(stage_remesh PROPERTIES LABELS fast)

@@ -1,0 +1,36 @@
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "../helpers.h"
+#include "geometry/quality.h"
+#include "geometry/triangle_tree.h"
+#include "mesh/primitives.h"
+#include "mesh/topology.h"
+
+using namespace bonnet;
+
+TEST_CASE("triangle tree: closest point equals brute force on a real mesh", "[geometry]") {
+  const Mesh cow = read_mesh(test::mesh_path("cow"));
+  const Eigen::MatrixXd V = vertex_matrix(cow);
+  const Eigen::MatrixXi F = face_matrix(cow);
+  const TriangleTree tree(V, F);
+  std::mt19937 g(3);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  for (int t = 0; t < 200; ++t) {
+    const Eigen::Vector3d p(u(g), u(g), u(g));
+    double best = 1e300;
+    for (int f = 0; f < F.rows(); ++f)
+      best = std::min(best, (closest_point_on_triangle(p, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))) - p)
+                                .squaredNorm());
+    CHECK(tree.closest(p).squared_distance == Approx(best).margin(1e-15));
+  }
+}
+
+TEST_CASE("surface distance: concentric spheres are their radius difference apart", "[geometry]") {
+  const Mesh a = icosphere(4, 1.0), b = icosphere(4, 1.1);
+  const SurfaceDistance d = surface_distance(a, b, 0.05);
+  // Flat faces sit inside the sphere by at most the sagitta; the distance is ~0.1.
+  CHECK(d.hausdorff() == Approx(0.1).margin(0.005));
+  CHECK(d.a_to_b_mean == Approx(0.1).margin(0.005));
+}

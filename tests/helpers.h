@@ -1,0 +1,43 @@
+#pragma once
+// Shared test helpers: real meshes from Debian's libcgal-demo and scratch directories.
+#include <unistd.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "mesh/mesh.h"
+
+namespace bonnet::test {
+
+/// Path of a CGAL demo mesh, e.g. mesh_path("cow") -> .../data/meshes/cow.off
+inline std::string mesh_path(const std::string& name) {
+  return std::string(BONNET_MESH_DIR) + "/" + name + ".off";
+}
+
+/// A fresh empty directory under the system temp dir, unique per process and name.
+inline std::string scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("bonnet-test-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// Applies x -> s·R·x + t to every vertex.
+inline Mesh transformed(Mesh mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double s) {
+  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(s * R * to_eigen(mesh.point(v)) + t));
+  return mesh;
+}
+
+/// A random rotation from a seeded generator.
+inline Eigen::Matrix3d random_rotation(unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> n;
+  Eigen::Quaterniond q(n(gen), n(gen), n(gen), n(gen));
+  return q.normalized().toRotationMatrix();
+}
+
+}  // namespace bonnet::test

@@ -1,0 +1,88 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "../helpers.h"
+#include "core/errors.h"
+#include "io/hdf5.h"
+#include "io/sha256.h"
+
+using namespace bonnet;
+
+namespace {
+Tensor representation_like() {
+  Tensor t;
+  t.shape = {320, 2, 32, 32};
+  t.data.resize(static_cast<size_t>(t.size()));
+  for (size_t i = 0; i < t.data.size(); ++i) t.data[i] = std::sin(0.001f * i);
+  return t;
+}
+void write_sample(const std::string& path) {
+  H5File f = H5File::create(path);
+  f.write_tensor("representation", representation_like());
+  f.set_attribute("representation", "domain", std::string("sphere"));
+  f.set_attribute("representation", "level", int64_t{2});
+  f.set_attribute("/", "surface_area", 12.5);
+  f.write_strings("names", {"cow", "bull", "homer"});
+}
+}  // namespace
+
+TEST_CASE("hdf5: tensors, attributes and strings round trip", "[io]") {
+  const std::string dir = test::scratch_dir("h5");
+  write_sample(dir + "/a.h5");
+  const H5File f = H5File::open(dir + "/a.h5");
+  const Tensor t = f.read_tensor("representation", {-1, 2, 32, 32});
+  CHECK(t.shape == std::vector<int64_t>{320, 2, 32, 32});
+  CHECK(t.data == representation_like().data);
+  CHECK(f.string_attribute("representation", "domain") == "sphere");
+  CHECK(f.number_attribute("representation", "level") == 2);
+  CHECK(f.number_attribute("/", "surface_area") == 12.5);
+  CHECK(f.read_strings("names") == std::vector<std::string>{"cow", "bull", "homer"});
+  // Large tensors are compressed: far smaller than 2.6 MB of floats of a smooth signal.
+  CHECK(std::filesystem::file_size(dir + "/a.h5") < 320 * 2 * 32 * 32 * 4);
+}
+
+TEST_CASE("hdf5: identical content gives identical bytes", "[io]") {
+  const std::string dir = test::scratch_dir("h5bytes");
+  write_sample(dir + "/a.h5");
+  write_sample(dir + "/b.h5");
+  CHECK(sha256_file(dir + "/a.h5") == sha256_file(dir + "/b.h5"));
+}
+
+TEST_CASE("hdf5: wrong shape, missing data, truncated file and NaN are clear errors", "[io]") {
+  const std::string dir = test::scratch_dir("h5bad");
+  write_sample(dir + "/a.h5");
+  {
+    const H5File f = H5File::open(dir + "/a.h5");
+    CHECK_THROWS_WITH(f.read_tensor("representation", {320, 2, 16, 16}),
+                      Catch::Contains("a.h5") && Catch::Contains("[320, 2, 32, 32]") &&
+                          Catch::Contains("expected [320, 2, 16, 16]"));
+    CHECK_THROWS_AS(f.read_tensor("nothing"), InvalidInputError);
+    CHECK_THROWS_AS(f.string_attribute("/", "nope"), InvalidInputError);
+  }
+  // Truncated: keep the first half of the bytes.
+  std::ifstream in(dir + "/a.h5", std::ios::binary);
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/cut.h5", std::ios::binary) << data.substr(0, data.size() / 2);
+  CHECK_THROWS_AS(
+      [&] {
+        const H5File f = H5File::open(dir + "/cut.h5");
+        f.read_tensor("representation");
+      }(),
+      InvalidInputError);
+  std::ofstream(dir + "/empty.h5", std::ios::binary) << "";
+  CHECK_THROWS_WITH(H5File::open(dir + "/empty.h5"), Catch::Contains("not an HDF5 file"));
+
+  {
+    H5File f = H5File::create(dir + "/nan.h5");
+    Tensor t;
+    t.shape = {2, 2};
+    t.data = {1, 2, NAN, 4};
+    f.write_tensor("x", t);
+  }
+  const H5File f = H5File::open(dir + "/nan.h5");
+  CHECK_THROWS_WITH(f.read_tensor("x"), Catch::Contains("non-finite"));
+  CHECK(f.read_tensor("x", {}, true).data.size() == 4);
+}

@@ -1,0 +1,64 @@
+#include <catch2/catch.hpp>
+
+#include "../helpers.h"
+#include "mesh/primitives.h"
+#include "mesh/topology.h"
+#include "remesh/remesh.h"
+
+using namespace bonnet;
+
+namespace {
+void check_acceptance(const std::string& name, int target) {
+  INFO(name);
+  const Mesh input = read_mesh(test::mesh_path(name));
+  RemeshOptions opt;
+  opt.target_vertices = target;
+  const Mesh out = remesh(input, opt);
+  const RemeshQuality q = evaluate_remesh(input, out);
+  CHECK(std::abs(q.output_topology.vertices - target) <= 0.05 * target);
+  CHECK(q.output_topology.genus == q.input_topology.genus);
+  CHECK(q.output_topology.boundary_loops == q.input_topology.boundary_loops);
+  CHECK(q.output_topology.components == 1);
+  CHECK(q.triangles.fraction_min_angle_ge_20 >= 0.99);
+  CHECK(q.triangles.area_log_std <= 0.15);
+  CHECK(q.hausdorff_relative <= 0.01);
+}
+}  // namespace
+
+TEST_CASE("remesh: icosphere to a target count keeps the sphere", "[remesh]") {
+  const Mesh in = icosphere(4, 2.0);
+  RemeshOptions opt;
+  opt.target_vertices = 1000;
+  const Mesh out = remesh(in, opt);
+  const RemeshQuality q = evaluate_remesh(in, out);
+  CHECK(q.output_topology.vertices == 1000);
+  CHECK(q.output_topology.genus == 0);
+  CHECK(q.triangles.area_log_std < 0.1);
+  CHECK(q.triangles.fraction_min_angle_ge_20 >= 0.99);
+  for (auto v : out.vertices()) CHECK(out.point(v).norm() == Approx(2.0).epsilon(0.01));
+}
+
+TEST_CASE("remesh: deterministic", "[remesh]") {
+  const Mesh in = read_mesh(test::mesh_path("hand"));
+  RemeshOptions opt;
+  opt.target_vertices = 1500;
+  const Mesh a = remesh(in, opt), b = remesh(in, opt);
+  CHECK(vertex_matrix(a) == vertex_matrix(b));
+  CHECK(face_matrix(a) == face_matrix(b));
+}
+
+TEST_CASE("remesh: rejects bad options", "[remesh]") {
+  RemeshOptions opt;
+  opt.target_vertices = 2;
+  CHECK_THROWS(remesh(icosphere(1), opt));
+}
+
+TEST_CASE("remesh: higher genus keeps its genus (elephant, genus 3)", "[remesh]") {
+  check_acceptance("elephant", 5000);
+}
+
+TEST_CASE("remesh: acceptance on CGAL real meshes at N = 5000", "[remesh][real]") {
+  for (const char* name :
+       {"cow", "bull", "camel", "homer", "armadillo", "hand", "triceratops", "mushroom", "nefertiti"})
+    check_acceptance(name, 5000);
+}
