@@ -12,6 +12,12 @@ option(BONNET_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer
 option(BONNET_BUILD_TESTS "Build the Catch2 test suite" ON)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s allocator and std::function
+  # (reached through CLI11 and OpenMesh); the diagnostics point at system headers and are
+  # known false positives, so they would only hide real warnings.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(BONNET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -30,6 +36,12 @@ include(cmake/CgalData.cmake)
 
 add_subdirectory(common)
 add_subdirectory(stages)
+# `cmake --build build --target bench` prints the speed and memory figures.
+add_custom_target(bench
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_remesh.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
+  DEPENDS bonnet-remesh
+  USES_TERMINAL)
+
 if(BONNET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -28,7 +28,8 @@ inline std::string scratch_dir(const std::string& name) {
 
 /// Applies x -> s·R·x + t to every vertex.
 inline Mesh transformed(Mesh mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double s) {
-  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(s * R * to_eigen(mesh.point(v)) + t));
+  for (auto v : mesh.vertices())
+    mesh.set_point(v, to_openmesh(s * R * to_eigen(mesh.point(v)) + t));
   return mesh;
 }
 

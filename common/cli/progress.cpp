@@ -20,7 +20,9 @@ void Log::info(const std::string& message) {
   if (!g_quiet) std::fprintf(stderr, "%s: %s\n", g_program.c_str(), message.c_str());
 }
 
-bool Log::quiet() { return g_quiet; }
+bool Log::quiet() {
+  return g_quiet;
+}
 
 Progress::Progress(std::string label, long total, bool enabled)
     : label_(std::move(label)),

@@ -12,7 +12,9 @@
 
 namespace bonnet {
 
-void StageRun::add_input(const std::string& path) { manifest.inputs.push_back(file_record(path)); }
+void StageRun::add_input(const std::string& path) {
+  manifest.inputs.push_back(file_record(path));
+}
 
 StageApp::StageApp(std::string stage, std::string description)
     : stage_(std::move(stage)), app_(std::move(description), "bonnet-" + stage_) {
@@ -40,7 +42,8 @@ int StageApp::resolve_params() {
   const std::string prog = "bonnet-" + stage_;
   std::ifstream in(params_file_);
   if (!in) {
-    std::fprintf(stderr, "%s: error: %s: cannot open params file\n", prog.c_str(), params_file_.c_str());
+    std::fprintf(stderr, "%s: error: %s: cannot open params file\n", prog.c_str(),
+                 params_file_.c_str());
     return kExitUsage;
   }
   Json j;
@@ -51,7 +54,8 @@ int StageApp::resolve_params() {
     return kExitUsage;
   }
   if (!j.is_object()) {
-    std::fprintf(stderr, "%s: error: %s: expected a JSON object\n", prog.c_str(), params_file_.c_str());
+    std::fprintf(stderr, "%s: error: %s: expected a JSON object\n", prog.c_str(),
+                 params_file_.c_str());
     return kExitUsage;
   }
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -62,8 +66,8 @@ int StageApp::resolve_params() {
     for (const auto& p : params_)
       if (p.key == key) b = &p;
     if (!b) {
-      std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(), params_file_.c_str(),
-                   it.key().c_str());
+      std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(),
+                   params_file_.c_str(), it.key().c_str());
       return kExitUsage;
     }
     if (b->option->count() > 0) continue;  // the flag wins
@@ -106,7 +110,8 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     m.peak_rss_mib = peak_rss_mib();
     run_.outputs.commit(m);
-    Log::info("wrote " + run_.outputs.manifest_path() + " (" + std::to_string(m.wall_time_s) + " s)");
+    Log::info("wrote " + run_.outputs.manifest_path() + " (" + std::to_string(m.wall_time_s) +
+              " s)");
   } catch (const InvalidInputError& e) {
     return error(kExitInvalidInput, e.what());
   } catch (const SolverError& e) {

@@ -15,16 +15,22 @@
 
 namespace bonnet {
 
-enum ExitCode : int { kExitOk = 0, kExitError = 1, kExitUsage = 2, kExitInvalidInput = 3, kExitNumerical = 4 };
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,
+  kExitUsage = 2,
+  kExitInvalidInput = 3,
+  kExitNumerical = 4
+};
 
 /// What a stage body gets: resolved common options, the staged outputs and the manifest.
 struct StageRun {
-  std::string output;    ///< -o/--output
-  uint64_t seed = 0;     ///< --seed
-  int threads = 0;       ///< --threads (0 = library default)
-  bool quiet = false;    ///< --quiet
-  StagedOutputs outputs; ///< call outputs.stage(path) to get the temporary to write
-  Manifest manifest;     ///< fill manifest.quality; inputs via add_input()
+  std::string output;     ///< -o/--output
+  uint64_t seed = 0;      ///< --seed
+  int threads = 0;        ///< --threads (0 = library default)
+  bool quiet = false;     ///< --quiet
+  StagedOutputs outputs;  ///< call outputs.stage(path) to get the temporary to write
+  Manifest manifest;      ///< fill manifest.quality; inputs via add_input()
 
   /// Records an input file (hashed into the manifest).
   void add_input(const std::string& path);

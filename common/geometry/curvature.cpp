@@ -43,9 +43,9 @@ Eigen::VectorXd dihedral_angles(const Mesh& mesh) {
     const Eigen::Vector3d n1 = N.row(mesh.face_handle(h).idx());
     const Eigen::Vector3d n2 = N.row(mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx());
     // Edge direction as seen from the face of h: the sign of (n1 × n2)·e is + where convex.
-    const Eigen::Vector3d d =
-        (to_eigen(mesh.point(mesh.to_vertex_handle(h))) - to_eigen(mesh.point(mesh.from_vertex_handle(h))))
-            .normalized();
+    const Eigen::Vector3d d = (to_eigen(mesh.point(mesh.to_vertex_handle(h))) -
+                               to_eigen(mesh.point(mesh.from_vertex_handle(h))))
+                                  .normalized();
     theta[e.idx()] = std::atan2(n1.cross(n2).dot(d), n1.dot(n2));
   }
   return theta;

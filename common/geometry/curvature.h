@@ -34,6 +34,8 @@ Eigen::VectorXd face_mean_curvature(const Mesh& mesh);
 Eigen::VectorXd mean_curvature_half_density(const Mesh& mesh);
 
 /// Discrete Willmore-type energy W = Σ h_i².
-inline double willmore_energy(const Eigen::VectorXd& h) { return h.squaredNorm(); }
+inline double willmore_energy(const Eigen::VectorXd& h) {
+  return h.squaredNorm();
+}
 
 }  // namespace bonnet

@@ -9,12 +9,12 @@
 namespace bonnet {
 
 struct TriangleQuality {
-  double min_angle_deg = 0;            ///< smallest corner angle of the mesh
-  double mean_min_angle_deg = 0;       ///< mean over triangles of their smallest angle
-  double fraction_min_angle_ge_20 = 0; ///< fraction of triangles whose smallest angle ≥ 20°
-  double p01_min_angle_deg = 0;        ///< 1st percentile of the per-triangle smallest angle
-  double area_log_std = 0;             ///< std of log(A_i / Ā) (area distortion)
-  double max_area_ratio = 0;           ///< max A_i / min A_i
+  double min_angle_deg = 0;             ///< smallest corner angle of the mesh
+  double mean_min_angle_deg = 0;        ///< mean over triangles of their smallest angle
+  double fraction_min_angle_ge_20 = 0;  ///< fraction of triangles whose smallest angle ≥ 20°
+  double p01_min_angle_deg = 0;         ///< 1st percentile of the per-triangle smallest angle
+  double area_log_std = 0;              ///< std of log(A_i / Ā) (area distortion)
+  double max_area_ratio = 0;            ///< max A_i / min A_i
 };
 
 TriangleQuality triangle_quality(const Mesh& mesh);
@@ -27,7 +27,7 @@ double log_area_std(const Eigen::VectorXd& areas);
 Eigen::MatrixXd sample_surface(const Mesh& mesh, double spacing);
 
 struct SurfaceDistance {
-  double a_to_b_max = 0;   ///< max over samples of A of the distance to surface B
+  double a_to_b_max = 0;  ///< max over samples of A of the distance to surface B
   double b_to_a_max = 0;
   double a_to_b_mean = 0;
   double b_to_a_mean = 0;

@@ -34,7 +34,9 @@ struct Quaternion {
   friend Quaternion operator-(const Quaternion& p, const Quaternion& q) {
     return {p.a - q.a, p.b - q.b, p.c - q.c, p.d - q.d};
   }
-  friend Quaternion operator*(double s, const Quaternion& q) { return {s * q.a, s * q.b, s * q.c, s * q.d}; }
+  friend Quaternion operator*(double s, const Quaternion& q) {
+    return {s * q.a, s * q.b, s * q.c, s * q.d};
+  }
 };
 
 /// Real 4x4 matrix of left multiplication, L(q)·vec(p) = vec(q·p):

@@ -45,7 +45,8 @@ TriangleTree::TriangleTree(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   if (!tri_.empty()) build(0, static_cast<int>(tri_.size()));
 }
 
-TriangleTree::TriangleTree(const Mesh& mesh) : TriangleTree(vertex_matrix(mesh), face_matrix(mesh)) {}
+TriangleTree::TriangleTree(const Mesh& mesh)
+    : TriangleTree(vertex_matrix(mesh), face_matrix(mesh)) {}
 
 int TriangleTree::build(int begin, int end) {
   Node node;

@@ -84,8 +84,8 @@ bool H5File::has(const std::string& name) const {
 
 void H5File::write_tensor(const std::string& name, const Tensor& t, bool compress) {
   if (static_cast<int64_t>(t.data.size()) != t.size())
-    throw InvalidInputError(file_message(path_, "tensor '" + name + "' data does not match shape " +
-                                                    t.shape_string()));
+    throw InvalidInputError(
+        file_message(path_, "tensor '" + name + "' data does not match shape " + t.shape_string()));
   std::vector<hsize_t> dims(t.shape.begin(), t.shape.end());
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle dcpl(no_time_tracking(H5Pcreate(H5P_DATASET_CREATE)), H5Pclose);
@@ -99,7 +99,8 @@ void H5File::write_tensor(const std::string& name, const Tensor& t, bool compres
   Handle ds(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
                        H5P_DEFAULT),
             H5Dclose);
-  if (!ds.ok() || H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
+  if (!ds.ok() ||
+      H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
     throw IOError(file_message(path_, "cannot write dataset '" + name + "'"));
 }
 
@@ -133,7 +134,8 @@ Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& 
     for (size_t i = 0; i < t.data.size(); ++i)
       if (!std::isfinite(t.data[i]))
         throw InvalidInputError(file_message(
-            path_, "dataset '" + name + "' has a non-finite value at flat index " + std::to_string(i)));
+            path_,
+            "dataset '" + name + "' has a non-finite value at flat index " + std::to_string(i)));
   return t;
 }
 
@@ -144,8 +146,9 @@ void H5File::write_strings(const std::string& name, const std::vector<std::strin
   const hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   Handle dcpl(no_time_tracking(H5Pcreate(H5P_DATASET_CREATE)), H5Pclose);
-  Handle ds(H5Dcreate2(id_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-            H5Dclose);
+  Handle ds(
+      H5Dcreate2(id_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   std::vector<const char*> ptrs;
   for (const auto& s : values) ptrs.push_back(s.c_str());
   if (!ds.ok() || H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
@@ -170,19 +173,21 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
 }
 
 namespace {
-void write_attr(const std::string& path, hid_t file, const std::string& object, const std::string& key,
-                hid_t type, const void* value) {
+void write_attr(const std::string& path, hid_t file, const std::string& object,
+                const std::string& key, hid_t type, const void* value) {
   Handle obj(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose);
   if (!obj.ok()) throw IOError(file_message(path, "no object '" + object + "' for attribute"));
   if (H5Aexists(obj.get(), key.c_str()) > 0) H5Adelete(obj.get(), key.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj.get(), key.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle attr(H5Acreate2(obj.get(), key.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
   if (!attr.ok() || H5Awrite(attr.get(), type, value) < 0)
     throw IOError(file_message(path, "cannot write attribute '" + key + "'"));
 }
 }  // namespace
 
-void H5File::set_attribute(const std::string& object, const std::string& key, const std::string& value) {
+void H5File::set_attribute(const std::string& object, const std::string& key,
+                           const std::string& value) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), value.size() + 1);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
@@ -204,7 +209,8 @@ bool H5File::has_attribute(const std::string& object, const std::string& key) co
 std::string H5File::string_attribute(const std::string& object, const std::string& key) const {
   if (!has_attribute(object, key))
     throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
-  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
     throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not a fixed string"));
@@ -217,7 +223,8 @@ std::string H5File::string_attribute(const std::string& object, const std::strin
 double H5File::number_attribute(const std::string& object, const std::string& key) const {
   if (!has_attribute(object, key))
     throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
-  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   const auto cls = H5Tget_class(type.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)

@@ -11,7 +11,8 @@ namespace bonnet {
 Json Manifest::to_json() const {
   auto files = [](const std::vector<FileRecord>& list) {
     Json a = Json::array();
-    for (const auto& f : list) a.push_back({{"path", f.path}, {"sha256", f.sha256}, {"bytes", f.bytes}});
+    for (const auto& f : list)
+      a.push_back({{"path", f.path}, {"sha256", f.sha256}, {"bytes", f.bytes}});
     return a;
   };
   return Json{{"schema", "bonnet-manifest/1"},
@@ -40,6 +41,8 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is KiB on Linux
 }
 
-std::string canonical_json(const Json& j) { return j.dump(); }
+std::string canonical_json(const Json& j) {
+  return j.dump();
+}
 
 }  // namespace bonnet

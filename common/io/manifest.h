@@ -25,7 +25,7 @@ struct Manifest {
   std::vector<FileRecord> outputs;
   double wall_time_s = 0;
   double peak_rss_mib = 0;
-  Json quality = Json::object();          ///< stage-specific figures (documented per stage)
+  Json quality = Json::object();  ///< stage-specific figures (documented per stage)
 
   Json to_json() const;
 };

@@ -23,13 +23,15 @@ std::string lower_extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
   if (dot == std::string::npos) return "";
   std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInputError(file_message(path, "cannot open for reading (missing or unreadable)"));
+  if (!in)
+    throw InvalidInputError(file_message(path, "cannot open for reading (missing or unreadable)"));
   std::ostringstream ss;
   ss << in.rdbuf();
   std::string data = ss.str();
@@ -46,8 +48,8 @@ void add_polygon(const std::string& path, PolygonSoup& soup, const std::vector<l
       fail(path, "face refers to vertex " + std::to_string(i) + " but there are " +
                      std::to_string(n_points) + " vertices");
   for (size_t k = 1; k + 1 < poly.size(); ++k)
-    soup.triangles.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[k]),
-                              static_cast<int>(poly[k + 1])});
+    soup.triangles.push_back(
+        {static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
   if (fan_sizes) fan_sizes->push_back(poly.size() - 2);
 }
 
@@ -127,8 +129,8 @@ PolygonSoup read_off(const std::string& path, const std::string& text) {
   for (long i = 0; i < nv; ++i) {
     for (int k = 0; k < 3; ++k) {
       if (!toks.next(tok))
-        fail(path, "truncated: read " + std::to_string(i) + " of " + std::to_string(nv) +
-                       " vertices");
+        fail(path,
+             "truncated: read " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
       soup.points[i][k] = parse_double(path, tok, toks.line());
     }
     // OFF vertex lines may carry colors; the face section starts on the next line.
@@ -209,12 +211,11 @@ class Welder {
 PolygonSoup read_stl(const std::string& path, const std::string& data) {
   PolygonSoup soup;
   Welder weld(soup);
-  const bool looks_binary =
-      data.size() >= 84 && [&] {
-        uint32_t n;
-        std::memcpy(&n, data.data() + 80, 4);
-        return data.size() == 84 + 50ull * n;
-      }();
+  const bool looks_binary = data.size() >= 84 && [&] {
+    uint32_t n;
+    std::memcpy(&n, data.data() + 80, 4);
+    return data.size() == 84 + 50ull * n;
+  }();
   if (looks_binary) {
     uint32_t n;
     std::memcpy(&n, data.data() + 80, 4);
@@ -241,10 +242,11 @@ PolygonSoup read_stl(const std::string& path, const std::string& data) {
     if (tok == "vertex") {
       std::string a, b, c;
       if (!(in >> a >> b >> c)) fail(path, "truncated vertex");
-      corners.push_back(
-          weld.index({parse_double(path, a, 0), parse_double(path, b, 0), parse_double(path, c, 0)}));
+      corners.push_back(weld.index(
+          {parse_double(path, a, 0), parse_double(path, b, 0), parse_double(path, c, 0)}));
     } else if (tok == "endloop") {
-      if (corners.size() != 3) fail(path, "facet with " + std::to_string(corners.size()) + " corners");
+      if (corners.size() != 3)
+        fail(path, "facet with " + std::to_string(corners.size()) + " corners");
       soup.triangles.push_back({corners[0], corners[1], corners[2]});
       corners.clear();
     } else if (tok == "endsolid") {
@@ -276,13 +278,17 @@ PlyType ply_type(const std::string& path, const std::string& name) {
 size_t ply_size(PlyType t) {
   switch (t) {
     case PlyType::i8:
-    case PlyType::u8: return 1;
+    case PlyType::u8:
+      return 1;
     case PlyType::i16:
-    case PlyType::u16: return 2;
+    case PlyType::u16:
+      return 2;
     case PlyType::i32:
     case PlyType::u32:
-    case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
+    case PlyType::f32:
+      return 4;
+    case PlyType::f64:
+      return 8;
   }
   return 0;
 }
@@ -316,14 +322,22 @@ class PlyBody {
     const bool swap = (format_ == 2) != big_endian_host();
     if (swap) std::reverse(buf, buf + n);
     switch (t) {
-      case PlyType::i8: return static_cast<int8_t>(buf[0]);
-      case PlyType::u8: return buf[0];
-      case PlyType::i16: return get<int16_t>(buf);
-      case PlyType::u16: return get<uint16_t>(buf);
-      case PlyType::i32: return get<int32_t>(buf);
-      case PlyType::u32: return get<uint32_t>(buf);
-      case PlyType::f32: return get<float>(buf);
-      case PlyType::f64: return get<double>(buf);
+      case PlyType::i8:
+        return static_cast<int8_t>(buf[0]);
+      case PlyType::u8:
+        return buf[0];
+      case PlyType::i16:
+        return get<int16_t>(buf);
+      case PlyType::u16:
+        return get<uint16_t>(buf);
+      case PlyType::i32:
+        return get<int32_t>(buf);
+      case PlyType::u32:
+        return get<uint32_t>(buf);
+      case PlyType::f32:
+        return get<float>(buf);
+      case PlyType::f64:
+        return get<double>(buf);
     }
     return 0;
   }
@@ -374,10 +388,14 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
     if (key == "format") {
       std::string f;
       ls >> f;
-      if (f == "ascii") format = 0;
-      else if (f == "binary_little_endian") format = 1;
-      else if (f == "binary_big_endian") format = 2;
-      else fail(path, "unknown PLY format '" + f + "'");
+      if (f == "ascii")
+        format = 0;
+      else if (f == "binary_little_endian")
+        format = 1;
+      else if (f == "binary_big_endian")
+        format = 2;
+      else
+        fail(path, "unknown PLY format '" + f + "'");
     } else if (key == "element") {
       PlyElement e;
       long count = -1;
@@ -446,7 +464,8 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
           if (n < 0 || n > (1 << 20)) fail(path, "bad list size in " + what);
           poly.resize(static_cast<size_t>(n));
           for (auto& v : poly) v = static_cast<long>(in.read(p.type, what));
-          if (static_cast<int>(k) == list_slot) add_polygon(path, soup, poly, soup.points.size(), &fan_sizes);
+          if (static_cast<int>(k) == list_slot)
+            add_polygon(path, soup, poly, soup.points.size(), &fan_sizes);
         } else {
           const double v = in.read(p.type, what);
           if (xyz_slot[k] >= 0) soup.points[i][xyz_slot[k]] = v;
@@ -487,7 +506,8 @@ const ScalarField* MeshFields::find_face(const std::string& name) const {
 }
 
 namespace {
-void set_field(std::vector<ScalarField>& list, const std::string& name, std::vector<double> values) {
+void set_field(std::vector<ScalarField>& list, const std::string& name,
+               std::vector<double> values) {
   for (auto& f : list)
     if (f.name == name) {
       f.values = std::move(values);

@@ -23,8 +23,12 @@ using FaceHandle = Mesh::FaceHandle;
 using EdgeHandle = Mesh::EdgeHandle;
 using HalfedgeHandle = Mesh::HalfedgeHandle;
 
-inline Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) { return {p[0], p[1], p[2]}; }
-inline OpenMesh::Vec3d to_openmesh(const Eigen::Vector3d& p) { return {p[0], p[1], p[2]}; }
+inline Eigen::Vector3d to_eigen(const OpenMesh::Vec3d& p) {
+  return {p[0], p[1], p[2]};
+}
+inline OpenMesh::Vec3d to_openmesh(const Eigen::Vector3d& p) {
+  return {p[0], p[1], p[2]};
+}
 
 /// Vertex positions, #V x 3.
 Eigen::MatrixXd vertex_matrix(const Mesh& mesh);

@@ -66,7 +66,8 @@ Mesh build_mesh(const PolygonSoup& soup, const std::string& path, const MeshChec
   if (soup.points.empty() || soup.triangles.empty()) fail("mesh is empty");
 
   for (size_t i = 0; i < soup.points.size(); ++i)
-    if (!soup.points[i].allFinite()) fail("vertex " + std::to_string(i) + " has NaN/Inf coordinates");
+    if (!soup.points[i].allFinite())
+      fail("vertex " + std::to_string(i) + " has NaN/Inf coordinates");
 
   // Edge use count and orientation, before OpenMesh sees the faces (it would drop bad ones).
   std::map<std::pair<int, int>, int> directed;
@@ -78,8 +79,9 @@ Mesh build_mesh(const PolygonSoup& soup, const std::string& path, const MeshChec
       const int a = t[k], b = t[(k + 1) % 3];
       if (++directed[{a, b}] > 1) {
         const bool three = directed.count({b, a}) && directed[{b, a}] > 0;
-        fail_topology(std::string(three ? "non-manifold edge" : "inconsistently oriented faces at edge") +
-                      " (" + std::to_string(a) + ", " + std::to_string(b) + ")");
+        fail_topology(
+            std::string(three ? "non-manifold edge" : "inconsistently oriented faces at edge") +
+            " (" + std::to_string(a) + ", " + std::to_string(b) + ")");
       }
     }
   }

@@ -22,9 +22,9 @@ TopologyInfo topology(const Mesh& mesh);
 
 /// What build_mesh() checks beyond manifoldness.
 struct MeshChecks {
-  bool single_component = true;     ///< several connected components -> TopologyError
-  bool reject_degenerate = true;    ///< faces with (relative) zero area -> InvalidInputError
-  double degenerate_area = 1e-14;   ///< relative to bounding-box diagonal squared
+  bool single_component = true;    ///< several connected components -> TopologyError
+  bool reject_degenerate = true;   ///< faces with (relative) zero area -> InvalidInputError
+  double degenerate_area = 1e-14;  ///< relative to bounding-box diagonal squared
 };
 
 /// Builds a mesh from a soup, rejecting with a one-line message naming `path`:
@@ -36,7 +36,8 @@ Mesh build_mesh(const PolygonSoup& soup, const std::string& path, const MeshChec
                 MeshFields* fields = nullptr);
 
 /// read_polygon_soup() + build_mesh().
-Mesh read_mesh(const std::string& path, MeshFields* fields = nullptr, const MeshChecks& checks = {});
+Mesh read_mesh(const std::string& path, MeshFields* fields = nullptr,
+               const MeshChecks& checks = {});
 
 /// "genus 0, 1 boundary loop" for messages.
 std::string describe_topology(const TopologyInfo& t);

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -27,8 +27,7 @@ double length_guess(const Mesh& input, const RemeshOptions& opt) {
 
 class Remesher {
  public:
-  Remesher(const Mesh& input, const RemeshOptions& opt)
-      : opt_(opt), tree_(input), mesh_(input) {
+  Remesher(const Mesh& input, const RemeshOptions& opt) : opt_(opt), tree_(input), mesh_(input) {
     for (auto h : input.halfedges())
       if (input.is_boundary(h))
         boundary_.push_back({to_eigen(input.point(input.from_vertex_handle(h))),
@@ -38,7 +37,8 @@ class Remesher {
     for (auto v : mesh_.vertices()) mesh_.property(locked_, v) = false;
     diagonal_ = bounding_box_diagonal(input);
     guard_tolerance_ = 0.5 * opt.hausdorff_tolerance * diagonal_;
-    input_samples_ = sample_surface(input, 0.25 * std::min(length_guess(input, opt), mean_edge_length(input)));
+    input_samples_ =
+        sample_surface(input, 0.25 * std::min(length_guess(input, opt), mean_edge_length(input)));
     length_ = length_guess(input, opt);
   }
 
@@ -72,7 +72,8 @@ class Remesher {
         fix_vertex_count();
         flip_delaunay();
       }
-      const int n = (opt_.equalize_iterations * (r + 1)) / rounds - (opt_.equalize_iterations * r) / rounds;
+      const int n =
+          (opt_.equalize_iterations * (r + 1)) / rounds - (opt_.equalize_iterations * r) / rounds;
       for (int it = 0; it < n; ++it) {
         equalize_areas(opt_.equalize_step);
         flip_delaunay();
@@ -144,7 +145,8 @@ class Remesher {
   }
 
   // Triangles around v, with v moved to p, skipping faces that also contain `skip`.
-  void moved_fan(VertexHandle v, const Vec3& p, VertexHandle skip, std::vector<std::array<Vec3, 3>>& out) const {
+  void moved_fan(VertexHandle v, const Vec3& p, VertexHandle skip,
+                 std::vector<std::array<Vec3, 3>>& out) const {
     for (auto f : mesh_.vf_range(v)) {
       std::array<Vec3, 3> t;
       int k = 0;
@@ -160,11 +162,13 @@ class Remesher {
   // Does every point stay within the tolerance of the triangles? Guards collapses and
   // moves so that thin features (horns, tails, fingers) survive: the points given are
   // vertex positions on the input surface that the operation would remove or move.
-  bool stays_close(const std::vector<std::array<Vec3, 3>>& tris, std::initializer_list<Vec3> points) const {
+  bool stays_close(const std::vector<std::array<Vec3, 3>>& tris,
+                   std::initializer_list<Vec3> points) const {
     const double tol2 = guard_tolerance_ * guard_tolerance_;
     for (const Vec3& x : points) {
       double best = std::numeric_limits<double>::infinity();
-      for (const auto& t : tris) best = std::min(best, (closest_point_on_triangle(x, t[0], t[1], t[2]) - x).squaredNorm());
+      for (const auto& t : tris)
+        best = std::min(best, (closest_point_on_triangle(x, t[0], t[1], t[2]) - x).squaredNorm());
       if (best > tol2) return false;
     }
     return true;
@@ -192,8 +196,7 @@ class Remesher {
 
   void split(EdgeHandle e) {
     const auto h = mesh_.halfedge_handle(e, 0);
-    const Vec3 mid =
-        0.5 * (pos(mesh_.from_vertex_handle(h)) + pos(mesh_.to_vertex_handle(h)));
+    const Vec3 mid = 0.5 * (pos(mesh_.from_vertex_handle(h)) + pos(mesh_.to_vertex_handle(h)));
     const VertexHandle v = mesh_.split(e, to_openmesh(mid));
     const Vec3 q = project(v, mid);
     if (move_ok(v, q)) set_pos(v, q);
@@ -324,7 +327,8 @@ class Remesher {
         Vec3 nb[2];
         int k = 0;
         for (auto h : mesh_.voh_range(v)) {
-          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h))) nb[k++] = pos(mesh_.to_vertex_handle(h));
+          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h)))
+            nb[k++] = pos(mesh_.to_vertex_handle(h));
         }
         if (k < 2) {
           next[v.idx()] = p;
@@ -371,7 +375,8 @@ class Remesher {
           const EdgeHandle e(idx);
           // Faces created by this round's splits count as touched.
           auto is_touched = [&](FaceHandle f) {
-            return f.is_valid() && (f.idx() >= static_cast<int>(touched.size()) || touched[f.idx()]);
+            return f.is_valid() &&
+                   (f.idx() >= static_cast<int>(touched.size()) || touched[f.idx()]);
           };
           const auto f0 = mesh_.face_handle(mesh_.halfedge_handle(e, 0));
           const auto f1 = mesh_.face_handle(mesh_.halfedge_handle(e, 1));
@@ -491,13 +496,15 @@ class Remesher {
         next[v.idx()] = p;
         continue;
       }
-      Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();  // columns: tangent directions (1 for boundary, 2 for interior)
+      Eigen::Matrix3d basis =
+          Eigen::Matrix3d::Zero();  // columns: tangent directions (1 for boundary, 2 for interior)
       int dims;
       if (mesh_.is_boundary(v)) {
         Vec3 nb[2];
         int k = 0;
         for (auto h : mesh_.voh_range(v))
-          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h))) nb[k++] = pos(mesh_.to_vertex_handle(h));
+          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h)))
+            nb[k++] = pos(mesh_.to_vertex_handle(h));
         if (k < 2) {
           next[v.idx()] = p;
           continue;
@@ -588,8 +595,10 @@ RemeshQuality evaluate_remesh(const Mesh& input, const Mesh& output) {
 
 nlohmann::json to_json(const RemeshQuality& q) {
   auto topo = [](const TopologyInfo& t) {
-    return nlohmann::json{{"vertices", t.vertices}, {"faces", t.faces},
-                          {"genus", t.genus},       {"boundary_loops", t.boundary_loops},
+    return nlohmann::json{{"vertices", t.vertices},
+                          {"faces", t.faces},
+                          {"genus", t.genus},
+                          {"boundary_loops", t.boundary_loops},
                           {"components", t.components}};
   };
   return {{"input", topo(q.input_topology)},

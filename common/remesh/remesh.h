@@ -16,14 +16,14 @@
 namespace bonnet {
 
 struct RemeshOptions {
-  int target_vertices = 5000;     ///< N, the vertex count to reach (exactly, when possible)
-  int iterations = 10;            ///< split/collapse/flip/smooth rounds
-  int equalize_iterations = 40;   ///< area-equalization rounds after the isotropic rounds
-  double equalize_step = 0.5;     ///< relaxation of each equalization move, (0, 1]
-  bool project = true;            ///< project vertices back onto the input surface
+  int target_vertices = 5000;          ///< N, the vertex count to reach (exactly, when possible)
+  int iterations = 10;                 ///< split/collapse/flip/smooth rounds
+  int equalize_iterations = 40;        ///< area-equalization rounds after the isotropic rounds
+  double equalize_step = 0.5;          ///< relaxation of each equalization move, (0, 1]
+  bool project = true;                 ///< project vertices back onto the input surface
   double hausdorff_tolerance = 0.004;  ///< input points farther than this (relative to the
-                                      ///< bounding-box diagonal) get a pinned vertex
-  int refine_rounds = 2;              ///< rounds of that pinning (0 disables)
+                                       ///< bounding-box diagonal) get a pinned vertex
+  int refine_rounds = 2;               ///< rounds of that pinning (0 disables)
 };
 
 /// Progress callback: (round, total rounds).
@@ -46,10 +46,10 @@ namespace bonnet {
 struct RemeshQuality {
   TopologyInfo input_topology, output_topology;
   TriangleQuality triangles;
-  double hausdorff_relative = 0;      ///< two-sided Hausdorff / input bounding-box diagonal
+  double hausdorff_relative = 0;        ///< two-sided Hausdorff / input bounding-box diagonal
   double input_to_output_relative = 0;  ///< max distance of input samples to the output
   double output_to_input_relative = 0;  ///< max distance of output samples to the input
-  double mean_distance_relative = 0;  ///< mean of the two one-sided mean distances / diagonal
+  double mean_distance_relative = 0;    ///< mean of the two one-sided mean distances / diagonal
 };
 
 RemeshQuality evaluate_remesh(const Mesh& input, const Mesh& output);

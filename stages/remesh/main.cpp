@@ -9,7 +9,8 @@
 
 int main(int argc, char** argv) {
   using namespace bonnet;
-  StageApp app("remesh", "Isotropic remeshing to a target vertex count, with near-equal face areas");
+  StageApp app("remesh",
+               "Isotropic remeshing to a target vertex count, with near-equal face areas");
   std::string input;
   RemeshOptions opt;
   app.input("input", input, "input mesh (.off .obj .ply .stl)");

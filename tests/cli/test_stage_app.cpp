@@ -41,7 +41,8 @@ TEST_CASE("stage app: params file, flags override, manifest records resolved val
   std::ofstream(dir + "/p.json") << R"({"count": 7, "step-length": 0.25, "seed": 9})";
   int n = 1;
   double t = 1.0;
-  REQUIRE(run_stage({"-o", dir + "/out.txt", "--params", dir + "/p.json", "--count", "3"}, n, t) == 0);
+  REQUIRE(run_stage({"-o", dir + "/out.txt", "--params", dir + "/p.json", "--count", "3"}, n, t) ==
+          0);
   CHECK(n == 3);     // flag wins
   CHECK(t == 0.25);  // from the file
   std::ifstream in(dir + "/out.txt.manifest.json");
@@ -65,8 +66,8 @@ TEST_CASE("stage app: exit codes", "[cli]") {
   CHECK(run_stage({"-o", dir + "/a", "--params", dir + "/bad.json"}, n, t) == kExitUsage);
   CHECK(run_stage({"-o", dir + "/a"}, n, t, [](StageRun&) { throw InvalidInputError("x: bad"); }) ==
         kExitInvalidInput);
-  CHECK(run_stage({"-o", dir + "/b"}, n, t, [](StageRun&) { throw SolverError("no convergence"); }) ==
-        kExitNumerical);
+  CHECK(run_stage({"-o", dir + "/b"}, n, t,
+                  [](StageRun&) { throw SolverError("no convergence"); }) == kExitNumerical);
   // Failed stages leave neither output nor manifest.
   CHECK(!std::filesystem::exists(dir + "/a"));
   CHECK(!std::filesystem::exists(dir + "/a.manifest.json"));

@@ -25,7 +25,8 @@ TEST_CASE("curvature: areas of the unit icosphere sum to about 4π", "[geometry]
   CHECK(vertex_areas(m).sum() == Approx(face_areas(m).sum()).epsilon(1e-12));
 }
 
-TEST_CASE("curvature: h is invariant under rotation, translation and uniform scaling", "[geometry]") {
+TEST_CASE("curvature: h is invariant under rotation, translation and uniform scaling",
+          "[geometry]") {
   const Mesh cow = read_mesh(test::mesh_path("cow"));
   const Eigen::VectorXd h = mean_curvature_half_density(cow);
   for (unsigned seed : {1u, 2u, 3u}) {
@@ -36,7 +37,8 @@ TEST_CASE("curvature: h is invariant under rotation, translation and uniform sca
   }
 }
 
-TEST_CASE("curvature: h of a sphere does not depend on its radius, scales 1/√m with density", "[geometry]") {
+TEST_CASE("curvature: h of a sphere does not depend on its radius, scales 1/√m with density",
+          "[geometry]") {
   const Eigen::VectorXd h1 = mean_curvature_half_density(icosphere(4, 1.0));
   const Eigen::VectorXd h5 = mean_curvature_half_density(icosphere(4, 5.0));
   CHECK((h1 - h5).cwiseAbs().maxCoeff() < 1e-12);
@@ -47,7 +49,8 @@ TEST_CASE("curvature: h of a sphere does not depend on its radius, scales 1/√m
   CHECK(willmore_energy(h_fine) == Approx(willmore_energy(h1)).epsilon(0.01));
 }
 
-TEST_CASE("curvature: dihedral angle sign is positive where convex, negative where concave", "[geometry]") {
+TEST_CASE("curvature: dihedral angle sign is positive where convex, negative where concave",
+          "[geometry]") {
   // Fat torus (r > R/2): the outer equator is convex, the inner equator has H < 0 because
   // the concave curvature around the hole, 1/(R − r), beats the tube's 1/r.
   const Mesh t = torus(96, 48, 1.0, 0.7);

@@ -32,8 +32,8 @@ TEST_CASE("quaternion: L(q)L(p) = L(qp), conj <-> transpose, L(q)p = qp", "[geom
     CHECK((right_matrix(q) * p.vector() - (p * q).vector()).norm() < 1e-12);
     CHECK((right_matrix(q.conj()) - right_matrix(q).transpose()).norm() < 1e-15);
     // |q|² I = L(q)ᵀ L(q): left multiplication is a scaled rotation of R⁴.
-    CHECK((left_matrix(q).transpose() * left_matrix(q) - q.norm2() * Eigen::Matrix4d::Identity()).norm() <
-          1e-12);
+    CHECK((left_matrix(q).transpose() * left_matrix(q) - q.norm2() * Eigen::Matrix4d::Identity())
+              .norm() < 1e-12);
   }
 }
 

@@ -21,8 +21,9 @@ TEST_CASE("triangle tree: closest point equals brute force on a real mesh", "[ge
     const Eigen::Vector3d p(u(g), u(g), u(g));
     double best = 1e300;
     for (int f = 0; f < F.rows(); ++f)
-      best = std::min(best, (closest_point_on_triangle(p, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))) - p)
-                                .squaredNorm());
+      best = std::min(
+          best, (closest_point_on_triangle(p, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))) - p)
+                    .squaredNorm());
     CHECK(tree.closest(p).squared_distance == Approx(best).margin(1e-15));
   }
 }

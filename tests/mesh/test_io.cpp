@@ -46,9 +46,10 @@ TEST_CASE("io: binary PLY round trip keeps positions exactly and named fields", 
 TEST_CASE("io: reads OFF, OBJ, ascii PLY and binary/ascii STL of the same tetrahedron", "[io]") {
   const std::string dir = test::scratch_dir("formats");
   const auto off = write_file(dir, "t.off", kTetraOff);
-  const auto obj = write_file(dir, "t.obj",
-                              "# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1/1 2/2 4/4\n"
-                              "f -4 -1 -2\nf 2 3 4\n");
+  const auto obj =
+      write_file(dir, "t.obj",
+                 "# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1/1 2/2 4/4\n"
+                 "f -4 -1 -2\nf 2 3 4\n");
   const auto ply = write_file(dir, "t.ply",
                               "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
                               "property float y\nproperty float z\nelement face 4\n"
@@ -94,18 +95,22 @@ TEST_CASE("io: rejects bad files with a message naming the file", "[io]") {
   expect_invalid(write_file(dir, "empty.off", ""), "empty");
   expect_invalid(write_file(dir, "trunc.off", std::string(kTetraOff).substr(0, 60)), "truncated");
   expect_invalid(write_file(dir, "nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), "NaN");
-  expect_invalid(write_file(dir, "idx.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), "vertex 7");
+  expect_invalid(write_file(dir, "idx.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
+                 "vertex 7");
   // Three triangles on one edge.
-  expect_invalid(write_file(dir, "nm.off",
-                            "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
-                 "non-manifold edge");
+  expect_invalid(
+      write_file(dir, "nm.off",
+                 "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
+      "non-manifold edge");
   // Two triangles touching at one vertex only (bow tie).
   expect_invalid(write_file(dir, "bowtie.off",
                             "OFF\n5 2 0\n0 0 0\n1 0 0\n0 1 0\n-1 0 0\n0 -1 0\n3 0 1 2\n3 0 3 4\n"),
                  "non-manifold vertex");
-  expect_invalid(write_file(dir, "flip.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 2 3\n"),
-                 "inconsistently oriented");
-  expect_invalid(write_file(dir, "degen.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"), "zero area");
+  expect_invalid(
+      write_file(dir, "flip.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 2 3\n"),
+      "inconsistently oriented");
+  expect_invalid(write_file(dir, "degen.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
+                 "zero area");
   expect_invalid(write_file(dir, "x.xyz", "1 2 3\n"), "unknown mesh format");
   expect_invalid(dir + "/missing.off", "cannot open");
 

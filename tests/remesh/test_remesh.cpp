@@ -58,7 +58,7 @@ TEST_CASE("remesh: higher genus keeps its genus (elephant, genus 3)", "[remesh]"
 }
 
 TEST_CASE("remesh: acceptance on CGAL real meshes at N = 5000", "[remesh][real]") {
-  for (const char* name :
-       {"cow", "bull", "camel", "homer", "armadillo", "hand", "triceratops", "mushroom", "nefertiti"})
+  for (const char* name : {"cow", "bull", "camel", "homer", "armadillo", "hand", "triceratops",
+                           "mushroom", "nefertiti"})
     check_acceptance(name, 5000);
 }

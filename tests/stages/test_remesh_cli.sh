@@ -5,6 +5,7 @@
 set -u
 BIN=$1
 MESHES=$2
+SCHEMA=$(dirname "$0")/../../schemas/manifest.schema.json
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fails=0; passes=0
@@ -45,9 +46,16 @@ if "$BIN" "$MESHES/hand.off" -o "$T/out/hand.ply" --params "$T/p.json" --target-
   [ -s "$T/out/hand.ply" ] && ok || bad "no output mesh"
   M="$T/out/hand.ply.manifest.json"
   [ -s "$M" ] && ok || bad "no manifest"
-  python3 - "$M" "$T/out/hand.ply" <<'PY' && ok || bad "manifest content"
+  python3 - "$M" "$T/out/hand.ply" "$SCHEMA" <<'PY' && ok || bad "manifest content"
 import hashlib, json, sys
 m = json.load(open(sys.argv[1]))
+schema = json.load(open(sys.argv[3]))
+try:
+    import jsonschema
+    jsonschema.validate(m, schema)
+    jsonschema.validate(m["quality"], schema["$defs"]["remesh_quality"] | {"$defs": schema["$defs"]})
+except ImportError:  # no validator installed: check the required keys by hand
+    assert all(k in m for k in schema["required"]), m.keys()
 assert m["stage"] == "remesh", m["stage"]
 assert m["params"]["target_vertices"] == 1200, m["params"]
 assert m["params"]["equalize_iterations"] == 20
