@@ -16,15 +16,23 @@ add_library(bonnet_common STATIC
   cli/progress.cpp
   cli/stage_app.cpp
   remesh/remesh.cpp
+  geometry/laplacian.cpp
+  linalg/cholesky.cpp
+  param/conformal_map.cpp
+  param/mobius.cpp
+  param/parameterize.cpp
 )
 target_include_directories(bonnet_common PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated
-  ${HDF5_INCLUDE_DIRS})
+  ${HDF5_INCLUDE_DIRS}
+  ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(bonnet_common PUBLIC _USE_MATH_DEFINES)
 target_link_libraries(bonnet_common PUBLIC
   OpenMeshCore
   Eigen3::Eigen
   nlohmann_json::nlohmann_json
   CLI11::CLI11
-  ${HDF5_C_LIBRARIES})
+  nanoflann::nanoflann
+  ${HDF5_C_LIBRARIES}
+  ${CHOLMOD_LIBRARY})

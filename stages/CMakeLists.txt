@@ -5,3 +5,5 @@ function(bonnet_stage name)
 endfunction()
 
 bonnet_stage(remesh)
+bonnet_stage(conformal-map)
+bonnet_stage(align)

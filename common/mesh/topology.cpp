@@ -1,5 +1,6 @@
 #include "mesh/topology.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <queue>
@@ -46,6 +47,22 @@ TopologyInfo topology(const Mesh& mesh) {
   }
   t.genus = (2 * t.components - t.euler - t.boundary_loops) / 2;
   return t;
+}
+
+std::vector<int> boundary_loop(const Mesh& mesh) {
+  std::vector<int> loop;
+  for (auto h0 : mesh.halfedges()) {
+    if (!mesh.is_boundary(h0)) continue;
+    // Boundary halfedges run against the faces; walk them and reverse.
+    auto h = h0;
+    do {
+      loop.push_back(mesh.from_vertex_handle(h).idx());
+      h = mesh.next_halfedge_handle(h);
+    } while (h != h0);
+    std::reverse(loop.begin(), loop.end());
+    break;
+  }
+  return loop;
 }
 
 std::string describe_topology(const TopologyInfo& t) {

@@ -1,6 +1,7 @@
 #pragma once
 // Building a validated half-edge mesh from a polygon soup, and topology figures.
 #include <string>
+#include <vector>
 
 #include "mesh/io.h"
 #include "mesh/mesh.h"
@@ -38,6 +39,10 @@ Mesh build_mesh(const PolygonSoup& soup, const std::string& path, const MeshChec
 /// read_polygon_soup() + build_mesh().
 Mesh read_mesh(const std::string& path, MeshFields* fields = nullptr,
                const MeshChecks& checks = {});
+
+/// Vertices of the (first) boundary loop in the order the faces traverse it (counter-clockwise
+/// seen from the side the normals point to). Empty for a closed mesh.
+std::vector<int> boundary_loop(const Mesh& mesh);
 
 /// "genus 0, 1 boundary loop" for messages.
 std::string describe_topology(const TopologyInfo& t);

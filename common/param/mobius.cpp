@@ -1,0 +1,245 @@
+#include "param/mobius.h"
+
+#include <cmath>
+#include <complex>
+#include <random>
+
+#include <Eigen/Dense>
+#include <nanoflann.hpp>
+
+#include "core/errors.h"
+#include "geometry/triangle_tree.h"
+#include "mesh/primitives.h"
+
+namespace bonnet {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// Normalized face centres on the sphere (or plain centres in the disk), #F x 3.
+Eigen::MatrixXd face_centres(const Mesh& mesh, const Eigen::MatrixXd& X, bool normalize) {
+  Eigen::MatrixXd C(mesh.n_faces(), 3);
+  for (auto f : mesh.faces()) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (auto v : mesh.fv_range(f)) c += X.row(v.idx()).transpose();
+    c /= 3.0;
+    if (normalize) c.normalize();
+    C.row(f.idx()) = c.transpose();
+  }
+  return C;
+}
+
+Eigen::VectorXd normalized_weights(const Mesh& mesh, const Eigen::VectorXd& w) {
+  if (w.size() != static_cast<Eigen::Index>(mesh.n_faces()))
+    throw InvalidInputError("centering: face weights do not match the face count");
+  if (!(w.minCoeff() >= 0) || !(w.sum() > 0))
+    throw InvalidInputError("centering: face weights must be non-negative with a positive sum");
+  return w / w.sum();
+}
+
+// Homogeneous coordinates [p : q] of a point of the unit sphere under stereographic projection
+// from the north pole (z = p/q), picking the form that is well conditioned at that point.
+std::array<cd, 2> homogeneous(const Eigen::Vector3d& x) {
+  if (x[2] <= 0) return {cd(x[0], x[1]), cd(1 - x[2], 0)};
+  return {cd(1 + x[2], 0), cd(x[0], -x[1])};
+}
+
+Eigen::Vector3d from_homogeneous(const std::array<cd, 2>& h) {
+  const cd zw = h[0] * std::conj(h[1]);
+  const double a = std::norm(h[0]), b = std::norm(h[1]);
+  return Eigen::Vector3d(2 * zw.real(), 2 * zw.imag(), a - b) / (a + b);
+}
+
+using Mat2c = Eigen::Matrix<cd, 2, 2>;
+
+// The Möbius matrix sending P1 -> 0, P2 -> 1, P3 -> ∞ (cross-ratio form).
+Mat2c to_standard(const std::array<std::array<cd, 2>, 3>& P) {
+  auto det = [](const std::array<cd, 2>& a, const std::array<cd, 2>& b) { return a[0] * b[1] - a[1] * b[0]; };
+  const cd d23 = det(P[1], P[2]), d21 = det(P[1], P[0]);
+  Mat2c M;
+  M << d23 * P[0][1], -d23 * P[0][0], d21 * P[2][1], -d21 * P[2][0];
+  return M;
+}
+
+}  // namespace
+
+CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S, const Eigen::VectorXd& face_weights,
+                              const CenteringOptions& options) {
+  const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
+  CenteringReport r;
+  for (int it = 0;; ++it) {
+    const Eigen::MatrixXd C = face_centres(mesh, S, true);
+    const Eigen::Vector3d mu = C.transpose() * m;
+    if (it == 0) r.initial_mu = mu.norm();
+    r.final_mu = mu.norm();
+    r.iterations = it;
+    if (mu.norm() < options.tolerance) return r;
+    if (it == options.max_iterations)
+      throw SolverError("Möbius centering did not converge: |μ| = " + std::to_string(mu.norm()) +
+                        " after " + std::to_string(it) + " iterations");
+    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+    for (Eigen::Index f = 0; f < C.rows(); ++f) {
+      const Eigen::Vector3d c = C.row(f).transpose();
+      D += 2 * m[f] * (Eigen::Matrix3d::Identity() - c * c.transpose());
+    }
+    Eigen::Vector3d c = -(D.transpose() * D).ldlt().solve(D.transpose() * mu);
+    const double len = c.norm();
+    if (!(len > 0)) return r;
+    c *= std::tanh(std::min(len, 2.0)) / len;
+    const double c2 = c.squaredNorm();
+    for (Eigen::Index i = 0; i < S.rows(); ++i) {
+      const Eigen::Vector3d p = S.row(i).transpose() + c;
+      S.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
+    }
+  }
+}
+
+CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D, const Eigen::VectorXd& face_weights,
+                            const CenteringOptions& options) {
+  const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
+  CenteringReport r;
+  for (int it = 0;; ++it) {
+    const Eigen::MatrixXd C = face_centres(mesh, D, false);
+    const Eigen::Vector3d mu = C.transpose() * m;
+    if (it == 0) r.initial_mu = mu.norm();
+    r.final_mu = mu.norm();
+    r.iterations = it;
+    if (mu.norm() < options.tolerance) return r;
+    if (it == options.max_iterations)
+      throw SolverError("disk centering did not converge: |μ| = " + std::to_string(mu.norm()));
+    // Moving a to the current centroid is a Newton-like step (the automorphism's derivative
+    // at the origin is ≈ identity for small a); damped so that |a| stays well inside.
+    cd a(mu[0], mu[1]);
+    if (std::abs(a) > 0.5) a *= 0.5 / std::abs(a);
+    for (Eigen::Index i = 0; i < D.rows(); ++i) {
+      const cd z(D(i, 0), D(i, 1));
+      cd w = (z - a) / (1.0 - std::conj(a) * z);
+      if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);  // keep the circle exact
+      D(i, 0) = w.real();
+      D(i, 1) = w.imag();
+    }
+  }
+}
+
+std::array<Eigen::Vector3d, 3> sphere_landmark_targets() {
+  const double s = std::sqrt(3.0) / 2;
+  return {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-0.5, s, 0), Eigen::Vector3d(-0.5, -s, 0)};
+}
+
+void align_sphere_landmarks(Eigen::MatrixXd& S, const std::array<int, 3>& l,
+                            const std::array<Eigen::Vector3d, 3>& targets) {
+  for (int k = 0; k < 3; ++k)
+    if (l[k] < 0 || l[k] >= S.rows()) throw InvalidInputError("landmark vertex " + std::to_string(l[k]) + " out of range");
+  if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) throw InvalidInputError("landmarks must be three distinct vertices");
+  std::array<std::array<cd, 2>, 3> P, Q;
+  for (int k = 0; k < 3; ++k) {
+    P[k] = homogeneous(S.row(l[k]).transpose());
+    Q[k] = homogeneous(targets[k]);
+  }
+  const Mat2c M = to_standard(Q).inverse() * to_standard(P);
+  for (Eigen::Index i = 0; i < S.rows(); ++i) {
+    const auto h = homogeneous(S.row(i).transpose());
+    const Eigen::Matrix<cd, 2, 1> v = M * Eigen::Matrix<cd, 2, 1>(h[0], h[1]);
+    S.row(i) = from_homogeneous({v[0], v[1]}).normalized().transpose();
+  }
+  for (int k = 0; k < 3; ++k) S.row(l[k]) = targets[k].normalized().transpose();  // exact
+}
+
+void align_disk_landmarks(Eigen::MatrixXd& D, int first, int second) {
+  if (first < 0 || second < 0 || first >= D.rows() || second >= D.rows() || first == second)
+    throw InvalidInputError("disk landmarks must be two distinct vertices in range");
+  const cd a(D(first, 0), D(first, 1));
+  if (!(std::abs(a) < 1 - 1e-12)) throw InvalidInputError("the first disk landmark lies on the boundary circle");
+  auto f0 = [&](const cd& z) { return (z - a) / (1.0 - std::conj(a) * z); };
+  const cd z2 = f0(cd(D(second, 0), D(second, 1)));
+  if (std::abs(z2) == 0) throw InvalidInputError("the two disk landmarks coincide in the parameterization");
+  const cd rot = std::conj(z2) / std::abs(z2);  // e^{−i arg z2}
+  for (Eigen::Index i = 0; i < D.rows(); ++i) {
+    const cd z(D(i, 0), D(i, 1));
+    cd w = rot * f0(z);
+    if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);
+    D(i, 0) = w.real();
+    D(i, 1) = w.imag();
+    D(i, 2) = 0;
+  }
+  D(first, 0) = D(first, 1) = 0;
+  D(second, 1) = 0;
+}
+
+namespace {
+
+// Values of a per-face function at unit directions: the face whose flat triangle is closest.
+Eigen::VectorXd sample_on_directions(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen::VectorXd& f,
+                                     const Eigen::MatrixXd& dirs) {
+  const TriangleTree tree(S, face_matrix(mesh));
+  Eigen::VectorXd out(dirs.rows());
+  for (Eigen::Index k = 0; k < dirs.rows(); ++k) out[k] = f[tree.closest(dirs.row(k).transpose()).face];
+  return out;
+}
+
+double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::ArrayXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  const double d = std::sqrt((x * x).sum() * (y * y).sum());
+  return d > 0 ? (x * y).sum() / d : 0;
+}
+
+}  // namespace
+
+Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen::VectorXd& f,
+                                  const Mesh& ref_mesh, const Eigen::MatrixXd& ref_S,
+                                  const Eigen::VectorXd& ref_f, double* score) {
+  // Reference sampled on 2562 directions; the moving function densely (10242) for k-NN.
+  const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
+  const Eigen::VectorXd g = sample_on_directions(ref_mesh, ref_S, ref_f, probes);
+  using Matrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Matrix3 dense = vertex_matrix(icosphere(5));
+  const Eigen::VectorXd h = sample_on_directions(mesh, S, f, dense);
+  using KD = nanoflann::KDTreeEigenMatrixAdaptor<Matrix3>;
+  KD kd(3, std::cref(dense), 10);
+  kd.index->buildIndex();
+
+  // score(R): correlation of ref(d) with f(Rᵀd), i.e. of the reference with R·S.
+  Eigen::VectorXd v(probes.rows());
+  auto evaluate = [&](const Eigen::Matrix3d& R) {
+    for (Eigen::Index k = 0; k < probes.rows(); ++k) {
+      const Eigen::Vector3d q = R.transpose() * probes.row(k).transpose();
+      KD::IndexType idx;
+      double d2;
+      kd.query(q.data(), 1, &idx, &d2);
+      v[k] = h[static_cast<Eigen::Index>(idx)];
+    }
+    return correlation(g, v);
+  };
+  std::mt19937 gen(12345);
+  std::normal_distribution<double> n01;
+  auto random_rotation = [&] {
+    Eigen::Quaterniond q(n01(gen), n01(gen), n01(gen), n01(gen));
+    return q.normalized().toRotationMatrix();
+  };
+  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
+  double best_score = evaluate(best);
+  for (int t = 0; t < 3000; ++t) {
+    const Eigen::Matrix3d R = random_rotation();
+    const double s = evaluate(R);
+    if (s > best_score) {
+      best_score = s;
+      best = R;
+    }
+  }
+  // Local refinement: random small rotations with a shrinking angle.
+  for (double angle = 0.1; angle > 1e-4; angle *= 0.7)
+    for (int t = 0; t < 30; ++t) {
+      Eigen::Vector3d axis(n01(gen), n01(gen), n01(gen));
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
+      const double s = evaluate(R);
+      if (s > best_score) {
+        best_score = s;
+        best = R;
+      }
+    }
+  if (score) *score = best_score;
+  return best;
+}
+
+}  // namespace bonnet

@@ -1,0 +1,60 @@
+#pragma once
+// Möbius normalization of parameterizations (DESIGN.md §6, the paper's "alignment"):
+// conformal maps to the sphere / disk are unique only up to the domain's Möbius group.
+#include <array>
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+struct CenteringOptions {
+  double tolerance = 1e-10;  ///< stop when |μ| is below this
+  int max_iterations = 50;
+};
+
+struct CenteringReport {
+  int iterations = 0;
+  double initial_mu = 0;  ///< |μ| before
+  double final_mu = 0;    ///< |μ| after
+};
+
+/// Canonical Möbius centering of a spherical parameterization S (#V x 3, on the unit sphere)
+/// after Baden, Crane, Kazhdan 2018: iterates μ = Σ m_T ĉ_T (ĉ_T the normalized face centre,
+/// m_T the normalized weights — the ORIGINAL surface face areas), D = 2 Σ m_T (I − ĉĉᵀ),
+/// c = −D⁻¹μ, c ← (c/|c|)·tanh(min(|c|, 2)), p ← (1 − |c|²)(p + c)/|p + c|² + c, until
+/// |μ| < tolerance. The result is unique up to a rotation. Throws SolverError if it does not
+/// converge.
+CenteringReport center_sphere(const Mesh& connectivity, Eigen::MatrixXd& S,
+                              const Eigen::VectorXd& face_weights, const CenteringOptions& options = {});
+
+/// Disk analogue: the disk automorphism z ↦ (z − a)/(1 − āz) that puts the area-weighted
+/// centroid of the face centres at the origin (iterated to tolerance). Unique up to a rotation.
+CenteringReport center_disk(const Mesh& connectivity, Eigen::MatrixXd& D,
+                            const Eigen::VectorXd& face_weights, const CenteringOptions& options = {});
+
+/// Where the three sphere landmarks go: equally spaced on the equator,
+/// (1, 0, 0), (−½, √3/2, 0), (−½, −√3/2, 0).
+std::array<Eigen::Vector3d, 3> sphere_landmark_targets();
+
+/// The Möbius transformation of the sphere sending S.row(l[k]) to targets[k], applied to all
+/// of S. Landmarks must be distinct. Computed in homogeneous coordinates, so no point is at
+/// infinity.
+void align_sphere_landmarks(Eigen::MatrixXd& S, const std::array<int, 3>& landmarks,
+                            const std::array<Eigen::Vector3d, 3>& targets = sphere_landmark_targets());
+
+/// The disk automorphism f(z) = e^{iθ}(z − a)/(1 − āz) with a = landmark 1 (sent to 0) and
+/// θ putting landmark 2 on the positive real axis, applied to all of D (#V x 3, z = 0).
+void align_disk_landmarks(Eigen::MatrixXd& D, int first, int second);
+
+/// Best rotation R (3x3) for S -> R·S that maximizes the correlation of two functions on the
+/// sphere, each given per face of its own spherical mesh (e.g. the half-density h). Coarse
+/// search over a deterministic set of rotations, then local refinement. `score` returns the
+/// correlation reached.
+Eigen::Matrix3d register_rotation(const Mesh& connectivity, const Eigen::MatrixXd& S,
+                                  const Eigen::VectorXd& f, const Mesh& ref_connectivity,
+                                  const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
+                                  double* score = nullptr);
+
+}  // namespace bonnet

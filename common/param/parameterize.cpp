@@ -1,0 +1,213 @@
+#include "param/parameterize.h"
+
+#include <cmath>
+#include <fstream>
+
+#include "core/errors.h"
+#include "geometry/curvature.h"
+#include "geometry/laplacian.h"
+#include "linalg/cholesky.h"
+#include "mesh/io.h"
+#include "mesh/topology.h"
+
+namespace bonnet {
+
+Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, ConformalSolveReport* report) {
+  if (steps < 1 || !(step > 0)) throw InvalidInputError("cmcf: steps must be >= 1 and the step positive");
+  const Eigen::SparseMatrix<double> L = cotan_laplacian(mesh);
+  Eigen::MatrixXd X = vertex_matrix(mesh);
+  Mesh cur = mesh;
+  auto normalize = [&]() {
+    for (auto v : cur.vertices()) cur.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+    const Eigen::VectorXd a = vertex_areas(cur);
+    const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
+    X.rowwise() -= c;
+    X /= std::sqrt(a.sum() / (4 * M_PI));
+    for (auto v : cur.vertices()) cur.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+  };
+  normalize();
+  SparseCholesky chol("cmcf");
+  double res = 0;
+  for (int s = 0; s < steps; ++s) {
+    const Eigen::VectorXd a = vertex_areas(cur);
+    Eigen::SparseMatrix<double> A = step * L;
+    for (Eigen::Index i = 0; i < a.size(); ++i) A.coeffRef(i, i) += a[i];
+    if (s == 0) chol.compute(A);
+    else chol.factorize(A);
+    const Eigen::MatrixXd B = a.asDiagonal() * X;
+    X = chol.solve(B);
+    res = std::max(res, (A * X - B).norm() / B.norm());
+    normalize();
+  }
+  X.rowwise().normalize();
+  const int untangled = untangle(mesh, X, Domain::kSphere);
+  if (count_flips(mesh, X, Domain::kSphere) > 0) throw SolverError("cmcf: flipped triangles remain");
+  if (report) {
+    report->iterations = steps;
+    report->max_residual = res;
+    report->untangled_vertices = untangled;
+  }
+  return X;
+}
+
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o, const std::string& path) {
+  Parameterization p;
+  p.domain = detect_domain(mesh, path);  // throws for genus != 0 / several boundaries
+  if (o.domain != "auto" && o.domain != domain_name(p.domain)) {
+    if (o.domain != "sphere" && o.domain != "disk")
+      throw InvalidInputError("unknown domain '" + o.domain + "' (auto, sphere or disk)");
+    throw TopologyError(file_message(path, "--domain " + o.domain + " requested but the mesh is " +
+                                               describe_topology(topology(mesh))));
+  }
+  if (p.domain == Domain::kSphere) {
+    if (o.method == "flash")
+      p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
+    else if (o.method == "cmcf")
+      p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
+    else
+      throw InvalidInputError("unknown sphere method '" + o.method + "' (flash or cmcf)");
+  } else {
+    if (o.method != "flash" && o.method != "bff")
+      throw InvalidInputError("unknown disk method '" + o.method + "' (bff)");
+    p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
+  }
+  p.quality = conformal_quality(mesh, p.uv, p.domain);
+  return p;
+}
+
+nlohmann::json to_json(const ConformalQuality& q) {
+  return {{"mean_angle_error_deg", q.mean_angle_error_deg},
+          {"p99_angle_error_deg", q.p99_angle_error_deg},
+          {"max_angle_error_deg", q.max_angle_error_deg},
+          {"flipped_triangles", q.flipped_triangles},
+          {"mean_dilatation", q.mean_dilatation},
+          {"area_log_std", q.area_log_std},
+          {"max_radius_error", q.max_radius_error}};
+}
+
+// ---- align ----------------------------------------------------------------------------
+
+std::vector<int> read_landmarks(const std::string& path, const Mesh& surface) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInputError(file_message(path, "cannot open landmarks file"));
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception&) {
+    throw InvalidInputError(file_message(path, "landmarks file is not valid JSON"));
+  }
+  std::vector<int> out;
+  const int nv = static_cast<int>(surface.n_vertices());
+  if (j.contains("vertices")) {
+    for (const auto& v : j["vertices"]) {
+      if (!v.is_number_integer()) throw InvalidInputError(file_message(path, "\"vertices\" must hold integers"));
+      const int i = v.get<int>();
+      if (i < 0 || i >= nv)
+        throw InvalidInputError(file_message(path, "landmark vertex " + std::to_string(i) + " out of range (mesh has " +
+                                                       std::to_string(nv) + " vertices)"));
+      out.push_back(i);
+    }
+  } else if (j.contains("points")) {
+    for (const auto& p : j["points"]) {
+      if (!p.is_array() || p.size() != 3) throw InvalidInputError(file_message(path, "each point needs 3 coordinates"));
+      const Eigen::Vector3d x(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+      int best = -1;
+      double bd = INFINITY;
+      for (auto v : surface.vertices()) {
+        const double d = (to_eigen(surface.point(v)) - x).squaredNorm();
+        if (d < bd) {
+          bd = d;
+          best = v.idx();
+        }
+      }
+      out.push_back(best);
+    }
+  } else {
+    throw InvalidInputError(file_message(path, "expected a \"vertices\" or \"points\" list"));
+  }
+  return out;
+}
+
+Domain check_parameterization(const Mesh& param, const Mesh& surface, const std::string& param_path,
+                              const std::string& surface_path) {
+  if (param.n_vertices() != surface.n_vertices() || param.n_faces() != surface.n_faces())
+    throw InvalidInputError(file_message(param_path, "has " + std::to_string(param.n_vertices()) + " vertices / " +
+                                                         std::to_string(param.n_faces()) + " faces but " + surface_path +
+                                                         " has " + std::to_string(surface.n_vertices()) + " / " +
+                                                         std::to_string(surface.n_faces())));
+  if (face_matrix(param) != face_matrix(surface))
+    throw InvalidInputError(file_message(param_path, "connectivity differs from " + surface_path));
+  const Domain d = detect_domain(surface, surface_path);
+  for (auto v : param.vertices()) {
+    const Eigen::Vector3d p = to_eigen(param.point(v));
+    const bool ok = d == Domain::kSphere ? std::abs(p.norm() - 1) < 1e-6
+                                         : std::abs(p.z()) < 1e-9 && p.head<2>().norm() < 1 + 1e-9;
+    if (!ok)
+      throw InvalidInputError(file_message(param_path, "vertex " + std::to_string(v.idx()) + " is not " +
+                                                           (d == Domain::kSphere ? "on the unit sphere" : "in the unit disk (z = 0)")));
+  }
+  return d;
+}
+
+AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domain domain, const AlignOptions& o) {
+  AlignResult r;
+  r.uv = vertex_matrix(param);
+  r.h = mean_curvature_half_density(surface);
+  const int flips_before = count_flips(surface, r.uv, domain);
+  nlohmann::json rep = {{"mode", o.mode}, {"domain", domain_name(domain)}};
+  if (o.mode == "canonical") {
+    const Eigen::VectorXd w = face_areas(surface);
+    const CenteringReport c = domain == Domain::kSphere ? center_sphere(surface, r.uv, w, o.centering)
+                                                        : center_disk(surface, r.uv, w, o.centering);
+    rep["centering"] = {{"iterations", c.iterations}, {"initial_mu", c.initial_mu}, {"final_mu", c.final_mu}};
+    if (!o.reference.empty()) {
+      if (domain != Domain::kSphere) throw InvalidInputError("--reference is only supported for the sphere");
+      MeshFields fields;
+      const Mesh ref = read_mesh(o.reference, &fields);
+      const ScalarField* h = fields.find_face("h");
+      if (!h) throw InvalidInputError(file_message(o.reference, "no per-face field 'h' (write it with bonnet-align)"));
+      for (auto v : ref.vertices())
+        if (std::abs(ref.point(v).norm() - 1) > 1e-6)
+          throw InvalidInputError(file_message(o.reference, "is not a spherical parameterization"));
+      double score = 0;
+      const Eigen::Matrix3d R =
+          register_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref),
+                            Eigen::Map<const Eigen::VectorXd>(h->values.data(), h->values.size()), &score);
+      r.uv = (r.uv * R.transpose()).eval();
+      r.uv.rowwise().normalize();
+      rep["registration"] = {{"reference", o.reference}, {"correlation", score}};
+    }
+  } else if (o.mode == "landmarks") {
+    if (o.landmarks.empty()) throw InvalidInputError("--mode landmarks needs --landmarks FILE.json");
+    const std::vector<int> l = read_landmarks(o.landmarks, surface);
+    const size_t need = domain == Domain::kSphere ? 3 : 2;
+    if (l.size() != need)
+      throw InvalidInputError(file_message(o.landmarks, "the " + domain_name(domain) + " needs " + std::to_string(need) +
+                                                            " landmarks, got " + std::to_string(l.size())));
+    double err = 0;
+    if (domain == Domain::kSphere) {
+      const auto targets = sphere_landmark_targets();
+      align_sphere_landmarks(r.uv, {l[0], l[1], l[2]}, targets);
+      for (int k = 0; k < 3; ++k) err = std::max(err, (r.uv.row(l[k]).transpose() - targets[k]).norm());
+    } else {
+      align_disk_landmarks(r.uv, l[0], l[1]);
+      err = std::max(r.uv.row(l[0]).norm(), std::abs(r.uv(l[1], 1)));
+    }
+    rep["landmarks"] = l;
+    rep["landmark_error"] = err;
+  } else if (o.mode != "none") {
+    throw InvalidInputError("unknown --mode '" + o.mode + "' (canonical, landmarks or none)");
+  }
+  rep["flipped_before"] = flips_before;
+  rep["flipped_after"] = count_flips(surface, r.uv, domain);
+  const ConformalQuality q = conformal_quality(surface, r.uv, domain);
+  rep["max_radius_error"] = q.max_radius_error;
+  rep["area_log_std"] = q.area_log_std;
+  if (rep["flipped_after"].get<int>() > flips_before)
+    throw SolverError("alignment introduced " + std::to_string(rep["flipped_after"].get<int>() - flips_before) +
+                      " flipped triangles");
+  r.report = rep;
+  return r;
+}
+
+}  // namespace bonnet

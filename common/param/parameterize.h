@@ -1,0 +1,71 @@
+#pragma once
+// Stage-level entry points of `conformal-map` and `align`: options, validation of the
+// inputs, and the figures their manifests report.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "mesh/mesh.h"
+#include "param/conformal_map.h"
+#include "param/mobius.h"
+
+namespace bonnet {
+
+struct ParameterizeOptions {
+  std::string domain = "auto";   ///< auto | sphere | disk
+  std::string method = "flash";  ///< sphere: flash | cmcf; disk: bff
+  SphereMapOptions sphere;
+  DiskMapOptions disk;
+  int cmcf_steps = 40;           ///< cmcf: implicit steps
+  double cmcf_step = 0.1;        ///< cmcf: time step (surface normalized to area 4π)
+};
+
+struct Parameterization {
+  Domain domain = Domain::kSphere;
+  Eigen::MatrixXd uv;  ///< #V x 3
+  ConformalSolveReport solve;
+  ConformalQuality quality;
+};
+
+/// Conformal map of `mesh` onto its canonical domain. `path` names the input in errors.
+/// Throws TopologyError for genus ≠ 0 or several boundary loops, InvalidInputError for a
+/// domain that contradicts the topology or an unknown method, SolverError on solver failure.
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options, const std::string& path);
+
+/// Conformalized mean curvature flow (Kazhdan, Solomon, Ben-Chen 2012) then projection to the
+/// sphere: (M_t + δ L₀) x_{t+1} = M_t x_t with the initial cotan stiffness L₀.
+Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, ConformalSolveReport* report);
+
+nlohmann::json to_json(const ConformalQuality& q);
+
+// ---- align ----------------------------------------------------------------------------
+
+struct AlignOptions {
+  std::string mode = "canonical";  ///< canonical | landmarks | none
+  std::string landmarks;           ///< landmarks JSON (mode landmarks)
+  std::string reference;           ///< aligned reference PLY with a face field "h" (optional)
+  CenteringOptions centering;
+};
+
+/// Landmarks from JSON: {"vertices": [i, j, k]} or {"points": [[x, y, z], ...]} (points on
+/// the surface, snapped to the nearest surface vertex). See schemas/landmarks.schema.json.
+std::vector<int> read_landmarks(const std::string& path, const Mesh& surface);
+
+/// Checks that `param` is a parameterization of `surface` (same connectivity) lying on the
+/// unit sphere / in the unit disk; returns its domain. Throws InvalidInputError naming the file.
+Domain check_parameterization(const Mesh& param, const Mesh& surface, const std::string& param_path,
+                              const std::string& surface_path);
+
+struct AlignResult {
+  Eigen::MatrixXd uv;
+  Eigen::VectorXd h;  ///< half-density of the surface per face (written beside the result)
+  nlohmann::json report;
+};
+
+AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domain domain,
+                                   const AlignOptions& options);
+
+}  // namespace bonnet

@@ -1,0 +1,40 @@
+// bonnet-conformal-map REMESHED.ply -o PARAM.ply [--domain auto|sphere|disk] [--method flash|cmcf]
+// Conformal parameterization onto the unit sphere (genus 0, closed) or the unit disk (genus 0,
+// one boundary loop); same connectivity and vertex order. See common/param/conformal_map.h.
+#include "cli/progress.h"
+#include "cli/stage_app.h"
+#include "mesh/io.h"
+#include "mesh/topology.h"
+#include "param/parameterize.h"
+
+int main(int argc, char** argv) {
+  using namespace bonnet;
+  StageApp app("conformal-map", "Conformal map of a genus-0 mesh onto the unit sphere or disk");
+  std::string input;
+  ParameterizeOptions opt;
+  app.input("input", input, "remeshed surface (.ply .off .obj .stl)");
+  app.param("--domain", opt.domain, "auto | sphere | disk");
+  app.param("--method", opt.method, "sphere: flash | cmcf; disk: bff");
+  app.param("--correction-passes", opt.sphere.correction_passes, "flash: hemisphere re-solves");
+  app.param("--overlap", opt.sphere.overlap, "flash: cap overlap of the re-solves");
+  app.param("--disk-iterations", opt.disk.max_iterations, "bff: boundary fixed-point iterations");
+  app.param("--cmcf-steps", opt.cmcf_steps, "cmcf: flow steps");
+  app.param("--cmcf-step", opt.cmcf_step, "cmcf: time step");
+
+  return app.run(argc, argv, [&](StageRun& run) {
+    const Mesh mesh = read_mesh(input);
+    run.add_input(input);
+    const Parameterization p = parameterize(mesh, opt, input);
+    Log::info(input + ": " + domain_name(p.domain) + " map, mean angle error " +
+              std::to_string(p.quality.mean_angle_error_deg) + " deg, " +
+              std::to_string(p.quality.flipped_triangles) + " flipped");
+    write_ply(run.outputs.stage(run.output), mesh_from_matrices(p.uv, face_matrix(mesh)));
+    run.manifest.quality = to_json(p.quality);
+    run.manifest.quality["domain"] = domain_name(p.domain);
+    run.manifest.quality["solver"] = {{"puncture_face", p.solve.puncture_face},
+                                      {"iterations", p.solve.iterations},
+                                      {"fixed_point_change", p.solve.fixed_point_change},
+                                      {"max_residual", p.solve.max_residual},
+                                      {"untangled_vertices", p.solve.untangled_vertices}};
+  });
+}
