@@ -14,6 +14,7 @@ add_executable(bonnet_tests
   io/test_staged_outputs.cpp
   cli/test_stage_app.cpp
   remesh/test_remesh.cpp
+  param/test_conformal_map.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
@@ -30,3 +31,6 @@ set_tests_properties(slow PROPERTIES LABELS slow)
 add_test(NAME stage_remesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_remesh_cli.sh
          $<TARGET_FILE:bonnet-remesh> ${BONNET_MESH_DIR})
 set_tests_properties(stage_remesh PROPERTIES LABELS fast)
+add_test(NAME stage_param COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_param_cli.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_param PROPERTIES LABELS fast)

@@ -43,6 +43,40 @@ Mesh icosphere(int level, double radius) {
   return mesh;
 }
 
+Mesh disk(int rings) {
+  Mesh mesh;
+  std::vector<std::vector<VertexHandle>> ring(rings + 1);
+  ring[0].push_back(mesh.add_vertex({0, 0, 0}));
+  for (int k = 1; k <= rings; ++k)
+    for (int j = 0; j < 6 * k; ++j) {
+      const double r = static_cast<double>(k) / rings, a = 2 * M_PI * j / (6 * k);
+      ring[k].push_back(mesh.add_vertex({r * std::cos(a), r * std::sin(a), 0}));
+    }
+  for (int k = 1; k <= rings; ++k) {
+    // Merge ring k−1 (inner) and ring k (outer) by angle.
+    const auto& in = ring[k - 1];
+    const auto& out = ring[k];
+    const int ni = static_cast<int>(in.size()), no = static_cast<int>(out.size());
+    if (k == 1) {
+      for (int o = 0; o < no; ++o) mesh.add_face(in[0], out[o], out[(o + 1) % no]);
+      continue;
+    }
+    int i = 0, o = 0;
+    while (i < ni || o < no) {
+      // Advance on the ring whose next vertex comes first by angle.
+      const double ai = static_cast<double>(i + 1) / ni, ao = static_cast<double>(o + 1) / no;
+      if (o < no && (i >= ni || ao <= ai)) {
+        mesh.add_face(in[i % ni], out[o], out[(o + 1) % no]);
+        ++o;
+      } else {
+        mesh.add_face(in[i % ni], out[o % no], in[(i + 1) % ni]);
+        ++i;
+      }
+    }
+  }
+  return mesh;
+}
+
 Mesh torus(int n_major, int n_minor, double R, double r) {
   Mesh mesh;
   std::vector<VertexHandle> vh;

@@ -9,6 +9,10 @@ namespace bonnet {
 /// numbering of the representation grid lives in raster/, not here.)
 Mesh icosphere(int level, double radius = 1.0);
 
+/// Flat unit disk in the plane z = 0: `rings` concentric rings, ring k with 6k vertices,
+/// 3·rings·(rings+1) + 1 vertices in all, counter-clockwise seen from +z.
+Mesh disk(int rings);
+
 /// Torus with `n_major` x `n_minor` quads split into triangles (genus 1).
 Mesh torus(int n_major, int n_minor, double major_radius = 1.0, double minor_radius = 0.3);
 

@@ -36,3 +36,13 @@ TEST_CASE("topology: pig has seven boundary loops", "[topology]") {
   const TopologyInfo t = topology(read_mesh(test::mesh_path("pig")));
   CHECK(t.boundary_loops == 7);
 }
+
+TEST_CASE("topology: generated disk is a valid disk", "[topology]") {
+  const Mesh d = disk(10);
+  const TopologyInfo t = topology(d);
+  CHECK(t.vertices == 1 + 3 * 10 * 11);
+  CHECK(t.faces == 6 * 10 * 10);
+  CHECK(t.genus == 0);
+  CHECK(t.boundary_loops == 1);
+  CHECK(boundary_loop(d).size() == 60);
+}
