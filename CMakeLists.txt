@@ -42,7 +42,8 @@ add_subdirectory(stages)
 # `cmake --build build --target bench` prints the speed and memory figures.
 add_custom_target(bench
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_remesh.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
-  DEPENDS bonnet-remesh
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_param.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
+  DEPENDS bonnet-remesh bonnet-conformal-map bonnet-align
   USES_TERMINAL)
 
 if(BONNET_BUILD_TESTS)

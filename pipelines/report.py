@@ -29,27 +29,38 @@ def main():
     ap.add_argument("shapes", nargs="+")
     a = ap.parse_args()
 
-    rows, failed = [], []
-    for s in a.shapes:
-        m = load(os.path.join(a.work, "remesh", s + ".ply.manifest.json"))
+    failed = set()
+
+    def manifest(stage, shape):
+        m = load(os.path.join(a.work, stage, shape + ".ply.manifest.json"))
         if m is None:
-            failed.append(s)
-            continue
-        q = m["quality"]
-        rows.append(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-                s,
-                q["input"]["vertices"],
-                q["vertices"],
-                q["output"]["genus"],
-                q["output"]["boundary_loops"],
-                fmt(q["min_angle_deg"], ".1f"),
-                fmt(100 * q["fraction_min_angle_ge_20"], ".2f"),
-                fmt(q["area_log_std"], ".3f"),
-                fmt(100 * q["hausdorff_relative"], ".2f"),
-                fmt(m["wall_time_s"], ".2f"),
-            )
-        )
+            failed.add(shape)
+        return m
+
+    remesh_rows, conformal_rows, align_rows = [], [], []
+    for s in a.shapes:
+        m = manifest("remesh", s)
+        if m:
+            q = m["quality"]
+            remesh_rows.append("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+                s, q["input"]["vertices"], q["vertices"], q["output"]["genus"],
+                q["output"]["boundary_loops"], fmt(q["min_angle_deg"], ".1f"),
+                fmt(100 * q["fraction_min_angle_ge_20"], ".2f"), fmt(q["area_log_std"], ".3f"),
+                fmt(100 * q["hausdorff_relative"], ".2f"), fmt(m["wall_time_s"], ".2f")))
+        m = manifest("conformal", s)
+        if m:
+            q = m["quality"]
+            conformal_rows.append("| {} | {} | {} | {} | {} | {} | {} | {} |".format(
+                s, q["domain"], fmt(q["mean_angle_error_deg"], ".2f"), fmt(q["p99_angle_error_deg"], ".1f"),
+                q["flipped_triangles"], fmt(q["mean_dilatation"], ".3f"),
+                q["solver"]["untangled_vertices"], fmt(m["wall_time_s"], ".2f")))
+        m = manifest("aligned", s)
+        if m:
+            q = m["quality"]
+            mu = q.get("centering", {}).get("final_mu")
+            align_rows.append("| {} | {} | {} | {} | {} |".format(
+                s, q["mode"], fmt(mu, ".1e"), q["flipped_after"], fmt(m["wall_time_s"], ".2f")))
+
     lines = [
         "# Bonnet pipeline report",
         "",
@@ -60,9 +71,24 @@ def main():
         "| shape | input V | V | genus | boundaries | min angle (°) | ≥ 20° (%) "
         "| std log(A/Ā) | Hausdorff (%) | time (s) |",
         "|---|---|---|---|---|---|---|---|---|---|",
-    ] + rows
+    ] + remesh_rows + [
+        "",
+        "## conformal-map",
+        "",
+        "Angle errors compare each corner of the remeshed surface with the same corner of the flat "
+        "image triangle.",
+        "",
+        "| shape | domain | mean angle error (°) | p99 (°) | flipped | mean K | untangled vertices | time (s) |",
+        "|---|---|---|---|---|---|---|---|",
+    ] + conformal_rows + [
+        "",
+        "## align",
+        "",
+        "| shape | mode | final ‖μ‖ | flipped | time (s) |",
+        "|---|---|---|---|---|",
+    ] + align_rows
     if failed:
-        lines += ["", "**Failed or missing:** " + ", ".join(failed)]
+        lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
