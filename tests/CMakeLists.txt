@@ -34,3 +34,6 @@ set_tests_properties(stage_remesh PROPERTIES LABELS fast)
 add_test(NAME stage_param COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_param_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_param PROPERTIES LABELS fast)
+add_test(NAME pipeline_dag COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_make_dag.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(pipeline_dag PROPERTIES LABELS fast)

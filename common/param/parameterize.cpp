@@ -157,9 +157,21 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
   nlohmann::json rep = {{"mode", o.mode}, {"domain", domain_name(domain)}};
   if (o.mode == "canonical") {
     const Eigen::VectorXd w = face_areas(surface);
-    const CenteringReport c = domain == Domain::kSphere ? center_sphere(surface, r.uv, w, o.centering)
-                                                        : center_disk(surface, r.uv, w, o.centering);
-    rep["centering"] = {{"iterations", c.iterations}, {"initial_mu", c.initial_mu}, {"final_mu", c.final_mu}};
+    auto center = [&] {
+      return domain == Domain::kSphere ? center_sphere(surface, r.uv, w, o.centering)
+                                       : center_disk(surface, r.uv, w, o.centering);
+    };
+    CenteringReport c = center();
+    const double initial_mu = c.initial_mu;
+    // Applying a Möbius map to the vertices of flat triangles can fold a tiny, nearly
+    // degenerate one; repair locally and centre again (the repair moves μ a little).
+    int untangled = 0;
+    for (int round = 0; round < 3 && count_flips(surface, r.uv, domain) > flips_before; ++round) {
+      untangled += untangle(surface, r.uv, domain);
+      c = center();
+    }
+    rep["centering"] = {{"iterations", c.iterations}, {"initial_mu", initial_mu}, {"final_mu", c.final_mu},
+                        {"untangled_vertices", untangled}};
     if (!o.reference.empty()) {
       if (domain != Domain::kSphere) throw InvalidInputError("--reference is only supported for the sphere");
       MeshFields fields;

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The make DAG reruns exactly what changed: a second make is a no-op, touching or rewriting
+# an input with the same bytes reruns nothing, a params change reruns that stage and what
+# follows (nothing upstream), an input edit reruns only that shape's chain.
+# usage: test_make_dag.sh REPO_ROOT BIN_DIR MESH_DIR
+set -u
+ROOT=$1 BIN=$2 MESHES=$3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+mkdir -p "$T/raw" "$T/params"
+cp "$MESHES/hand.off" "$MESHES/mushroom.off" "$T/raw/"
+cp "$ROOT"/pipelines/params/*.json "$T/params/"
+echo '{"target_vertices": 800}' >"$T/params/remesh.json"
+run() { make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN" "$@" align 2>&1; }
+stages_run() { grep -E '^\[(remesh|conformal|aligned)\]' | sort | tr '\n' ' '; }
+
+out=$(run -j2) || bad "first make failed: $out"
+[ -s "$T/work/aligned/hand.ply" ] && [ -s "$T/work/aligned/mushroom.ply" ] && ok || bad "outputs missing"
+
+[ -z "$(run | stages_run)" ] && ok || bad "second make not a no-op"
+
+touch "$T/raw/hand.off"
+cp "$T/raw/mushroom.off" "$T/m.off" && cp "$T/m.off" "$T/raw/mushroom.off"
+got=$(run | stages_run)
+[ -z "$got" ] && ok || bad "touch / identical rewrite reran: $got"
+
+# A params change reruns that stage and what follows; a disk output that comes out
+# byte-identical (correction passes only concern the sphere) stops the rerun there.
+echo '{"domain": "auto", "method": "flash", "correction_passes": 3}' >"$T/params/conformal-map.json"
+got=$(run | stages_run)
+[ "$got" = "[aligned] hand.ply [conformal] hand.ply [conformal] mushroom.ply " ] && ok \
+  || bad "conformal-map params change reran: '$got'"
+echo '{"mode": "none"}' >"$T/params/align.json"
+got=$(run | stages_run)
+[ "$got" = "[aligned] hand.ply [aligned] mushroom.ply " ] && ok || bad "align params change reran: '$got'"
+
+# Same mesh, different bytes: remesh reruns, writes identical output, nothing downstream.
+echo "# a comment" >>"$T/raw/hand.off"
+got=$(run | stages_run)
+[ "$got" = "[remesh] hand.ply " ] && ok || bad "comment edit reran: '$got'"
+
+# A real edit of one shape reruns only its chain.
+python3 - "$T/raw/hand.off" <<'PY'
+import sys
+p = sys.argv[1]; lines = open(p).read().split("\n")
+i = next(k for k in range(2, len(lines)) if len(lines[k].split()) >= 3)  # first vertex
+x = lines[i].split(); x[0] = str(float(x[0]) + 1e-3); lines[i] = " ".join(x)
+open(p, "w").write("\n".join(lines))
+PY
+got=$(run | stages_run)
+[ "$got" = "[aligned] hand.ply [conformal] hand.ply [remesh] hand.ply " ] && ok || bad "edit reran: '$got'"
+
+# A failing shape fails its target; make -k still builds the others.
+cp "$MESHES/elephant.off" "$T/raw/"
+run -k >"$T/log"; rc=$?
+[ "$rc" -ne 0 ] && ok || bad "failing shape did not fail make"
+grep -q "genus 3" "$T/log" && ok || bad "stage message not shown: $(tail -3 "$T/log")"
+[ ! -e "$T/work/conformal/elephant.ply" ] && [ -s "$T/work/remesh/elephant.ply" ] && ok || bad "elephant outputs"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
