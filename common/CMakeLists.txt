@@ -21,6 +21,9 @@ add_library(bonnet_common STATIC
   param/conformal_map.cpp
   param/mobius.cpp
   param/parameterize.cpp
+  raster/icosphere_grid.cpp
+  raster/disk_grid.cpp
+  raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

@@ -15,6 +15,7 @@ add_executable(bonnet_tests
   cli/test_stage_app.cpp
   remesh/test_remesh.cpp
   param/test_conformal_map.cpp
+  raster/test_representation.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
@@ -37,3 +38,6 @@ set_tests_properties(stage_param PROPERTIES LABELS fast)
 add_test(NAME pipeline_dag COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_make_dag.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(pipeline_dag PROPERTIES LABELS fast)
+add_test(NAME stage_raster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_raster_cli.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_raster PROPERTIES LABELS fast)

@@ -7,7 +7,7 @@
 
 namespace bonnet {
 
-Mesh icosphere(int level, double radius) {
+IcosphereHierarchy icosphere_hierarchy(int level) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                     {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -17,16 +17,24 @@ Mesh icosphere(int level, double radius) {
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                                        {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (auto& p : P) p.normalize();
+  IcosphereHierarchy h;
+  auto store = [&h](const std::vector<std::array<int, 3>>& faces) {
+    Eigen::MatrixXi M(faces.size(), 3);
+    for (size_t i = 0; i < faces.size(); ++i) M.row(i) << faces[i][0], faces[i][1], faces[i][2];
+    h.faces.push_back(M);
+  };
+  store(F);
+  std::map<std::pair<int, int>, int> mid;
+  auto midpoint = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    auto it = mid.find(key);
+    if (it != mid.end()) return it->second;
+    P.push_back((P[a] + P[b]).normalized());
+    return mid[key] = static_cast<int>(P.size()) - 1;
+  };
   for (int l = 0; l < level; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      P.push_back((P[a] + P[b]).normalized());
-      return mid[key] = static_cast<int>(P.size()) - 1;
-    };
     std::vector<std::array<int, 3>> next;
+    next.reserve(4 * F.size());
     for (const auto& f : F) {
       const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
       next.push_back({f[0], ab, ca});
@@ -35,12 +43,16 @@ Mesh icosphere(int level, double radius) {
       next.push_back({ab, bc, ca});
     }
     F = std::move(next);
+    store(F);
   }
-  Mesh mesh;
-  std::vector<VertexHandle> vh;
-  for (const auto& p : P) vh.push_back(mesh.add_vertex(to_openmesh(radius * p)));
-  for (const auto& f : F) mesh.add_face(vh[f[0]], vh[f[1]], vh[f[2]]);
-  return mesh;
+  h.vertices.resize(P.size(), 3);
+  for (size_t i = 0; i < P.size(); ++i) h.vertices.row(i) = P[i].transpose();
+  return h;
+}
+
+Mesh icosphere(int level, double radius) {
+  const IcosphereHierarchy h = icosphere_hierarchy(level);
+  return mesh_from_matrices(radius * h.vertices, h.faces.back());
 }
 
 Mesh disk(int rings) {

@@ -1,8 +1,18 @@
 #pragma once
 // Generated shapes for tests and examples.
+#include <vector>
+
 #include "mesh/mesh.h"
 
 namespace bonnet {
+
+/// Unit vertices and the faces of every level 0..level of the subdivided icosahedron. The
+/// 4 children of level-(k−1) face q are faces 4q..4q+3 of level k (corners 0, 1, 2, middle).
+struct IcosphereHierarchy {
+  Eigen::MatrixXd vertices;            ///< all vertices, unit length; level k uses a prefix
+  std::vector<Eigen::MatrixXi> faces;  ///< faces[k]: 20·4^k x 3, outward orientation
+};
+IcosphereHierarchy icosphere_hierarchy(int level);
 
 /// Icosahedron subdivided `level` times 1-to-4, vertices projected to the sphere of `radius`.
 /// 10·4^level + 2 vertices, 20·4^level faces, outward orientation. (The hierarchical face

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# End-to-end checks of bonnet-rasterize-to-icosphere and bonnet-stack.
+# usage: test_raster_cli.sh BIN_DIR MESH_DIR
+set -u
+BIN=$1
+MESHES=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+expect_exit() {  # code fragment command...
+  local code=$1 fragment=$2; shift 2
+  "$@" --quiet 2>"$T/err" >/dev/null
+  local rc=$?
+  if [ "$rc" -ne "$code" ]; then bad "$*: exit $rc, expected $code ($(cat "$T/err"))"; return; fi
+  grep -q -- "$fragment" "$T/err" || { bad "$*: message lacks '$fragment': $(cat "$T/err")"; return; }
+  ok
+}
+for m in hand mushroom; do
+  "$BIN/bonnet-remesh" "$MESHES/$m.off" -o "$T/$m.ply" --target-vertices 1500 --quiet &&
+    "$BIN/bonnet-conformal-map" "$T/$m.ply" -o "$T/$m.c.ply" --quiet &&
+    "$BIN/bonnet-align" "$T/$m.c.ply" --surface "$T/$m.ply" -o "$T/$m.a.ply" --quiet || bad "prepare $m"
+done
+"$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand.h5" --quiet && ok || bad "rasterize sphere"
+"$BIN/bonnet-rasterize-to-icosphere" "$T/mushroom.ply" "$T/mushroom.a.ply" -o "$T/mushroom.h5" --quiet && ok || bad "rasterize disk"
+h5ls "$T/hand.h5/representation" | grep -q "{320, 2, 32, 32}" && ok || bad "sphere shape"
+h5ls "$T/mushroom.h5/representation" | grep -q "{2, 256, 256}" && ok || bad "disk shape"
+h5dump -A "$T/hand.h5" | grep -q 'patch_half_width' && ok || bad "attributes"
+"$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand2.h5" --quiet
+cmp -s "$T/hand.h5" "$T/hand2.h5" && ok || bad "not byte-identical"
+"$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand8.h5" --level 1 --patch 16 --quiet
+h5ls "$T/hand8.h5/representation" | grep -q "{80, 2, 16, 16}" && ok || bad "level/patch options"
+
+# Bad input: mismatched meshes, not on the sphere.
+"$BIN/bonnet-remesh" "$MESHES/hand.off" -o "$T/hand_small.ply" --target-vertices 1000 --quiet
+expect_exit 3 "vertices" "$BIN/bonnet-rasterize-to-icosphere" "$T/hand_small.ply" "$T/hand.a.ply" -o "$T/x.h5"
+expect_exit 3 "not on the unit sphere" "$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.ply" -o "$T/x.h5"
+
+# Stack: names, shape, and bad files.
+"$BIN/bonnet-stack" "$T/hand.h5" "$T/hand2.h5" -o "$T/stack.h5" --quiet && ok || bad "stack"
+h5ls "$T/stack.h5/representation" | grep -q "{2, 320, 2, 32, 32}" && ok || bad "stack shape"
+h5dump -d /names "$T/stack.h5" | grep -q '"hand2"' && ok || bad "stack names"
+expect_exit 3 "differs" "$BIN/bonnet-stack" "$T/hand.h5" "$T/mushroom.h5" -o "$T/y.h5"
+head -c 3000 "$T/hand.h5" >"$T/cut.h5"
+expect_exit 3 "cut.h5" "$BIN/bonnet-stack" "$T/hand.h5" "$T/cut.h5" -o "$T/y.h5"
+: >"$T/empty.h5"
+expect_exit 3 "not an HDF5 file" "$BIN/bonnet-stack" "$T/empty.h5" -o "$T/y.h5"
+[ -e "$T/y.h5" ] && bad "partial output" || ok
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
