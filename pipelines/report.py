@@ -37,7 +37,7 @@ def main():
             failed.add(shape)
         return m
 
-    remesh_rows, conformal_rows, align_rows = [], [], []
+    remesh_rows, conformal_rows, align_rows, raster_rows = [], [], [], []
     for s in a.shapes:
         m = manifest("remesh", s)
         if m:
@@ -60,6 +60,14 @@ def main():
             mu = q.get("centering", {}).get("final_mu")
             align_rows.append("| {} | {} | {} | {} | {} |".format(
                 s, q["mode"], fmt(mu, ".1e"), q["flipped_after"], fmt(m["wall_time_s"], ".2f")))
+
+        m = load(os.path.join(a.work, "raster", s + ".h5.manifest.json"))
+        if m is None:
+            failed.add(s)
+        else:
+            q = m["quality"]
+            raster_rows.append("| {} | {} | {} | {} |".format(
+                s, "×".join(str(d) for d in q["shape"]), q["vertex_count"], fmt(m["wall_time_s"], ".2f")))
 
     lines = [
         "# Bonnet pipeline report",
@@ -86,7 +94,13 @@ def main():
         "",
         "| shape | mode | final ‖μ‖ | flipped | time (s) |",
         "|---|---|---|---|---|",
-    ] + align_rows
+    ] + align_rows + [
+        "",
+        "## rasterize-to-icosphere",
+        "",
+        "| shape | tensor | vertex count | time (s) |",
+        "|---|---|---|---|",
+    ] + raster_rows
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"

@@ -77,7 +77,8 @@ Eigen::Vector3d from_plane_north(double x, double y) {
 }
 
 double face_signed_area_2d(const Eigen::MatrixXd& P, int a, int b, int c) {
-  return 0.5 * ((P(b, 0) - P(a, 0)) * (P(c, 1) - P(a, 1)) - (P(b, 1) - P(a, 1)) * (P(c, 0) - P(a, 0)));
+  return 0.5 *
+         ((P(b, 0) - P(a, 0)) * (P(c, 1) - P(a, 1)) - (P(b, 1) - P(a, 1)) * (P(c, 0) - P(a, 0)));
 }
 
 // Rescales and centers planar coordinates so that the vertices split evenly between the
@@ -239,7 +240,9 @@ int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings
   return count_moved();
 }
 
-std::string domain_name(Domain d) { return d == Domain::kSphere ? "sphere" : "disk"; }
+std::string domain_name(Domain d) {
+  return d == Domain::kSphere ? "sphere" : "disk";
+}
 
 Domain detect_domain(const Mesh& mesh, const std::string& path) {
   const TopologyInfo t = topology(mesh);
@@ -353,7 +356,8 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
   // Boundary edge lengths ℓ_i between loop[i] and loop[i+1].
   Eigen::VectorXd len(nb);
   for (int i = 0; i < nb; ++i)
-    len[i] = (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
+    len[i] =
+        (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
 
   // Neumann problem L u = b with u(loop[0]) = 0 to remove the constant kernel:
   // b = −Ω inside (flatten), b = k̃ − k on the boundary.
@@ -389,7 +393,8 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
     max_res = std::max(max_res, (A * x - b).norm() / std::max(b.norm(), 1e-300));
     for (int i = 0; i < n; ++i) u[i] = index[i] >= 0 ? x[index[i]] : 0.0;
     Eigen::VectorXd next(nb);
-    for (int i = 0; i < nb; ++i) next[i] = std::exp(0.5 * (u[loop[i]] + u[loop[(i + 1) % nb]])) * len[i];
+    for (int i = 0; i < nb; ++i)
+      next[i] = std::exp(0.5 * (u[loop[i]] + u[loop[(i + 1) % nb]])) * len[i];
     next *= len.sum() / next.sum();  // the overall scale is irrelevant
     change = (next - new_len).norm() / new_len.norm();
     new_len = next;
@@ -432,8 +437,8 @@ int count_flips(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain) {
     int k = 0, idx[3];
     for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
     const Eigen::Vector3d a = uv.row(idx[0]), b = uv.row(idx[1]), c = uv.row(idx[2]);
-    const double s = domain == Domain::kSphere ? (b - a).cross(c - a).dot(a + b + c)
-                                               : (b - a).cross(c - a).z();
+    const double s =
+        domain == Domain::kSphere ? (b - a).cross(c - a).dot(a + b + c) : (b - a).cross(c - a).z();
     if (!(s > 0)) ++flips;
   }
   return flips;
@@ -457,7 +462,8 @@ ConformalQuality conformal_quality(const Mesh& mesh, const Eigen::MatrixXd& uv, 
       const Eigen::Vector3d a = x[(i + 1) % 3] - x[i], b = x[(i + 2) % 3] - x[i];
       return std::atan2(a.cross(b).norm(), a.dot(b));
     };
-    for (int i = 0; i < 3; ++i) errors.push_back(std::abs(corner(p, i) - corner(w, i)) * 180 / M_PI);
+    for (int i = 0; i < 3; ++i)
+      errors.push_back(std::abs(corner(p, i) - corner(w, i)) * 180 / M_PI);
     const double A0 = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
     const double A1 = 0.5 * (w[1] - w[0]).cross(w[2] - w[0]).norm();
     am.push_back(A0);

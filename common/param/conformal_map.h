@@ -46,11 +46,11 @@ struct DiskMapOptions {
 
 /// Solver figures for the manifest.
 struct ConformalSolveReport {
-  int puncture_face = -1;        ///< sphere: the fixed triangle
-  int iterations = 0;            ///< disk: fixed-point iterations used
-  double fixed_point_change = 0; ///< disk: last relative change of boundary lengths
-  double max_residual = 0;       ///< max relative residual of the linear solves
-  int untangled_vertices = 0;    ///< vertices re-placed by untangle()
+  int puncture_face = -1;         ///< sphere: the fixed triangle
+  int iterations = 0;             ///< disk: fixed-point iterations used
+  double fixed_point_change = 0;  ///< disk: last relative change of boundary lengths
+  double max_residual = 0;        ///< max relative residual of the linear solves
+  int untangled_vertices = 0;     ///< vertices re-placed by untangle()
 };
 
 /// #V x 3 positions on the unit sphere, same vertex order. Throws TopologyError if the mesh is
@@ -67,10 +67,10 @@ struct ConformalQuality {
   double mean_angle_error_deg = 0;  ///< mean |corner angle error|
   double p99_angle_error_deg = 0;   ///< 99th percentile
   double max_angle_error_deg = 0;
-  int flipped_triangles = 0;        ///< orientation reversed (sphere: w.r.t. the outward normal)
-  double mean_dilatation = 0;       ///< area-weighted quasi-conformal dilatation K = σ₁/σ₂ ≥ 1
-  double area_log_std = 0;          ///< std of log(A_uv / A_mesh) after normalizing totals
-  double max_radius_error = 0;      ///< sphere: max |‖v‖ − 1|; disk: boundary max ||v| − 1|
+  int flipped_triangles = 0;    ///< orientation reversed (sphere: w.r.t. the outward normal)
+  double mean_dilatation = 0;   ///< area-weighted quasi-conformal dilatation K = σ₁/σ₂ ≥ 1
+  double area_log_std = 0;      ///< std of log(A_uv / A_mesh) after normalizing totals
+  double max_radius_error = 0;  ///< sphere: max |‖v‖ − 1|; disk: boundary max ||v| − 1|
 };
 
 ConformalQuality conformal_quality(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain);

@@ -55,7 +55,9 @@ using Mat2c = Eigen::Matrix<cd, 2, 2>;
 
 // The Möbius matrix sending P1 -> 0, P2 -> 1, P3 -> ∞ (cross-ratio form).
 Mat2c to_standard(const std::array<std::array<cd, 2>, 3>& P) {
-  auto det = [](const std::array<cd, 2>& a, const std::array<cd, 2>& b) { return a[0] * b[1] - a[1] * b[0]; };
+  auto det = [](const std::array<cd, 2>& a, const std::array<cd, 2>& b) {
+    return a[0] * b[1] - a[1] * b[0];
+  };
   const cd d23 = det(P[1], P[2]), d21 = det(P[1], P[0]);
   Mat2c M;
   M << d23 * P[0][1], -d23 * P[0][0], d21 * P[2][1], -d21 * P[2][0];
@@ -64,7 +66,8 @@ Mat2c to_standard(const std::array<std::array<cd, 2>, 3>& P) {
 
 }  // namespace
 
-CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S, const Eigen::VectorXd& face_weights,
+CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
+                              const Eigen::VectorXd& face_weights,
                               const CenteringOptions& options) {
   const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
   CenteringReport r;
@@ -95,8 +98,8 @@ CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S, const Eigen:
   }
 }
 
-CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D, const Eigen::VectorXd& face_weights,
-                            const CenteringOptions& options) {
+CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D,
+                            const Eigen::VectorXd& face_weights, const CenteringOptions& options) {
   const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
   CenteringReport r;
   for (int it = 0;; ++it) {
@@ -130,8 +133,10 @@ std::array<Eigen::Vector3d, 3> sphere_landmark_targets() {
 void align_sphere_landmarks(Eigen::MatrixXd& S, const std::array<int, 3>& l,
                             const std::array<Eigen::Vector3d, 3>& targets) {
   for (int k = 0; k < 3; ++k)
-    if (l[k] < 0 || l[k] >= S.rows()) throw InvalidInputError("landmark vertex " + std::to_string(l[k]) + " out of range");
-  if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) throw InvalidInputError("landmarks must be three distinct vertices");
+    if (l[k] < 0 || l[k] >= S.rows())
+      throw InvalidInputError("landmark vertex " + std::to_string(l[k]) + " out of range");
+  if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2])
+    throw InvalidInputError("landmarks must be three distinct vertices");
   std::array<std::array<cd, 2>, 3> P, Q;
   for (int k = 0; k < 3; ++k) {
     P[k] = homogeneous(S.row(l[k]).transpose());
@@ -150,10 +155,12 @@ void align_disk_landmarks(Eigen::MatrixXd& D, int first, int second) {
   if (first < 0 || second < 0 || first >= D.rows() || second >= D.rows() || first == second)
     throw InvalidInputError("disk landmarks must be two distinct vertices in range");
   const cd a(D(first, 0), D(first, 1));
-  if (!(std::abs(a) < 1 - 1e-12)) throw InvalidInputError("the first disk landmark lies on the boundary circle");
+  if (!(std::abs(a) < 1 - 1e-12))
+    throw InvalidInputError("the first disk landmark lies on the boundary circle");
   auto f0 = [&](const cd& z) { return (z - a) / (1.0 - std::conj(a) * z); };
   const cd z2 = f0(cd(D(second, 0), D(second, 1)));
-  if (std::abs(z2) == 0) throw InvalidInputError("the two disk landmarks coincide in the parameterization");
+  if (std::abs(z2) == 0)
+    throw InvalidInputError("the two disk landmarks coincide in the parameterization");
   const cd rot = std::conj(z2) / std::abs(z2);  // e^{−i arg z2}
   for (Eigen::Index i = 0; i < D.rows(); ++i) {
     const cd z(D(i, 0), D(i, 1));
@@ -170,11 +177,12 @@ void align_disk_landmarks(Eigen::MatrixXd& D, int first, int second) {
 namespace {
 
 // Values of a per-face function at unit directions: the face whose flat triangle is closest.
-Eigen::VectorXd sample_on_directions(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen::VectorXd& f,
-                                     const Eigen::MatrixXd& dirs) {
+Eigen::VectorXd sample_on_directions(const Mesh& mesh, const Eigen::MatrixXd& S,
+                                     const Eigen::VectorXd& f, const Eigen::MatrixXd& dirs) {
   const TriangleTree tree(S, face_matrix(mesh));
   Eigen::VectorXd out(dirs.rows());
-  for (Eigen::Index k = 0; k < dirs.rows(); ++k) out[k] = f[tree.closest(dirs.row(k).transpose()).face];
+  for (Eigen::Index k = 0; k < dirs.rows(); ++k)
+    out[k] = f[tree.closest(dirs.row(k).transpose()).face];
   return out;
 }
 
@@ -186,9 +194,10 @@ double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen::VectorXd& f,
-                                  const Mesh& ref_mesh, const Eigen::MatrixXd& ref_S,
-                                  const Eigen::VectorXd& ref_f, double* score) {
+Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
+                                  const Eigen::VectorXd& f, const Mesh& ref_mesh,
+                                  const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
+                                  double* score) {
   // Reference sampled on 2562 directions; the moving function densely (10242) for k-NN.
   const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
   const Eigen::VectorXd g = sample_on_directions(ref_mesh, ref_S, ref_f, probes);
@@ -231,7 +240,8 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S, co
   for (double angle = 0.1; angle > 1e-4; angle *= 0.7)
     for (int t = 0; t < 30; ++t) {
       Eigen::Vector3d axis(n01(gen), n01(gen), n01(gen));
-      const Eigen::Matrix3d R = Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
       const double s = evaluate(R);
       if (s > best_score) {
         best_score = s;

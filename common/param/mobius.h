@@ -27,12 +27,14 @@ struct CenteringReport {
 /// |μ| < tolerance. The result is unique up to a rotation. Throws SolverError if it does not
 /// converge.
 CenteringReport center_sphere(const Mesh& connectivity, Eigen::MatrixXd& S,
-                              const Eigen::VectorXd& face_weights, const CenteringOptions& options = {});
+                              const Eigen::VectorXd& face_weights,
+                              const CenteringOptions& options = {});
 
 /// Disk analogue: the disk automorphism z ↦ (z − a)/(1 − āz) that puts the area-weighted
 /// centroid of the face centres at the origin (iterated to tolerance). Unique up to a rotation.
 CenteringReport center_disk(const Mesh& connectivity, Eigen::MatrixXd& D,
-                            const Eigen::VectorXd& face_weights, const CenteringOptions& options = {});
+                            const Eigen::VectorXd& face_weights,
+                            const CenteringOptions& options = {});
 
 /// Where the three sphere landmarks go: equally spaced on the equator,
 /// (1, 0, 0), (−½, √3/2, 0), (−½, −√3/2, 0).
@@ -41,8 +43,9 @@ std::array<Eigen::Vector3d, 3> sphere_landmark_targets();
 /// The Möbius transformation of the sphere sending S.row(l[k]) to targets[k], applied to all
 /// of S. Landmarks must be distinct. Computed in homogeneous coordinates, so no point is at
 /// infinity.
-void align_sphere_landmarks(Eigen::MatrixXd& S, const std::array<int, 3>& landmarks,
-                            const std::array<Eigen::Vector3d, 3>& targets = sphere_landmark_targets());
+void align_sphere_landmarks(
+    Eigen::MatrixXd& S, const std::array<int, 3>& landmarks,
+    const std::array<Eigen::Vector3d, 3>& targets = sphere_landmark_targets());
 
 /// The disk automorphism f(z) = e^{iθ}(z − a)/(1 − āz) with a = landmark 1 (sent to 0) and
 /// θ putting landmark 2 on the positive real axis, applied to all of D (#V x 3, z = 0).

@@ -12,8 +12,10 @@
 
 namespace bonnet {
 
-Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, ConformalSolveReport* report) {
-  if (steps < 1 || !(step > 0)) throw InvalidInputError("cmcf: steps must be >= 1 and the step positive");
+Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step,
+                                   ConformalSolveReport* report) {
+  if (steps < 1 || !(step > 0))
+    throw InvalidInputError("cmcf: steps must be >= 1 and the step positive");
   const Eigen::SparseMatrix<double> L = cotan_laplacian(mesh);
   Eigen::MatrixXd X = vertex_matrix(mesh);
   Mesh cur = mesh;
@@ -32,8 +34,10 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, Con
     const Eigen::VectorXd a = vertex_areas(cur);
     Eigen::SparseMatrix<double> A = step * L;
     for (Eigen::Index i = 0; i < a.size(); ++i) A.coeffRef(i, i) += a[i];
-    if (s == 0) chol.compute(A);
-    else chol.factorize(A);
+    if (s == 0)
+      chol.compute(A);
+    else
+      chol.factorize(A);
     const Eigen::MatrixXd B = a.asDiagonal() * X;
     X = chol.solve(B);
     res = std::max(res, (A * X - B).norm() / B.norm());
@@ -41,7 +45,8 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, Con
   }
   X.rowwise().normalize();
   const int untangled = untangle(mesh, X, Domain::kSphere);
-  if (count_flips(mesh, X, Domain::kSphere) > 0) throw SolverError("cmcf: flipped triangles remain");
+  if (count_flips(mesh, X, Domain::kSphere) > 0)
+    throw SolverError("cmcf: flipped triangles remain");
   if (report) {
     report->iterations = steps;
     report->max_residual = res;
@@ -50,7 +55,8 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, Con
   return X;
 }
 
-Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o, const std::string& path) {
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
+                              const std::string& path) {
   Parameterization p;
   p.domain = detect_domain(mesh, path);  // throws for genus != 0 / several boundaries
   if (o.domain != "auto" && o.domain != domain_name(p.domain)) {
@@ -100,16 +106,19 @@ std::vector<int> read_landmarks(const std::string& path, const Mesh& surface) {
   const int nv = static_cast<int>(surface.n_vertices());
   if (j.contains("vertices")) {
     for (const auto& v : j["vertices"]) {
-      if (!v.is_number_integer()) throw InvalidInputError(file_message(path, "\"vertices\" must hold integers"));
+      if (!v.is_number_integer())
+        throw InvalidInputError(file_message(path, "\"vertices\" must hold integers"));
       const int i = v.get<int>();
       if (i < 0 || i >= nv)
-        throw InvalidInputError(file_message(path, "landmark vertex " + std::to_string(i) + " out of range (mesh has " +
+        throw InvalidInputError(file_message(path, "landmark vertex " + std::to_string(i) +
+                                                       " out of range (mesh has " +
                                                        std::to_string(nv) + " vertices)"));
       out.push_back(i);
     }
   } else if (j.contains("points")) {
     for (const auto& p : j["points"]) {
-      if (!p.is_array() || p.size() != 3) throw InvalidInputError(file_message(path, "each point needs 3 coordinates"));
+      if (!p.is_array() || p.size() != 3)
+        throw InvalidInputError(file_message(path, "each point needs 3 coordinates"));
       const Eigen::Vector3d x(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
       int best = -1;
       double bd = INFINITY;
@@ -131,10 +140,11 @@ std::vector<int> read_landmarks(const std::string& path, const Mesh& surface) {
 Domain check_parameterization(const Mesh& param, const Mesh& surface, const std::string& param_path,
                               const std::string& surface_path) {
   if (param.n_vertices() != surface.n_vertices() || param.n_faces() != surface.n_faces())
-    throw InvalidInputError(file_message(param_path, "has " + std::to_string(param.n_vertices()) + " vertices / " +
-                                                         std::to_string(param.n_faces()) + " faces but " + surface_path +
-                                                         " has " + std::to_string(surface.n_vertices()) + " / " +
-                                                         std::to_string(surface.n_faces())));
+    throw InvalidInputError(
+        file_message(param_path, "has " + std::to_string(param.n_vertices()) + " vertices / " +
+                                     std::to_string(param.n_faces()) + " faces but " +
+                                     surface_path + " has " + std::to_string(surface.n_vertices()) +
+                                     " / " + std::to_string(surface.n_faces())));
   if (face_matrix(param) != face_matrix(surface))
     throw InvalidInputError(file_message(param_path, "connectivity differs from " + surface_path));
   const Domain d = detect_domain(surface, surface_path);
@@ -143,13 +153,16 @@ Domain check_parameterization(const Mesh& param, const Mesh& surface, const std:
     const bool ok = d == Domain::kSphere ? std::abs(p.norm() - 1) < 1e-6
                                          : std::abs(p.z()) < 1e-9 && p.head<2>().norm() < 1 + 1e-9;
     if (!ok)
-      throw InvalidInputError(file_message(param_path, "vertex " + std::to_string(v.idx()) + " is not " +
-                                                           (d == Domain::kSphere ? "on the unit sphere" : "in the unit disk (z = 0)")));
+      throw InvalidInputError(file_message(
+          param_path,
+          "vertex " + std::to_string(v.idx()) + " is not " +
+              (d == Domain::kSphere ? "on the unit sphere" : "in the unit disk (z = 0)")));
   }
   return d;
 }
 
-AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domain domain, const AlignOptions& o) {
+AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domain domain,
+                                   const AlignOptions& o) {
   AlignResult r;
   r.uv = vertex_matrix(param);
   r.h = mean_curvature_half_density(surface);
@@ -170,37 +183,45 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
       untangled += untangle(surface, r.uv, domain);
       c = center();
     }
-    rep["centering"] = {{"iterations", c.iterations}, {"initial_mu", initial_mu}, {"final_mu", c.final_mu},
+    rep["centering"] = {{"iterations", c.iterations},
+                        {"initial_mu", initial_mu},
+                        {"final_mu", c.final_mu},
                         {"untangled_vertices", untangled}};
     if (!o.reference.empty()) {
-      if (domain != Domain::kSphere) throw InvalidInputError("--reference is only supported for the sphere");
+      if (domain != Domain::kSphere)
+        throw InvalidInputError("--reference is only supported for the sphere");
       MeshFields fields;
       const Mesh ref = read_mesh(o.reference, &fields);
       const ScalarField* h = fields.find_face("h");
-      if (!h) throw InvalidInputError(file_message(o.reference, "no per-face field 'h' (write it with bonnet-align)"));
+      if (!h)
+        throw InvalidInputError(
+            file_message(o.reference, "no per-face field 'h' (write it with bonnet-align)"));
       for (auto v : ref.vertices())
         if (std::abs(ref.point(v).norm() - 1) > 1e-6)
           throw InvalidInputError(file_message(o.reference, "is not a spherical parameterization"));
       double score = 0;
-      const Eigen::Matrix3d R =
-          register_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref),
-                            Eigen::Map<const Eigen::VectorXd>(h->values.data(), h->values.size()), &score);
+      const Eigen::Matrix3d R = register_rotation(
+          surface, r.uv, r.h, ref, vertex_matrix(ref),
+          Eigen::Map<const Eigen::VectorXd>(h->values.data(), h->values.size()), &score);
       r.uv = (r.uv * R.transpose()).eval();
       r.uv.rowwise().normalize();
       rep["registration"] = {{"reference", o.reference}, {"correlation", score}};
     }
   } else if (o.mode == "landmarks") {
-    if (o.landmarks.empty()) throw InvalidInputError("--mode landmarks needs --landmarks FILE.json");
+    if (o.landmarks.empty())
+      throw InvalidInputError("--mode landmarks needs --landmarks FILE.json");
     const std::vector<int> l = read_landmarks(o.landmarks, surface);
     const size_t need = domain == Domain::kSphere ? 3 : 2;
     if (l.size() != need)
-      throw InvalidInputError(file_message(o.landmarks, "the " + domain_name(domain) + " needs " + std::to_string(need) +
-                                                            " landmarks, got " + std::to_string(l.size())));
+      throw InvalidInputError(file_message(
+          o.landmarks, "the " + domain_name(domain) + " needs " + std::to_string(need) +
+                           " landmarks, got " + std::to_string(l.size())));
     double err = 0;
     if (domain == Domain::kSphere) {
       const auto targets = sphere_landmark_targets();
       align_sphere_landmarks(r.uv, {l[0], l[1], l[2]}, targets);
-      for (int k = 0; k < 3; ++k) err = std::max(err, (r.uv.row(l[k]).transpose() - targets[k]).norm());
+      for (int k = 0; k < 3; ++k)
+        err = std::max(err, (r.uv.row(l[k]).transpose() - targets[k]).norm());
     } else {
       align_disk_landmarks(r.uv, l[0], l[1]);
       err = std::max(r.uv.row(l[0]).norm(), std::abs(r.uv(l[1], 1)));
@@ -216,7 +237,8 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
   rep["max_radius_error"] = q.max_radius_error;
   rep["area_log_std"] = q.area_log_std;
   if (rep["flipped_after"].get<int>() > flips_before)
-    throw SolverError("alignment introduced " + std::to_string(rep["flipped_after"].get<int>() - flips_before) +
+    throw SolverError("alignment introduced " +
+                      std::to_string(rep["flipped_after"].get<int>() - flips_before) +
                       " flipped triangles");
   r.report = rep;
   return r;

@@ -19,8 +19,8 @@ struct ParameterizeOptions {
   std::string method = "flash";  ///< sphere: flash | cmcf; disk: bff
   SphereMapOptions sphere;
   DiskMapOptions disk;
-  int cmcf_steps = 40;           ///< cmcf: implicit steps
-  double cmcf_step = 0.1;        ///< cmcf: time step (surface normalized to area 4π)
+  int cmcf_steps = 40;     ///< cmcf: implicit steps
+  double cmcf_step = 0.1;  ///< cmcf: time step (surface normalized to area 4π)
 };
 
 struct Parameterization {
@@ -33,11 +33,13 @@ struct Parameterization {
 /// Conformal map of `mesh` onto its canonical domain. `path` names the input in errors.
 /// Throws TopologyError for genus ≠ 0 or several boundary loops, InvalidInputError for a
 /// domain that contradicts the topology or an unknown method, SolverError on solver failure.
-Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options, const std::string& path);
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options,
+                              const std::string& path);
 
 /// Conformalized mean curvature flow (Kazhdan, Solomon, Ben-Chen 2012) then projection to the
 /// sphere: (M_t + δ L₀) x_{t+1} = M_t x_t with the initial cotan stiffness L₀.
-Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step, ConformalSolveReport* report);
+Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step,
+                                   ConformalSolveReport* report);
 
 nlohmann::json to_json(const ConformalQuality& q);
 

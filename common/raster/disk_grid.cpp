@@ -52,7 +52,8 @@ DiskGrid::DiskGrid(int n) : n_(n) {
   using cd = std::complex<double>;
   auto at = [&](int i, int j) { return cd(disk_(i * n + j, 0), disk_(i * n + j, 1)); };
   const int h = n / 2;
-  const cd a = n % 2 ? at(h, h) : 0.25 * (at(h - 1, h - 1) + at(h - 1, h) + at(h, h - 1) + at(h, h));
+  const cd a =
+      n % 2 ? at(h, h) : 0.25 * (at(h - 1, h - 1) + at(h - 1, h) + at(h, h - 1) + at(h, h));
   auto f = [&](const cd& z) { return (z - a) / (1.0 - std::conj(a) * z); };
   const cd c = f(at(n - 1, n - 1));
   const cd rot = std::polar(1.0, M_PI / 4) * std::conj(c) / std::abs(c);

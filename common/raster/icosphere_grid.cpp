@@ -33,7 +33,8 @@ IcosphereGrid::IcosphereGrid(int level, int patch) : level_(level), patch_(patch
   t1_.resize(nf);
   t2_.resize(nf);
   for (int f = 0; f < nf; ++f) {
-    const Eigen::Vector3d a = vertices_.row(F(f, 0)), b = vertices_.row(F(f, 1)), c = vertices_.row(F(f, 2));
+    const Eigen::Vector3d a = vertices_.row(F(f, 0)), b = vertices_.row(F(f, 1)),
+                          c = vertices_.row(F(f, 2));
     center_[f] = (a + b + c).normalized();
     const Eigen::Vector3d d = a - a.dot(center_[f]) * center_[f];
     t1_[f] = d.normalized();
@@ -65,7 +66,8 @@ int IcosphereGrid::locate(const Eigen::Vector3d& p) const {
   // great circles; pick the child with the largest worst-side margin (robust on edges).
   auto margin = [&](int k, int f) {
     const Eigen::MatrixXi& F = faces_[k];
-    const Eigen::Vector3d a = vertices_.row(F(f, 0)), b = vertices_.row(F(f, 1)), c = vertices_.row(F(f, 2));
+    const Eigen::Vector3d a = vertices_.row(F(f, 0)), b = vertices_.row(F(f, 1)),
+                          c = vertices_.row(F(f, 2));
     return std::min({a.cross(b).dot(p), b.cross(c).dot(p), c.cross(a).dot(p)});
   };
   int best = 0;

@@ -19,8 +19,8 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using KDTree = nanoflann::KDTreeEigenMatrixAdaptor<Points>;
 
 // Inverse-distance-weighted values of `values` (at `samples`) at every query point.
-Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values, const Eigen::MatrixXd& queries,
-                    int k, double power) {
+Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
+                    const Eigen::MatrixXd& queries, int k, double power) {
   KDTree tree(3, std::cref(samples), 10);
   tree.index->buildIndex();
   k = std::min<int>(k, static_cast<int>(samples.rows()));
@@ -53,7 +53,9 @@ Eigen::VectorXd log_vertex_density(const Mesh& surface, const Eigen::MatrixXd& u
   const Eigen::VectorXd a = vertex_areas(domain);
   Eigen::VectorXd log_density(uv.rows());
   for (Eigen::Index i = 0; i < uv.rows(); ++i) {
-    if (!(a[i] > 0)) throw InvalidInputError("rasterize: zero vertex area in the domain at vertex " + std::to_string(i));
+    if (!(a[i] > 0))
+      throw InvalidInputError("rasterize: zero vertex area in the domain at vertex " +
+                              std::to_string(i));
     log_density[i] = -std::log(a[i]);
   }
   return log_density;
@@ -72,18 +74,22 @@ Points face_points(const Mesh& mesh, const Eigen::MatrixXd& uv, bool normalize) 
 
 }  // namespace
 
-Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D, const RasterOptions& o) {
+Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
+                              const RasterOptions& o) {
   if (D.rows() != static_cast<Eigen::Index>(surface.n_vertices()))
     throw InvalidInputError("rasterize: parameterization and surface vertex counts differ");
   for (Eigen::Index i = 0; i < D.rows(); ++i)
     if (!(std::abs(D(i, 2)) < 1e-9 && D.row(i).head<2>().norm() < 1 + 1e-9))
-      throw InvalidInputError("rasterize: parameterization vertex " + std::to_string(i) + " is not in the unit disk");
+      throw InvalidInputError("rasterize: parameterization vertex " + std::to_string(i) +
+                              " is not in the unit disk");
   const DiskGrid& grid = DiskGrid::get(o.disk_size);
   const int n = o.disk_size;
   const Points vert_pts = D;
-  const Eigen::VectorXd gh = idw(face_points(surface, D, false), mean_curvature_half_density(surface),
-                                 grid.disk_points(), o.knn, o.idw_power);
-  const Eigen::VectorXd gd = idw(vert_pts, log_vertex_density(surface, D), grid.disk_points(), o.knn, o.idw_power);
+  const Eigen::VectorXd gh =
+      idw(face_points(surface, D, false), mean_curvature_half_density(surface), grid.disk_points(),
+          o.knn, o.idw_power);
+  const Eigen::VectorXd gd =
+      idw(vert_pts, log_vertex_density(surface, D), grid.disk_points(), o.knn, o.idw_power);
   Representation rep;
   rep.domain = "disk";
   rep.patch = n;
@@ -111,7 +117,8 @@ Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& po
     for (int c = 0; c < 2; ++c) {
       const float* img = rep.tensor.data.data() + static_cast<size_t>(c) * n * n;
       auto at = [&](int i, int j) { return static_cast<double>(img[i * n + j]); };
-      out(q, c) = (1 - b) * ((1 - a) * at(i0, j0) + a * at(i0, j0 + 1)) + b * ((1 - a) * at(i0 + 1, j0) + a * at(i0 + 1, j0 + 1));
+      out(q, c) = (1 - b) * ((1 - a) * at(i0, j0) + a * at(i0, j0 + 1)) +
+                  b * ((1 - a) * at(i0 + 1, j0) + a * at(i0 + 1, j0 + 1));
     }
   }
   return out;
@@ -121,14 +128,16 @@ Eigen::MatrixXd lookup(const Representation& rep, const Eigen::MatrixXd& points)
   return rep.domain == "disk" ? lookup_disk(rep, points) : lookup_sphere(rep, points);
 }
 
-Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S, const RasterOptions& o) {
+Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
+                                const RasterOptions& o) {
   if (S.rows() != static_cast<Eigen::Index>(surface.n_vertices()))
-    throw InvalidInputError("rasterize: parameterization has " + std::to_string(S.rows()) + " vertices, surface " +
-                            std::to_string(surface.n_vertices()));
+    throw InvalidInputError("rasterize: parameterization has " + std::to_string(S.rows()) +
+                            " vertices, surface " + std::to_string(surface.n_vertices()));
   if (o.knn < 1) throw InvalidInputError("rasterize: knn must be at least 1");
   for (Eigen::Index i = 0; i < S.rows(); ++i)
     if (!(std::abs(S.row(i).norm() - 1) < 1e-6))
-      throw InvalidInputError("rasterize: parameterization vertex " + std::to_string(i) + " is not on the unit sphere");
+      throw InvalidInputError("rasterize: parameterization vertex " + std::to_string(i) +
+                              " is not on the unit sphere");
 
   Representation rep;
   rep.level = o.level;
@@ -136,19 +145,22 @@ Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S, c
   rep.half_width = IcosphereGrid::get(o.level, o.patch).half_width();
   rep.vertex_count = static_cast<int64_t>(surface.n_vertices());
   rep.surface_area = face_areas(surface).sum();
-  rep.tensor = rasterize_values(surface, S, mean_curvature_half_density(surface), log_vertex_density(surface, S), o);
+  rep.tensor = rasterize_values(surface, S, mean_curvature_half_density(surface),
+                                log_vertex_density(surface, S), o);
   return rep;
 }
 
 Tensor rasterize_values(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen::VectorXd& face_h,
                         const Eigen::VectorXd& vertex_log_density, const RasterOptions& o) {
-  if (face_h.size() != static_cast<Eigen::Index>(mesh.n_faces()) || vertex_log_density.size() != S.rows())
+  if (face_h.size() != static_cast<Eigen::Index>(mesh.n_faces()) ||
+      vertex_log_density.size() != S.rows())
     throw InvalidInputError("rasterize: sample counts do not match the mesh");
   const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
   const Points face_pts = face_points(mesh, S, true);
   const Points vert_pts = S;
   const Eigen::VectorXd gh = idw(face_pts, face_h, grid.grid_points(), o.knn, o.idw_power);
-  const Eigen::VectorXd gd = idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power);
+  const Eigen::VectorXd gd =
+      idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power);
   const int F = grid.n_faces(), P = o.patch;
   Tensor t;
   t.shape = {F, 2, P, P};
@@ -194,12 +206,15 @@ void write_representation(const std::string& path, const Representation& rep) {
     f.set_attribute(ds, "level", static_cast<int64_t>(rep.level));
     f.set_attribute(ds, "patch", static_cast<int64_t>(rep.patch));
     f.set_attribute(ds, "patch_half_width", rep.half_width);
-    f.set_attribute(ds, "frame_rule",
-                    std::string("t1 = tangent direction from the face centre to its first corner, t2 = c x t1"));
+    f.set_attribute(
+        ds, "frame_rule",
+        std::string(
+            "t1 = tangent direction from the face centre to its first corner, t2 = c x t1"));
   } else {
     f.set_attribute(ds, "size", static_cast<int64_t>(rep.patch));
-    f.set_attribute(ds, "square_map", std::string("Schwarz-Christoffel disk -> [-1,1]^2 (discrete conformal), "
-                                                  "row i = y, column j = x"));
+    f.set_attribute(ds, "square_map",
+                    std::string("Schwarz-Christoffel disk -> [-1,1]^2 (discrete conformal), "
+                                "row i = y, column j = x"));
   }
   f.set_attribute(ds, "channels", std::string("h,log_density"));
   f.set_attribute(ds, "vertex_count", rep.vertex_count);
@@ -224,10 +239,12 @@ Representation read_representation(const std::string& path) {
     rep.half_width = f.number_attribute(ds, "patch_half_width");
     const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
     if (std::abs(rep.half_width - expected) > 1e-9)
-      throw InvalidInputError(file_message(path, "patch_half_width does not match the icosphere grid"));
+      throw InvalidInputError(
+          file_message(path, "patch_half_width does not match the icosphere grid"));
   } else if (rep.domain == "disk") {
     rep.patch = static_cast<int>(f.number_attribute(ds, "size"));
-    if (rep.patch < 3 || rep.patch > 2048) throw InvalidInputError(file_message(path, "size attribute out of range"));
+    if (rep.patch < 3 || rep.patch > 2048)
+      throw InvalidInputError(file_message(path, "size attribute out of range"));
     rep.tensor = f.read_tensor(ds, {2, rep.patch, rep.patch});
   } else {
     throw InvalidInputError(file_message(path, "unknown domain '" + rep.domain + "'"));
@@ -237,8 +254,8 @@ Representation read_representation(const std::string& path) {
   return rep;
 }
 
-void stack_representations(const std::vector<std::string>& inputs, const std::vector<std::string>& names,
-                           const std::string& output) {
+void stack_representations(const std::vector<std::string>& inputs,
+                           const std::vector<std::string>& names, const std::string& output) {
   if (inputs.empty()) throw InvalidInputError("stack: no inputs");
   if (names.size() != inputs.size()) throw InvalidInputError("stack: one name per input is needed");
   Tensor all;
@@ -252,8 +269,9 @@ void stack_representations(const std::vector<std::string>& inputs, const std::ve
       all.shape.insert(all.shape.end(), r.tensor.shape.begin(), r.tensor.shape.end());
       all.data.reserve(inputs.size() * r.tensor.data.size());
     } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain) {
-      throw InvalidInputError(file_message(inputs[i], "shape " + r.tensor.shape_string() + " differs from " +
-                                                          inputs[0] + " " + first.tensor.shape_string()));
+      throw InvalidInputError(file_message(inputs[i], "shape " + r.tensor.shape_string() +
+                                                          " differs from " + inputs[0] + " " +
+                                                          first.tensor.shape_string()));
     }
     all.data.insert(all.data.end(), r.tensor.data.begin(), r.tensor.data.end());
     areas.push_back(r.surface_area);

@@ -19,39 +19,42 @@
 namespace bonnet {
 
 struct RasterOptions {
-  int level = 2;            ///< sphere: icosphere subdivision level L
-  int disk_size = 256;      ///< disk: grid size n ([2, n, n])
-  int patch = 32;           ///< sphere: patch resolution P
-  int knn = 8;              ///< samples per inverse-distance-weighted grid value
-  double idw_power = 6.0;   ///< weight = 1 / distance^power (6: close to the nearest sample,
-                            ///< which keeps the face-to-face variation of h; 2 halves W)
+  int level = 2;           ///< sphere: icosphere subdivision level L
+  int disk_size = 256;     ///< disk: grid size n ([2, n, n])
+  int patch = 32;          ///< sphere: patch resolution P
+  int knn = 8;             ///< samples per inverse-distance-weighted grid value
+  double idw_power = 6.0;  ///< weight = 1 / distance^power (6: close to the nearest sample,
+                           ///< which keeps the face-to-face variation of h; 2 halves W)
 };
 
 struct Representation {
   std::string domain = "sphere";
-  int level = 2;               ///< sphere
-  int patch = 32;              ///< sphere: P; disk: grid size n
-  double half_width = 0;       ///< patch half-width l
-  int64_t vertex_count = 0;    ///< of the remeshed surface
-  double surface_area = 0;     ///< of the remeshed surface
-  Tensor tensor;               ///< sphere [F, 2, P, P]; disk [2, n, n]
+  int level = 2;                                         ///< sphere
+  int patch = 32;                                        ///< sphere: P; disk: grid size n
+  double half_width = 0;                                 ///< patch half-width l
+  int64_t vertex_count = 0;                              ///< of the remeshed surface
+  double surface_area = 0;                               ///< of the remeshed surface
+  Tensor tensor;                                         ///< sphere [F, 2, P, P]; disk [2, n, n]
   nlohmann::json provenance = nlohmann::json::object();  ///< tool version, params, inputs
 };
 
 /// Rasterizes a surface (remeshed mesh) given its aligned spherical parameterization `S`
 /// (#V x 3, same vertex order). Throws InvalidInputError for mismatched sizes / points off
 /// the sphere.
-Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S, const RasterOptions& options);
+Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
+                                const RasterOptions& options);
 
 /// The same from given sample values: h per face (at the normalized face barycentres of S)
 /// and log 𝔡 per vertex of S. Used by rasterize_sphere and to re-rasterize looked-up values.
-Tensor rasterize_values(const Mesh& connectivity, const Eigen::MatrixXd& S, const Eigen::VectorXd& face_h,
-                        const Eigen::VectorXd& vertex_log_density, const RasterOptions& options);
+Tensor rasterize_values(const Mesh& connectivity, const Eigen::MatrixXd& S,
+                        const Eigen::VectorXd& face_h, const Eigen::VectorXd& vertex_log_density,
+                        const RasterOptions& options);
 
 /// Disk: tensor [2, n, n] on the square grid of DiskGrid (Schwarz–Christoffel image of the
 /// disk); `D` (#V x 3, z = 0) is the aligned disk parameterization. 𝔡_v = 1 / vertex area in
 /// the disk.
-Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D, const RasterOptions& options);
+Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
+                              const RasterOptions& options);
 
 /// Values at unit vectors `points` (#N x 3): #N x 2, columns h and log 𝔡.
 Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& points);
@@ -72,7 +75,7 @@ Representation read_representation(const std::string& path);
 
 /// Gathers representations of one domain and shape into `/representation` [N, ...] with a
 /// `/names` string dataset. Throws InvalidInputError if they disagree.
-void stack_representations(const std::vector<std::string>& inputs, const std::vector<std::string>& names,
-                           const std::string& output);
+void stack_representations(const std::vector<std::string>& inputs,
+                           const std::vector<std::string>& names, const std::string& output);
 
 }  // namespace bonnet

@@ -13,10 +13,13 @@ int main(int argc, char** argv) {
   std::string input, surface_path;
   AlignOptions opt;
   app.input("input", input, "parameterization from bonnet-conformal-map");
-  app.cli().add_option("--surface", surface_path, "the remeshed surface it parameterizes")->required();
+  app.cli()
+      .add_option("--surface", surface_path, "the remeshed surface it parameterizes")
+      ->required();
   app.param("--mode", opt.mode, "canonical | landmarks | none");
   app.param("--landmarks", opt.landmarks, "landmarks JSON (schemas/landmarks.schema.json)");
-  app.param("--reference", opt.reference, "canonical: aligned reference to register the rotation to");
+  app.param("--reference", opt.reference,
+            "canonical: aligned reference to register the rotation to");
   app.param("--tolerance", opt.centering.tolerance, "canonical: stop when |mu| is below this");
 
   return app.run(argc, argv, [&](StageRun& run) {
@@ -32,7 +35,8 @@ int main(int argc, char** argv) {
     const AlignResult r = align_parameterization(param, surface, domain, opt);
     MeshFields fields;
     fields.set_face("h", std::vector<double>(r.h.data(), r.h.data() + r.h.size()));
-    write_ply(run.outputs.stage(run.output), mesh_from_matrices(r.uv, face_matrix(surface)), fields);
+    write_ply(run.outputs.stage(run.output), mesh_from_matrices(r.uv, face_matrix(surface)),
+              fields);
     run.manifest.quality = r.report;
   });
 }

@@ -1,5 +1,5 @@
-// bonnet-rasterize-to-icosphere REMESHED.ply ALIGNED.ply -o NAME.h5 [--level 2] [--patch 32] [--knn 8]
-// The representation tensor: sphere [20·4^L, 2, P, P], disk [2, n, n] on the Schwarz–Christoffel
+// bonnet-rasterize-to-icosphere REMESHED.ply ALIGNED.ply -o NAME.h5 [--level 2] [--patch 32] [--knn
+// 8] The representation tensor: sphere [20·4^L, 2, P, P], disk [2, n, n] on the Schwarz–Christoffel
 // square (channels h, log density); see common/raster/representation.h.
 #include "cli/stage_app.h"
 #include "core/errors.h"
@@ -9,7 +9,8 @@
 
 int main(int argc, char** argv) {
   using namespace bonnet;
-  StageApp app("rasterize-to-icosphere", "Rasterize h and log density onto the icosphere (or disk) grid");
+  StageApp app("rasterize-to-icosphere",
+               "Rasterize h and log density onto the icosphere (or disk) grid");
   std::string surface_path, aligned_path;
   RasterOptions opt;
   app.input("surface", surface_path, "remeshed surface");
@@ -28,16 +29,18 @@ int main(int argc, char** argv) {
     run.add_input(surface_path);
     run.add_input(aligned_path);
     const Domain d = check_parameterization(aligned, surface, aligned_path, surface_path);
-    Representation rep = d == Domain::kSphere ? rasterize_sphere(surface, vertex_matrix(aligned), opt)
-                                              : rasterize_disk(surface, vertex_matrix(aligned), opt);
+    Representation rep = d == Domain::kSphere
+                             ? rasterize_sphere(surface, vertex_matrix(aligned), opt)
+                             : rasterize_disk(surface, vertex_matrix(aligned), opt);
     rep.provenance = {{"params", run.manifest.params}, {"inputs", Json::array()}};
     for (const auto& in : run.manifest.inputs)
       rep.provenance["inputs"].push_back({{"path", in.path}, {"sha256", in.sha256}});
     write_representation(run.outputs.stage(run.output), rep);
-    run.manifest.quality = {{"shape", rep.tensor.shape},
-                            {"patch_half_width", rep.half_width},
-                            {"h_min", *std::min_element(rep.tensor.data.begin(), rep.tensor.data.end())},
-                            {"vertex_count", rep.vertex_count},
-                            {"surface_area", rep.surface_area}};
+    run.manifest.quality = {
+        {"shape", rep.tensor.shape},
+        {"patch_half_width", rep.half_width},
+        {"h_min", *std::min_element(rep.tensor.data.begin(), rep.tensor.data.end())},
+        {"vertex_count", rep.vertex_count},
+        {"surface_area", rep.surface_area}};
   });
 }

@@ -102,9 +102,9 @@ TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
   // Measured quality (see README): the issue's 1.5° mean is not reachable at this
   // resolution for shapes with long protrusions (both FLASH and cMCF give the same figures);
   // the bounds below hold the measured values with a margin.
-  const std::map<std::string, double> mean_bound = {{"cow", 7.5},  {"bull", 7.0},        {"camel", 9.0},
-                                                    {"homer", 5.5}, {"armadillo", 7.5},  {"hand", 2.0},
-                                                    {"triceratops", 6.0}, {"bunny00", 3.0}};
+  const std::map<std::string, double> mean_bound = {
+      {"cow", 7.5},       {"bull", 7.0}, {"camel", 9.0},       {"homer", 5.5},
+      {"armadillo", 7.5}, {"hand", 2.0}, {"triceratops", 6.0}, {"bunny00", 3.0}};
   for (const auto& [name, bound] : mean_bound) {
     INFO(name);
     const Mesh& m = remeshed(name);
@@ -114,7 +114,8 @@ TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
     CHECK(p.quality.mean_angle_error_deg <= bound);
     // Canonical centering to |μ| <= 1e-8, still on the sphere and unflipped.
     AlignOptions ao;
-    const AlignResult r = align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, ao);
+    const AlignResult r =
+        align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, ao);
     CHECK(r.report["centering"]["final_mu"].get<double>() <= 1e-8);
     CHECK(r.report["flipped_after"].get<int>() == 0);
     CHECK(r.report["max_radius_error"].get<double>() < 1e-9);
@@ -137,7 +138,8 @@ TEST_CASE("disk map on CGAL meshes at 5000 vertices", "[param][real]") {
 
 TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]") {
   const Mesh& m = remeshed("hand");
-  const Mesh moved = test::transformed(m, test::random_rotation(11), Eigen::Vector3d(3, -1, 2), 7.5);
+  const Mesh moved =
+      test::transformed(m, test::random_rotation(11), Eigen::Vector3d(3, -1, 2), 7.5);
   auto canonical = [](const Mesh& s) {
     const Parameterization p = parameterize(s, {}, "hand");
     return align_parameterization(mesh_from_matrices(p.uv, face_matrix(s)), s, p.domain, {}).uv;
@@ -175,8 +177,9 @@ TEST_CASE("sphere centering: a Möbius-distorted sphere comes back centred", "[p
   const Mesh m = icosphere(3);
   Eigen::MatrixXd S = vertex_matrix(m);
   // Push mass toward +x with a landmark Möbius map, then centre with uniform weights.
-  align_sphere_landmarks(S, {0, 1, 2}, {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.99, 0.141, 0).normalized(),
-                                        Eigen::Vector3d(0.99, 0, 0.141).normalized()});
+  align_sphere_landmarks(S, {0, 1, 2},
+                         {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.99, 0.141, 0).normalized(),
+                          Eigen::Vector3d(0.99, 0, 0.141).normalized()});
   const Eigen::VectorXd w = Eigen::VectorXd::Ones(m.n_faces());
   const CenteringReport r = center_sphere(m, S, w);
   CHECK(r.initial_mu > 0.5);

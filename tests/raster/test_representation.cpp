@@ -33,7 +33,9 @@ const Shape& prepared(const std::string& name) {
   Shape s;
   s.surface = remesh(read_mesh(test::mesh_path(name)), ro);
   const Parameterization p = parameterize(s.surface, {}, name);
-  s.aligned = align_parameterization(mesh_from_matrices(p.uv, face_matrix(s.surface)), s.surface, p.domain, {}).uv;
+  s.aligned = align_parameterization(mesh_from_matrices(p.uv, face_matrix(s.surface)), s.surface,
+                                     p.domain, {})
+                  .uv;
   return cache[name] = s;
 }
 
@@ -43,13 +45,15 @@ double integrated_density(const Representation& rep) {
   Eigen::VectorXd A = face_areas(q);
   A *= 4 * M_PI / A.sum();
   Eigen::MatrixXd C(q.n_faces(), 3);
-  for (auto f : q.faces()) C.row(f.idx()) = to_eigen(q.calc_face_centroid(f)).normalized().transpose();
+  for (auto f : q.faces())
+    C.row(f.idx()) = to_eigen(q.calc_face_centroid(f)).normalized().transpose();
   const Eigen::MatrixXd v = lookup_sphere(rep, C);
   return (v.col(1).array().exp() * A.array()).sum();
 }
 
 // Σ h² on the aligned mesh with h looked up from the tensor at the face barycentres.
-double willmore_from_tensor(const Representation& rep, const Mesh& surface, const Eigen::MatrixXd& S) {
+double willmore_from_tensor(const Representation& rep, const Mesh& surface,
+                            const Eigen::MatrixXd& S) {
   Eigen::MatrixXd C(surface.n_faces(), 3);
   for (auto f : surface.faces()) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -117,7 +121,8 @@ TEST_CASE("lookup reproduces a smooth function rasterized on the grid", "[raster
     }
   const Eigen::MatrixXd v = lookup_sphere(rep, S);
   double err = 0;
-  for (Eigen::Index i = 0; i < S.rows(); ++i) err = std::max(err, std::abs(v(i, 0) - fn(S.row(i).transpose())));
+  for (Eigen::Index i = 0; i < S.rows(); ++i)
+    err = std::max(err, std::abs(v(i, 0) - fn(S.row(i).transpose())));
   CHECK(err < 5e-3);
 }
 
@@ -138,16 +143,18 @@ TEST_CASE("rasterize: density integrates to the vertex count, h back to W", "[ra
     const double n = integrated_density(rep);
     const double W = willmore_energy(mean_curvature_half_density(s.surface));
     const double W2 = willmore_from_tensor(rep, s.surface, s.aligned);
-    WARN(c.name << ": integral of density " << n << " for " << s.surface.n_vertices() << " vertices; W " << W
-                << ", from the tensor " << W2);
+    WARN(c.name << ": integral of density " << n << " for " << s.surface.n_vertices()
+                << " vertices; W " << W << ", from the tensor " << W2);
     CHECK(std::abs(n / s.surface.n_vertices() - 1) <= c.density_tol);
     CHECK(std::abs(W2 / W - 1) <= c.w_tol);
   }
 }
 
-TEST_CASE("rasterize: landmark-aligned tensors do not see rigid motion or scale", "[raster][real]") {
+TEST_CASE("rasterize: landmark-aligned tensors do not see rigid motion or scale",
+          "[raster][real]") {
   const Shape& s = prepared("hand");
-  const Mesh moved = test::transformed(s.surface, test::random_rotation(5), Eigen::Vector3d(-2, 4, 1), 0.31);
+  const Mesh moved =
+      test::transformed(s.surface, test::random_rotation(5), Eigen::Vector3d(-2, 4, 1), 0.31);
   auto tensor = [](const Mesh& m) {
     const Parameterization p = parameterize(m, {}, "hand");
     Eigen::MatrixXd S = p.uv;
@@ -164,7 +171,8 @@ TEST_CASE("rasterize: grid -> mesh -> grid round trip on a smooth shape", "[rast
     m.set_point(v, {1.4 * p[0], p[1], 0.8 * p[2]});
   }
   const Parameterization p = parameterize(m, {}, "ellipsoid");
-  const Eigen::MatrixXd S = align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Eigen::MatrixXd S =
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
   const Representation rep = rasterize_sphere(m, S, {});
   // grid -> mesh: look the tensor up at the samples; mesh -> grid: rasterize those values.
   Eigen::MatrixXd C(m.n_faces(), 3);
@@ -203,7 +211,8 @@ TEST_CASE("representation files: round trip, stacking and bad files", "[raster]"
     f.set_attribute("representation", "level", int64_t{2});
     f.set_attribute("representation", "patch", int64_t{32});
   }
-  CHECK_THROWS_WITH(read_representation(dir + "/wrong.h5"), Catch::Contains("wrong.h5") && Catch::Contains("shape"));
+  CHECK_THROWS_WITH(read_representation(dir + "/wrong.h5"),
+                    Catch::Contains("wrong.h5") && Catch::Contains("shape"));
   CHECK_THROWS_AS(rasterize_sphere(m, p.uv.topRows(100), {}), InvalidInputError);
   Eigen::MatrixXd off = p.uv;
   off.row(3) *= 1.1;
@@ -239,7 +248,8 @@ TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][re
   ro.target_vertices = 5000;
   const Mesh m = remesh(read_mesh(test::mesh_path("mushroom")), ro);
   const Parameterization p = parameterize(m, {}, "mushroom");
-  const Eigen::MatrixXd D = align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Eigen::MatrixXd D =
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
   const Representation rep = rasterize_disk(m, D, {});
   CHECK(rep.tensor.shape == std::vector<int64_t>{2, 256, 256});
   const Mesh q = disk(150);
@@ -255,7 +265,8 @@ TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][re
   }
   const double W = willmore_energy(mean_curvature_half_density(m));
   const double W2 = lookup_disk(rep, B).col(0).squaredNorm();
-  WARN("mushroom: integral of density " << n << " for " << m.n_vertices() << " vertices; W " << W << ", from the tensor " << W2);
+  WARN("mushroom: integral of density " << n << " for " << m.n_vertices() << " vertices; W " << W
+                                        << ", from the tensor " << W2);
   CHECK(std::abs(n / m.n_vertices() - 1) <= 0.03);
   CHECK(std::abs(W2 / W - 1) <= 0.2);  // measured 0.14: IDW smooths the face-to-face variation of h
   write_representation(test::scratch_dir("disk") + "/m.h5", rep);
