@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -13,6 +15,36 @@ namespace bonnet {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Temporaries of the running stage, removed if SIGINT / SIGTERM / SIGHUP arrive (SIGKILL
+// cannot be caught: the pipeline removes `<output>.tmp.*` before rerunning a stage).
+constexpr int kMaxTemps = 64;
+char g_temps[kMaxTemps][4096];
+volatile sig_atomic_t g_ntemps = 0;
+
+extern "C" void remove_temps_and_reraise(int sig) {
+  for (int i = 0; i < g_ntemps; ++i)
+    if (g_temps[i][0]) ::unlink(g_temps[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void track_temp(const std::string& path) {
+  static bool installed = false;
+  if (!installed) {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, remove_temps_and_reraise);
+    installed = true;
+  }
+  if (g_ntemps >= kMaxTemps || path.size() >= sizeof(g_temps[0])) return;
+  std::strcpy(g_temps[g_ntemps], path.c_str());
+  g_ntemps = g_ntemps + 1;
+}
+
+void untrack_temp(const std::string& path) {
+  for (int i = 0; i < g_ntemps; ++i)
+    if (path == g_temps[i]) g_temps[i][0] = '\0';
+}
+
 std::string temp_name(const std::string& final_path) {
   return final_path + ".tmp." + std::to_string(::getpid());
 }
@@ -29,14 +61,17 @@ void rename_or_throw(const std::string& from, const std::string& to) {
 }  // namespace
 
 StagedOutputs::~StagedOutputs() {
-  if (committed_) return;
-  for (const auto& t : temps_) std::remove(t.c_str());
+  for (const auto& t : temps_) {
+    if (!committed_) std::remove(t.c_str());
+    untrack_temp(t);
+  }
 }
 
 std::string StagedOutputs::stage(const std::string& final_path) {
   make_parent(final_path);
   finals_.push_back(final_path);
   temps_.push_back(temp_name(final_path));
+  track_temp(temps_.back());
   return temps_.back();
 }
 

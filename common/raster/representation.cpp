@@ -197,9 +197,9 @@ Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& 
   return out;
 }
 
-void write_representation(const std::string& path, const Representation& rep) {
-  H5File f = H5File::create(path);
-  f.write_tensor("representation", rep.tensor);
+namespace {
+// The grid attributes of /representation (shared by single files and stacks).
+void write_grid_attributes(H5File& f, const Representation& rep) {
   const std::string ds = "representation";
   f.set_attribute(ds, "domain", rep.domain);
   if (rep.domain == "sphere") {
@@ -212,15 +212,23 @@ void write_representation(const std::string& path, const Representation& rep) {
             "t1 = tangent direction from the face centre to its first corner, t2 = c x t1"));
   } else {
     f.set_attribute(ds, "size", static_cast<int64_t>(rep.patch));
-    f.set_attribute(ds, "square_map",
-                    std::string("Schwarz-Christoffel disk -> [-1,1]^2 (discrete conformal), "
-                                "row i = y, column j = x"));
+    f.set_attribute(
+        ds, "square_map",
+        std::string(
+            "Schwarz-Christoffel disk -> [-1,1]^2 (discrete conformal), row i = y, column j = x"));
   }
   f.set_attribute(ds, "channels", std::string("h,log_density"));
-  f.set_attribute(ds, "vertex_count", rep.vertex_count);
-  f.set_attribute(ds, "surface_area", rep.surface_area);
-  f.set_attribute(ds, "provenance", rep.provenance.dump());
   f.set_attribute(ds, "tool_version", std::string(kVersion));
+}
+}  // namespace
+
+void write_representation(const std::string& path, const Representation& rep) {
+  H5File f = H5File::create(path);
+  f.write_tensor("representation", rep.tensor);
+  write_grid_attributes(f, rep);
+  f.set_attribute("representation", "vertex_count", rep.vertex_count);
+  f.set_attribute("representation", "surface_area", rep.surface_area);
+  f.set_attribute("representation", "provenance", rep.provenance.dump());
 }
 
 Representation read_representation(const std::string& path) {
@@ -284,17 +292,7 @@ void stack_representations(const std::vector<std::string>& inputs,
   Tensor c{{static_cast<int64_t>(counts.size())}, std::vector<float>(counts.begin(), counts.end())};
   f.write_tensor("surface_area", a);
   f.write_tensor("vertex_count", c);
-  const std::string ds = "representation";
-  f.set_attribute(ds, "domain", first.domain);
-  if (first.domain == "sphere") {
-    f.set_attribute(ds, "level", static_cast<int64_t>(first.level));
-    f.set_attribute(ds, "patch", static_cast<int64_t>(first.patch));
-    f.set_attribute(ds, "patch_half_width", first.half_width);
-  } else {
-    f.set_attribute(ds, "size", static_cast<int64_t>(first.patch));
-  }
-  f.set_attribute(ds, "channels", std::string("h,log_density"));
-  f.set_attribute(ds, "tool_version", std::string(kVersion));
+  write_grid_attributes(f, first);
 }
 
 }  // namespace bonnet

@@ -313,6 +313,15 @@ class Remesher {
     }
   }
 
+  // The two neighbours of boundary vertex v along the boundary; false if it has not two.
+  bool boundary_neighbours(VertexHandle v, Vec3 nb[2]) const {
+    int k = 0;
+    for (auto h : mesh_.voh_range(v))
+      if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h)))
+        nb[k++] = pos(mesh_.to_vertex_handle(h));
+    return k == 2;
+  }
+
   // Tangential smoothing toward the one-ring centroid, then projection (Botsch–Kobbelt).
   void smooth(double lambda) {
     std::vector<Vec3> next(mesh_.n_vertices());
@@ -325,12 +334,7 @@ class Remesher {
       if (mesh_.is_boundary(v)) {
         // Slide along the boundary toward the midpoint of the two boundary neighbours.
         Vec3 nb[2];
-        int k = 0;
-        for (auto h : mesh_.voh_range(v)) {
-          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h)))
-            nb[k++] = pos(mesh_.to_vertex_handle(h));
-        }
-        if (k < 2) {
+        if (!boundary_neighbours(v, nb)) {
           next[v.idx()] = p;
           continue;
         }
@@ -501,11 +505,7 @@ class Remesher {
       int dims;
       if (mesh_.is_boundary(v)) {
         Vec3 nb[2];
-        int k = 0;
-        for (auto h : mesh_.voh_range(v))
-          if (k < 2 && mesh_.is_boundary(mesh_.edge_handle(h)))
-            nb[k++] = pos(mesh_.to_vertex_handle(h));
-        if (k < 2) {
+        if (!boundary_neighbours(v, nb)) {
           next[v.idx()] = p;
           continue;
         }

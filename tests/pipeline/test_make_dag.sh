@@ -53,6 +53,26 @@ PY
 got=$(run | stages_run)
 [ "$got" = "[aligned] hand.ply [conformal] hand.ply [remesh] hand.ply " ] && ok || bad "edit reran: '$got'"
 
+# SIGKILL in the middle of a stage: nothing half-written is taken as up to date, and the
+# next make finishes the job (and clears the stale temporary a kill during the write leaves).
+rm -f "$T/work/remesh/mushroom.ply" "$T/work/remesh/mushroom.ply.manifest.json"
+run >/dev/null 2>&1 &
+mk=$!
+for _ in $(seq 100); do pgrep -f "bonnet-remesh .*mushroom" >/dev/null && break; sleep 0.05; done
+sleep 0.2
+pkill -9 -f "bonnet-remesh .*mushroom"
+wait $mk
+[ ! -e "$T/work/remesh/mushroom.ply" ] && ok || bad "killed stage left an output"
+echo "partial" >"$T/work/remesh/mushroom.ply.tmp.99999"
+run >/dev/null || bad "rerun after kill failed"
+[ -s "$T/work/remesh/mushroom.ply" ] && [ -s "$T/work/aligned/mushroom.ply" ] && ok || bad "not recovered"
+ls "$T/work/remesh/"*.tmp.* >/dev/null 2>&1 && bad "stale temporary kept" || ok
+python3 - "$T/work/remesh/mushroom.ply" <<'PY' && ok || bad "manifest does not match output"
+import hashlib, json, sys
+m = json.load(open(sys.argv[1] + ".manifest.json"))
+assert m["outputs"][0]["sha256"] == hashlib.sha256(open(sys.argv[1], "rb").read()).hexdigest()
+PY
+
 # A failing shape fails its target; make -k still builds the others.
 cp "$MESHES/elephant.off" "$T/raw/"
 run -k >"$T/log"; rc=$?
