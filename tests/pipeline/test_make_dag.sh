@@ -79,6 +79,9 @@ run -k >"$T/log"; rc=$?
 [ "$rc" -ne 0 ] && ok || bad "failing shape did not fail make"
 grep -q "genus 3" "$T/log" && ok || bad "stage message not shown: $(tail -3 "$T/log")"
 [ ! -e "$T/work/conformal/elephant.ply" ] && [ -s "$T/work/remesh/elephant.ply" ] && ok || bad "elephant outputs"
+make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" summary >"$T/summary" 2>&1
+[ $? -ne 0 ] && grep -q "elephant conformal-map: .*genus 3" "$T/summary" && ok || bad "summary: $(cat "$T/summary")"
+grep -qE "^hand +ok +ok +ok" "$T/summary" && ok || bad "summary rows: $(cat "$T/summary")"
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
