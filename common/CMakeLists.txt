@@ -23,6 +23,7 @@ add_library(bonnet_common STATIC
   param/parameterize.cpp
   raster/icosphere_grid.cpp
   raster/disk_grid.cpp
+  recon/dirac.cpp
   raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC

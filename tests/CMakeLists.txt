@@ -16,6 +16,7 @@ add_executable(bonnet_tests
   remesh/test_remesh.cpp
   param/test_conformal_map.cpp
   raster/test_representation.cpp
+  recon/test_dirac.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")

@@ -1,0 +1,80 @@
+#include <catch2/catch.hpp>
+
+#include "../helpers.h"
+#include "core/errors.h"
+#include "geometry/curvature.h"
+#include "mesh/primitives.h"
+#include "param/parameterize.h"
+#include "recon/dirac.h"
+
+using namespace bonnet;
+
+namespace {
+// Max vertex distance after the best similarity transform (Procrustes with scale), relative
+// to the bounding-box diagonal of B.
+double procrustes_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  const Eigen::RowVector3d ca = A.colwise().mean(), cb = B.colwise().mean();
+  const Eigen::MatrixXd X = A.rowwise() - ca, Y = B.rowwise() - cb;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(X.transpose() * Y,
+                                        Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  const double s = (svd.singularValues().asDiagonal() * D).trace() / X.squaredNorm();
+  const Eigen::MatrixXd Z = s * X * R.transpose();
+  const double diag = (B.colwise().maxCoeff() - B.colwise().minCoeff()).norm();
+  return (Z - Y).rowwise().norm().maxCoeff() / diag;
+}
+
+Mesh ellipsoid() {
+  Mesh m = icosphere(4);
+  for (auto v : m.vertices()) {
+    const auto p = m.point(v);
+    m.set_point(v, {2.0 * p[0], p[1], 0.7 * p[2]});
+  }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("dirac: a vanishing step reproduces the domain", "[recon]") {
+  const Mesh m = ellipsoid();
+  DiracOptions o;
+  o.steps = 1;
+  o.step_length = 1e-12;
+  const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
+  REQUIRE(r.steps.size() == 1);
+  CHECK(r.steps[0].eigen_residual < 1e-10);
+  CHECK(procrustes_error(r.vertices, vertex_matrix(m)) < 1e-9);
+}
+
+TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[recon]") {
+  const Mesh m = ellipsoid();
+  const Eigen::VectorXd h = mean_curvature_half_density(m);
+  const Parameterization p = parameterize(m, {}, "ellipsoid");
+  // Canonical Möbius centring first: the flow starts best from balanced areas.
+  const Eigen::MatrixXd S =
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Mesh sphere = mesh_from_matrices(S, face_matrix(m));
+  DiracOptions o;
+  o.target_area = face_areas(m).sum();
+  const DiracResult r = dirac_reconstruct(sphere, h, o);
+  REQUIRE(!r.steps.empty());
+  CHECK(r.initial_relative_willmore > 0.4);
+  CHECK(r.steps[0].relative_willmore < 0.03);  // one step, t = 1 (measured 0.016)
+  double best = 1;
+  for (const auto& s : r.steps) best = std::min(best, s.relative_willmore);
+  CHECK(best <= 0.01);
+  CHECK(procrustes_error(r.vertices, vertex_matrix(m)) <= 0.01);
+  CHECK(face_areas(mesh_from_matrices(r.vertices, face_matrix(m))).sum() == Approx(o.target_area));
+}
+
+TEST_CASE("dirac: bad input", "[recon]") {
+  const Mesh m = icosphere(2);
+  CHECK_THROWS(dirac_reconstruct(m, Eigen::VectorXd::Zero(3), {}));
+  DiracOptions o;
+  o.max_inverse_iterations = 1;
+  o.eigen_tolerance = 0;
+  Eigen::VectorXd h = mean_curvature_half_density(m);
+  h.head(40).array() += 3.0;  // far from the domain: one inverse iteration cannot converge
+  CHECK_THROWS_AS(dirac_reconstruct(m, h, o), SolverError);
+}
