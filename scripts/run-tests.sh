@@ -7,7 +7,8 @@ scripts/install-deps.sh
 scripts/build.sh
 ctest --test-dir build --output-on-failure -LE slow
 if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONNET_SANITIZE=ON >/dev/null
+  # -O1 without -g: sanitizers keep their checks, the build is much quicker than RelWithDebInfo.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON >/dev/null
   cmake --build build-asan -j"$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -L fast

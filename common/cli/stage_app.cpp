@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -110,8 +111,9 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     m.peak_rss_mib = peak_rss_mib();
     run_.outputs.commit(m);
-    Log::info("wrote " + run_.outputs.manifest_path() + " (" + std::to_string(m.wall_time_s) +
-              " s)");
+    char took[64];
+    std::snprintf(took, sizeof(took), " (%.2f s, peak %.0f MiB)", m.wall_time_s, m.peak_rss_mib);
+    Log::info("wrote " + run_.outputs.manifest_path() + took);
   } catch (const InvalidInputError& e) {
     return error(kExitInvalidInput, e.what());
   } catch (const SolverError& e) {
