@@ -8,13 +8,27 @@
 
 #include <Eigen/Dense>
 
+#include <map>
+
 #include "mesh/mesh.h"
+#include "mesh/topology.h"
+#include "remesh/remesh.h"
 
 namespace bonnet::test {
 
 /// Path of a CGAL demo mesh, e.g. mesh_path("cow") -> .../data/meshes/cow.off
 inline std::string mesh_path(const std::string& name) {
   return std::string(BONNET_MESH_DIR) + "/" + name + ".off";
+}
+
+/// A CGAL mesh remeshed to `vertices` (default options otherwise), computed once per run.
+inline const Mesh& remeshed(const std::string& name, int vertices = 5000) {
+  static std::map<std::pair<std::string, int>, Mesh> cache;
+  auto it = cache.find({name, vertices});
+  if (it != cache.end()) return it->second;
+  RemeshOptions opt;
+  opt.target_vertices = vertices;
+  return cache[{name, vertices}] = remesh(read_mesh(mesh_path(name)), opt);
 }
 
 /// A fresh empty directory under the system temp dir, unique per process and name.

@@ -13,16 +13,6 @@ using namespace bonnet;
 
 namespace {
 
-// Real meshes remeshed to 5000 vertices, computed once per test run.
-const Mesh& remeshed(const std::string& name) {
-  static std::map<std::string, Mesh> cache;
-  auto it = cache.find(name);
-  if (it != cache.end()) return it->second;
-  RemeshOptions opt;
-  opt.target_vertices = 5000;
-  return cache[name] = remesh(read_mesh(test::mesh_path(name)), opt);
-}
-
 // Least-squares rotation R with R·a_i ≈ b_i (Kabsch, no translation: both on the sphere).
 Eigen::Matrix3d fit_rotation(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   const Eigen::Matrix3d H = A.transpose() * B;
@@ -107,7 +97,7 @@ TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
       {"armadillo", 7.5}, {"hand", 2.0}, {"triceratops", 6.0}, {"bunny00", 3.0}};
   for (const auto& [name, bound] : mean_bound) {
     INFO(name);
-    const Mesh& m = remeshed(name);
+    const Mesh& m = test::remeshed(name);
     const Parameterization p = parameterize(m, {}, name);
     CHECK(p.quality.flipped_triangles == 0);
     CHECK(p.quality.max_radius_error < 1e-9);
@@ -127,7 +117,7 @@ TEST_CASE("disk map on CGAL meshes at 5000 vertices", "[param][real]") {
       {"mushroom", 1.5}, {"nefertiti", 1.0}, {"lion-head", 3.0}, {"mannequin-devil", 3.0}};
   for (const auto& [name, bound] : mean_bound) {
     INFO(name);
-    const Mesh& m = remeshed(name);
+    const Mesh& m = test::remeshed(name);
     const Parameterization p = parameterize(m, {}, name);
     CHECK(p.domain == Domain::kDisk);
     CHECK(p.quality.flipped_triangles == 0);
@@ -137,7 +127,7 @@ TEST_CASE("disk map on CGAL meshes at 5000 vertices", "[param][real]") {
 }
 
 TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]") {
-  const Mesh& m = remeshed("hand");
+  const Mesh& m = test::remeshed("hand");
   const Mesh moved =
       test::transformed(m, test::random_rotation(11), Eigen::Vector3d(3, -1, 2), 7.5);
   auto canonical = [](const Mesh& s) {

@@ -5,11 +5,7 @@
 # usage: test_make_dag.sh REPO_ROOT BIN_DIR MESH_DIR
 set -u
 ROOT=$1 BIN=$2 MESHES=$3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../stages/lib.sh"
 mkdir -p "$T/raw" "$T/params"
 cp "$MESHES/hand.off" "$MESHES/mushroom.off" "$T/raw/"
 cp "$ROOT"/pipelines/params/*.json "$T/params/"
@@ -83,5 +79,4 @@ make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" summary 
 [ $? -ne 0 ] && grep -q "elephant conformal-map: .*genus 3" "$T/summary" && ok || bad "summary: $(cat "$T/summary")"
 grep -qE "^hand +ok +ok +ok" "$T/summary" && ok || bad "summary rows: $(cat "$T/summary")"
 
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+report

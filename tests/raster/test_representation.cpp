@@ -28,10 +28,8 @@ const Shape& prepared(const std::string& name) {
   static std::map<std::string, Shape> cache;
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
-  RemeshOptions ro;
-  ro.target_vertices = 5000;
   Shape s;
-  s.surface = remesh(read_mesh(test::mesh_path(name)), ro);
+  s.surface = test::remeshed(name);
   const Parameterization p = parameterize(s.surface, {}, name);
   s.aligned = align_parameterization(mesh_from_matrices(p.uv, face_matrix(s.surface)), s.surface,
                                      p.domain, {})
@@ -244,9 +242,7 @@ TEST_CASE("disk grid: symmetric Schwarz–Christoffel map and its inverse", "[ra
 }
 
 TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][real]") {
-  RemeshOptions ro;
-  ro.target_vertices = 5000;
-  const Mesh m = remesh(read_mesh(test::mesh_path("mushroom")), ro);
+  const Mesh& m = test::remeshed("mushroom");
   const Parameterization p = parameterize(m, {}, "mushroom");
   const Eigen::MatrixXd D =
       align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;

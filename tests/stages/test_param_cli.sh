@@ -4,21 +4,7 @@
 set -u
 BIN=$1
 MESHES=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-
-expect_exit() {  # code fragment command...
-  local code=$1 fragment=$2; shift 2
-  "$@" --quiet 2>"$T/err" >/dev/null
-  local rc=$?
-  if [ "$rc" -ne "$code" ]; then bad "$*: exit $rc, expected $code ($(cat "$T/err"))"; return; fi
-  [ "$(wc -l <"$T/err")" -le 1 ] || { bad "$*: more than one stderr line"; return; }
-  grep -q -- "$fragment" "$T/err" || { bad "$*: message lacks '$fragment': $(cat "$T/err")"; return; }
-  ok
-}
+. "$(dirname "$0")/lib.sh"
 
 json() { python3 -c "import json,sys; m=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
@@ -67,5 +53,4 @@ echo '{"vertices": [100, 900]}' >"$T/ld.json"
 [ "$(json "$T/m.al.ply.manifest.json" 'm["quality"]["landmark_error"] <= 1e-9')" = True ] && ok || bad "disk landmark error"
 expect_exit 3 "requested but the mesh is" "$BIN/bonnet-conformal-map" "$T/m.ply" -o "$T/y.ply" --domain sphere
 
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+report

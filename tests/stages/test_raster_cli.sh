@@ -4,19 +4,7 @@
 set -u
 BIN=$1
 MESHES=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect_exit() {  # code fragment command...
-  local code=$1 fragment=$2; shift 2
-  "$@" --quiet 2>"$T/err" >/dev/null
-  local rc=$?
-  if [ "$rc" -ne "$code" ]; then bad "$*: exit $rc, expected $code ($(cat "$T/err"))"; return; fi
-  grep -q -- "$fragment" "$T/err" || { bad "$*: message lacks '$fragment': $(cat "$T/err")"; return; }
-  ok
-}
+. "$(dirname "$0")/lib.sh"
 for m in hand mushroom; do
   "$BIN/bonnet-remesh" "$MESHES/$m.off" -o "$T/$m.ply" --target-vertices 1500 --quiet &&
     "$BIN/bonnet-conformal-map" "$T/$m.ply" -o "$T/$m.c.ply" --quiet &&
@@ -47,5 +35,4 @@ expect_exit 3 "cut.h5" "$BIN/bonnet-stack" "$T/hand.h5" "$T/cut.h5" -o "$T/y.h5"
 : >"$T/empty.h5"
 expect_exit 3 "not an HDF5 file" "$BIN/bonnet-stack" "$T/empty.h5" -o "$T/y.h5"
 [ -e "$T/y.h5" ] && bad "partial output" || ok
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+report

@@ -6,11 +6,7 @@ set -u
 BIN=$1
 MESHES=$2
 SCHEMA=$(dirname "$0")/../../schemas/manifest.schema.json
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/lib.sh"
 
 expect_reject() {  # name file fragment
   local name=$1 file=$2 fragment=$3
@@ -73,5 +69,4 @@ else
   bad "remesh of hand.off failed"
 fi
 
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+report

@@ -1,0 +1,24 @@
+# Shared helpers of the stage end-to-end scripts (sourced). Sets T (a temporary directory
+# removed on exit) and counts checks; finish with `report`.
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# expect_exit CODE FRAGMENT COMMAND...: the command (run with --quiet) exits CODE and prints
+# one stderr line containing FRAGMENT.
+expect_exit() {
+  local code=$1 fragment=$2; shift 2
+  "$@" --quiet 2>"$T/err" >/dev/null
+  local rc=$?
+  if [ "$rc" -ne "$code" ]; then bad "$*: exit $rc, expected $code ($(cat "$T/err"))"; return; fi
+  [ "$(wc -l <"$T/err")" -le 1 ] || { bad "$*: more than one stderr line"; return; }
+  grep -q -- "$fragment" "$T/err" || { bad "$*: message lacks '$fragment': $(cat "$T/err")"; return; }
+  ok
+}
+
+report() {
+  echo "$passes passed, $fails failed"
+  [ "$fails" -eq 0 ]
+}
