@@ -321,10 +321,7 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
   for (int pass = 0; pass < options.correction_passes; ++pass, side = -side)
     max_res = std::max(max_res, correct_hemisphere(L, S, side, options.overlap));
   S.rowwise().normalize();
-  if (!S.allFinite()) throw SolverError("sphere map: non-finite vertex positions");
-  const int untangled = untangle(mesh, S, Domain::kSphere);
-  if (count_flips(mesh, S, Domain::kSphere) > 0)
-    throw SolverError("sphere map: flipped triangles remain after untangling");
+  const int untangled = finish_embedding(mesh, S, Domain::kSphere, "sphere map");
   if (report) {
     report->untangled_vertices = untangled;
     report->puncture_face = puncture.idx();
@@ -418,10 +415,7 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
   max_res = std::max(max_res, harmonic_extension(L, free, X, "disk map (harmonic extension)"));
   Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
   uv.leftCols(2) = X;
-  if (!uv.allFinite()) throw SolverError("disk map: non-finite vertex positions");
-  const int untangled = untangle(mesh, uv, Domain::kDisk);
-  if (count_flips(mesh, uv, Domain::kDisk) > 0)
-    throw SolverError("disk map: flipped triangles remain after untangling");
+  const int untangled = finish_embedding(mesh, uv, Domain::kDisk, "disk map");
   if (report) {
     report->untangled_vertices = untangled;
     report->iterations = it;
@@ -429,6 +423,15 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
     report->max_residual = max_res;
   }
   return uv;
+}
+
+int finish_embedding(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain,
+                     const std::string& what) {
+  if (!uv.allFinite()) throw SolverError(what + ": non-finite vertex positions");
+  const int untangled = untangle(mesh, uv, domain);
+  if (count_flips(mesh, uv, domain) > 0)
+    throw SolverError(what + ": flipped triangles remain after untangling");
+  return untangled;
 }
 
 int count_flips(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain) {

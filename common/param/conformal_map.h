@@ -82,6 +82,10 @@ ConformalQuality conformal_quality(const Mesh& mesh, const Eigen::MatrixXd& uv, 
 /// gives up conformality only where it was already lost. Returns the vertices moved.
 int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings = 12);
 
+/// The last step of every map: throws SolverError (naming `what`) on non-finite positions,
+/// untangles, and throws if flipped triangles remain. Returns the vertices untangle() moved.
+int finish_embedding(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, const std::string& what);
+
 /// Signed orientation test per face: true if the face of uv is flipped.
 int count_flips(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain);
 

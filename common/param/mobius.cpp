@@ -66,63 +66,75 @@ Mat2c to_standard(const std::array<std::array<cd, 2>, 3>& P) {
 
 }  // namespace
 
-CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
-                              const Eigen::VectorXd& face_weights,
-                              const CenteringOptions& options) {
+namespace {
+
+// The iteration both centerings share: μ = Σ m_T c_T over the face centres (normalized to the
+// sphere when `on_sphere`), stop below the tolerance, otherwise `step(C, m, μ)` moves X.
+template <class Step>
+CenteringReport centering_loop(const Mesh& mesh, Eigen::MatrixXd& X,
+                               const Eigen::VectorXd& face_weights, const CenteringOptions& options,
+                               bool on_sphere, const char* what, const Step& step) {
   const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
   CenteringReport r;
   for (int it = 0;; ++it) {
-    const Eigen::MatrixXd C = face_centres(mesh, S, true);
+    const Eigen::MatrixXd C = face_centres(mesh, X, on_sphere);
     const Eigen::Vector3d mu = C.transpose() * m;
     if (it == 0) r.initial_mu = mu.norm();
     r.final_mu = mu.norm();
     r.iterations = it;
     if (mu.norm() < options.tolerance) return r;
     if (it == options.max_iterations)
-      throw SolverError("Möbius centering did not converge: |μ| = " + std::to_string(mu.norm()) +
-                        " after " + std::to_string(it) + " iterations");
-    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
-    for (Eigen::Index f = 0; f < C.rows(); ++f) {
-      const Eigen::Vector3d c = C.row(f).transpose();
-      D += 2 * m[f] * (Eigen::Matrix3d::Identity() - c * c.transpose());
-    }
-    Eigen::Vector3d c = -(D.transpose() * D).ldlt().solve(D.transpose() * mu);
-    const double len = c.norm();
-    if (!(len > 0)) return r;
-    c *= std::tanh(std::min(len, 2.0)) / len;
-    const double c2 = c.squaredNorm();
-    for (Eigen::Index i = 0; i < S.rows(); ++i) {
-      const Eigen::Vector3d p = S.row(i).transpose() + c;
-      S.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
-    }
+      throw SolverError(std::string(what) + " did not converge: |μ| = " +
+                        std::to_string(mu.norm()) + " after " + std::to_string(it) + " iterations");
+    if (!step(C, m, mu)) return r;
   }
+}
+
+}  // namespace
+
+CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
+                              const Eigen::VectorXd& face_weights,
+                              const CenteringOptions& options) {
+  return centering_loop(
+      mesh, S, face_weights, options, true, "Möbius centering",
+      [&](const Eigen::MatrixXd& C, const Eigen::VectorXd& m, const Eigen::Vector3d& mu) {
+        Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+        for (Eigen::Index f = 0; f < C.rows(); ++f) {
+          const Eigen::Vector3d c = C.row(f).transpose();
+          D += 2 * m[f] * (Eigen::Matrix3d::Identity() - c * c.transpose());
+        }
+        Eigen::Vector3d c = -(D.transpose() * D).ldlt().solve(D.transpose() * mu);
+        const double len = c.norm();
+        if (!(len > 0)) return false;
+        c *= std::tanh(std::min(len, 2.0)) / len;
+        const double c2 = c.squaredNorm();
+        for (Eigen::Index i = 0; i < S.rows(); ++i) {
+          const Eigen::Vector3d p = S.row(i).transpose() + c;
+          S.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
+        }
+        return true;
+      });
 }
 
 CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D,
                             const Eigen::VectorXd& face_weights, const CenteringOptions& options) {
-  const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
-  CenteringReport r;
-  for (int it = 0;; ++it) {
-    const Eigen::MatrixXd C = face_centres(mesh, D, false);
-    const Eigen::Vector3d mu = C.transpose() * m;
-    if (it == 0) r.initial_mu = mu.norm();
-    r.final_mu = mu.norm();
-    r.iterations = it;
-    if (mu.norm() < options.tolerance) return r;
-    if (it == options.max_iterations)
-      throw SolverError("disk centering did not converge: |μ| = " + std::to_string(mu.norm()));
-    // Moving a to the current centroid is a Newton-like step (the automorphism's derivative
-    // at the origin is ≈ identity for small a); damped so that |a| stays well inside.
-    cd a(mu[0], mu[1]);
-    if (std::abs(a) > 0.5) a *= 0.5 / std::abs(a);
-    for (Eigen::Index i = 0; i < D.rows(); ++i) {
-      const cd z(D(i, 0), D(i, 1));
-      cd w = (z - a) / (1.0 - std::conj(a) * z);
-      if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);  // keep the circle exact
-      D(i, 0) = w.real();
-      D(i, 1) = w.imag();
-    }
-  }
+  return centering_loop(
+      mesh, D, face_weights, options, false, "disk centering",
+      [&](const Eigen::MatrixXd&, const Eigen::VectorXd&, const Eigen::Vector3d& mu) {
+        // Moving a to the current centroid is a Newton-like step (the
+        // automorphism's derivative at 0 is ≈ identity for small a); damped
+        // so that |a| stays well inside.
+        cd a(mu[0], mu[1]);
+        if (std::abs(a) > 0.5) a *= 0.5 / std::abs(a);
+        for (Eigen::Index i = 0; i < D.rows(); ++i) {
+          const cd z(D(i, 0), D(i, 1));
+          cd w = (z - a) / (1.0 - std::conj(a) * z);
+          if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);  // keep the circle exact
+          D(i, 0) = w.real();
+          D(i, 1) = w.imag();
+        }
+        return true;
+      });
 }
 
 std::array<Eigen::Vector3d, 3> sphere_landmark_targets() {

@@ -44,9 +44,7 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step,
     normalize();
   }
   X.rowwise().normalize();
-  const int untangled = untangle(mesh, X, Domain::kSphere);
-  if (count_flips(mesh, X, Domain::kSphere) > 0)
-    throw SolverError("cmcf: flipped triangles remain");
+  const int untangled = finish_embedding(mesh, X, Domain::kSphere, "cmcf");
   if (report) {
     report->iterations = steps;
     report->max_residual = res;
