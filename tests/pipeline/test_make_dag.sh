@@ -18,6 +18,11 @@ out=$(run -j2) || bad "first make failed: $out"
 
 [ -z "$(run | stages_run)" ] && ok || bad "second make not a no-op"
 
+# A deleted output is rebuilt; it comes back byte-identical, so nothing after it reruns.
+rm -f "$T/work/conformal/hand.ply" "$T/work/conformal/hand.ply.manifest.json"
+got=$(run | stages_run)
+[ "$got" = "[conformal] hand.ply " ] && ok || bad "deleted output: reran '$got'"
+
 touch "$T/raw/hand.off"
 cp "$T/raw/mushroom.off" "$T/m.off" && cp "$T/m.off" "$T/raw/mushroom.off"
 got=$(run | stages_run)
