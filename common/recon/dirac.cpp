@@ -17,6 +17,11 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 using Trip = Eigen::Triplet<double>;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 void add_block(std::vector<Trip>& t, int i, int j, const Eigen::Matrix4d& B) {
   for (int r = 0; r < 4; ++r)
@@ -24,24 +29,34 @@ void add_block(std::vector<Trip>& t, int i, int j, const Eigen::Matrix4d& B) {
       if (B(r, c) != 0) t.emplace_back(4 * i + r, 4 * j + c, B(r, c));
 }
 
+Eigen::Vector3d edge_vector(const Mesh& mesh, HalfedgeHandle h) {
+  return to_eigen(mesh.point(mesh.to_vertex_handle(h))) -
+         to_eigen(mesh.point(mesh.from_vertex_handle(h)));
+}
+
 // E_ij of the half-edge h (in face i): 2H_e + the edge vector of h.
 Quaternion edge_quaternion(const Mesh& mesh, HalfedgeHandle h, const Eigen::VectorXd& He) {
-  const Eigen::Vector3d e = to_eigen(mesh.point(mesh.to_vertex_handle(h))) -
-                            to_eigen(mesh.point(mesh.from_vertex_handle(h)));
+  const Eigen::Vector3d e = edge_vector(mesh, h);
   return {2 * He[mesh.edge_handle(h).idx()], e[0], e[1], e[2]};
 }
 
-// The face-based Dirac operator D_f (4F x 4F, symmetric).
-SpMat dirac_operator(const Mesh& mesh, const Eigen::VectorXd& He, const Eigen::VectorXd& rho) {
+Quaternion block(const Eigen::VectorXd& x, int i) {
+  return Quaternion::from_vector(x.segment<4>(4 * i));
+}
+
+// ---------------------------------------------------------------- face operator
+
+// D_f − diag(ρ) (4F x 4F, symmetric). Boundary half-edges couple nothing.
+SpMat face_dirac(const Mesh& mesh, const Eigen::VectorXd& He, const Eigen::VectorXd& rho) {
   std::vector<Trip> t;
   t.reserve(mesh.n_faces() * 4 * 16);
   for (auto f : mesh.faces()) {
     double Hi = 0;
     for (auto h : mesh.fh_range(f)) {
-      const auto g = mesh.opposite_halfedge_handle(h);
-      const FaceHandle j = mesh.face_handle(g);
       Hi += He[mesh.edge_handle(h).idx()];
-      add_block(t, f.idx(), j.idx(), 0.5 * left_matrix(edge_quaternion(mesh, h, He)));
+      const FaceHandle j = mesh.face_handle(mesh.opposite_halfedge_handle(h));
+      if (j.is_valid())
+        add_block(t, f.idx(), j.idx(), 0.5 * left_matrix(edge_quaternion(mesh, h, He)));
     }
     add_block(t, f.idx(), f.idx(), -(Hi + rho[f.idx()]) * Eigen::Matrix4d::Identity());
   }
@@ -55,6 +70,7 @@ SpMat face_regularizer(const Mesh& mesh) {
   const Eigen::VectorXd w = cotan_weights(mesh);
   std::vector<Trip> t;
   for (auto e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
     const double we = std::max(0.0, w[e.idx()] * mesh.calc_edge_length(e));
     const int i = mesh.face_handle(mesh.halfedge_handle(e, 0)).idx();
     const int j = mesh.face_handle(mesh.halfedge_handle(e, 1)).idx();
@@ -70,9 +86,188 @@ SpMat face_regularizer(const Mesh& mesh) {
   return R;
 }
 
-// Least-squares positions from per-edge target vectors (along halfedge 0 of each edge):
-// minimize Σ w_e |x_b − x_a − ẽ_e|² with clamped cotan weights, vertex 0 fixed.
-Eigen::MatrixXd integrate_edges(const Mesh& mesh, const Eigen::MatrixXd& target) {
+// New edge vectors from per-face φ: the two faces' estimates of each edge, averaged.
+Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi, const Eigen::VectorXd& He) {
+  Eigen::MatrixXd target(mesh.n_edges(), 3);
+  for (auto e : mesh.edges()) {
+    const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+    const FaceHandle fi = mesh.face_handle(h0), fj = mesh.face_handle(h1);
+    if (!fi.is_valid() || !fj.is_valid()) {
+      // Boundary edge: only its own face sees it.
+      const auto h = fi.is_valid() ? h0 : h1;
+      const Quaternion p = block(phi, mesh.face_handle(h).idx());
+      const Eigen::Vector3d v = (p.conj() * Quaternion::imaginary(edge_vector(mesh, h)) * p).im();
+      target.row(e.idx()) = (fi.is_valid() ? v : Eigen::Vector3d(-v)).transpose();
+      continue;
+    }
+    const Quaternion pi = block(phi, fi.idx()), pj = block(phi, fj.idx());
+    const Eigen::Vector3d from_i = (pi.conj() * edge_quaternion(mesh, h0, He) * pj).im();
+    const Eigen::Vector3d from_j = (pj.conj() * edge_quaternion(mesh, h1, He) * pi).im();
+    target.row(e.idx()) = (0.5 * (from_i - from_j)).transpose();
+  }
+  return target;
+}
+
+// ---------------------------------------------------------------- vertex operator
+
+// Crane et al. 2011: the Hermitian 4V x 4V matrix of D − ρ, ρ per face (a function).
+SpMat vertex_dirac(const Mesh& mesh, const Eigen::VectorXd& rho) {
+  std::vector<Trip> t;
+  t.reserve(mesh.n_faces() * 9 * 16);
+  for (auto f : mesh.faces()) {
+    VertexHandle v[3];
+    Eigen::Vector3d p[3];
+    int k = 0;
+    for (auto w : mesh.fv_range(f)) {
+      v[k] = w;
+      p[k++] = to_eigen(mesh.point(w));
+    }
+    const double A = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    const double r = rho[f.idx()];
+    Quaternion e[3];  // edge opposite corner a, counter-clockwise
+    for (int a = 0; a < 3; ++a) e[a] = Quaternion::imaginary(p[(a + 2) % 3] - p[(a + 1) % 3]);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const Quaternion q = (-1.0 / (4 * A)) * (e[a] * e[b]) + (r / 6.0) * (e[b] - e[a]) +
+                             Quaternion::real(A * r * r / 9.0);
+        add_block(t, v[a].idx(), v[b].idx(), left_matrix(q));
+      }
+  }
+  SpMat E(4 * mesh.n_vertices(), 4 * mesh.n_vertices());
+  E.setFromTriplets(t.begin(), t.end());
+  return E;
+}
+
+// New edge vectors from per-vertex φ (linear per edge, integrated exactly).
+Eigen::MatrixXd vertex_edges(const Mesh& mesh, const Eigen::VectorXd& phi) {
+  Eigen::MatrixXd target(mesh.n_edges(), 3);
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const Quaternion a = block(phi, mesh.from_vertex_handle(h).idx());
+    const Quaternion b = block(phi, mesh.to_vertex_handle(h).idx());
+    const Quaternion x = Quaternion::imaginary(edge_vector(mesh, h));
+    const Quaternion q = (1.0 / 3.0) * (a.conj() * x * a) + (1.0 / 6.0) * (a.conj() * x * b) +
+                         (1.0 / 6.0) * (b.conj() * x * a) + (1.0 / 3.0) * (b.conj() * x * b);
+    target.row(e.idx()) = q.im().transpose();
+  }
+  return target;
+}
+
+// ---------------------------------------------------------------- shared
+
+struct EigenSolve {
+  Eigen::VectorXd phi;
+  double lambda = 0, residual = 0;
+  int iterations = 0;
+};
+
+// Smallest eigenpair of E φ = λ diag(m) φ by inverse iteration from `start` through the
+// factorization of E + shift·diag(m) (E is only semi-definite when ρ = 0).
+EigenSolve smallest_eigenvector(const SpMat& E, const Eigen::VectorXd& m, Eigen::VectorXd start,
+                                SparseCholesky& chol, bool& analyzed, const DiracOptions& o,
+                                DiracStepReport& rep) {
+  auto t0 = Clock::now();
+  const double scale = std::max(1.0, E.diagonal().cwiseAbs().mean() / m.mean());
+  SpMat K = E;
+  const double shift = 1e-10 * E.diagonal().mean() / m.mean();
+  for (int k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += shift * m[k];
+  if (!analyzed) {
+    chol.compute(K);
+    analyzed = true;
+  } else {
+    chol.factorize(K);
+  }
+  rep.factorization_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  EigenSolve s;
+  s.phi = std::move(start);
+  s.residual = INFINITY;
+  for (int it = 1; it <= o.max_inverse_iterations; ++it) {
+    s.phi = chol.solve(m.cwiseProduct(s.phi));
+    s.phi /= std::sqrt(s.phi.dot(m.cwiseProduct(s.phi)));
+    const Eigen::VectorXd Ephi = E * s.phi;
+    s.lambda = s.phi.dot(Ephi);
+    s.residual = (Ephi - s.lambda * m.cwiseProduct(s.phi)).norm() / m.cwiseProduct(s.phi).norm();
+    s.iterations = it;
+    if (s.residual <= o.eigen_tolerance * scale) break;
+  }
+  rep.solve_seconds = seconds_since(t0);
+  if (!(s.residual <= 1e-6 * scale))
+    throw SolverError("dirac: eigen solve did not converge in " +
+                      std::to_string(o.max_inverse_iterations) + " iterations (residual " +
+                      std::to_string(s.residual / scale) + ")");
+  return s;
+}
+
+struct Solvers {
+  SparseCholesky eigen{"dirac: eigen solve"};
+  bool analyzed = false;
+};
+
+// One flow step of length t from `mesh`: the new positions (not yet normalized).
+Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, double t,
+                          const DiracOptions& o, Solvers& solvers, DiracStepReport& rep) {
+  auto t0 = Clock::now();
+  const Eigen::VectorXd He = edge_mean_curvature(mesh);
+  const Eigen::VectorXd A = face_areas(mesh);
+  const Eigen::VectorXd h = mean_curvature_half_density(mesh);
+  Eigen::MatrixXd edges;
+  if (o.op == SpinOperator::Face) {
+    const int F = static_cast<int>(mesh.n_faces());
+    Eigen::VectorXd rho = t * (target_h - h).cwiseProduct(A.cwiseSqrt());
+    rho -= (rho.sum() / A.sum()) * A;
+    const SpMat D = face_dirac(mesh, He, rho);
+    double max_edge = 0;
+    for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
+    const SpMat E =
+        SpMat(D.transpose() * D) + (o.regularization * max_edge) * face_regularizer(mesh);
+    Eigen::VectorXd m(4 * F), start = Eigen::VectorXd::Zero(4 * F);
+    for (int i = 0; i < F; ++i) {
+      m.segment<4>(4 * i).setConstant(A[i]);
+      start[4 * i] = 1;
+    }
+    rep.assembly_seconds = seconds_since(t0);
+    const EigenSolve s = smallest_eigenvector(E, m, start, solvers.eigen, solvers.analyzed, o, rep);
+    rep.eigenvalue = s.lambda;
+    rep.eigen_residual = s.residual;
+    rep.inverse_iterations = s.iterations;
+    edges = face_edges(mesh, s.phi, He);
+  } else {
+    const int V = static_cast<int>(mesh.n_vertices());
+    // ρ as a function: the half-density change divided by √A, mean removed (Σ ρ A = 0).
+    Eigen::VectorXd rho = t * (target_h - h).cwiseQuotient(A.cwiseSqrt());
+    rho.array() -= rho.dot(A) / A.sum();
+    const SpMat Dv = vertex_dirac(mesh, rho);
+    const SpMat E = Dv.transpose() * Dv;  // smallest |eigenvalue| of Dv, positive semi-definite
+    Eigen::VectorXd m = Eigen::VectorXd::Ones(4 * V), start = Eigen::VectorXd::Zero(4 * V);
+    for (int i = 0; i < V; ++i) start[4 * i] = 1;
+    rep.assembly_seconds = seconds_since(t0);
+    const EigenSolve s = smallest_eigenvector(E, m, start, solvers.eigen, solvers.analyzed, o, rep);
+    rep.eigenvalue = s.lambda;
+    rep.eigen_residual = s.residual;
+    rep.inverse_iterations = s.iterations;
+    edges = vertex_edges(mesh, s.phi);
+  }
+  t0 = Clock::now();
+  Eigen::MatrixXd X = integrate_edge_vectors(mesh, edges);
+  rep.poisson_seconds = seconds_since(t0);
+  if (!X.allFinite()) throw SolverError("dirac: non-finite vertex positions");
+  return X;
+}
+
+void set_positions(Mesh& mesh, const Eigen::MatrixXd& X) {
+  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+}
+
+}  // namespace
+
+SpinOperator parse_spin_operator(const std::string& name) {
+  if (name == "face") return SpinOperator::Face;
+  if (name == "vertex") return SpinOperator::Vertex;
+  throw InvalidInputError("unknown operator '" + name + "' (face | vertex)");
+}
+
+Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& target) {
   const int n = static_cast<int>(mesh.n_vertices());
   const Eigen::VectorXd w = cotan_weights(mesh);
   const double floor = 1e-3 * w.cwiseAbs().mean();
@@ -100,12 +295,7 @@ Eigen::MatrixXd integrate_edges(const Mesh& mesh, const Eigen::MatrixXd& target)
   return X;
 }
 
-void set_positions(Mesh& mesh, const Eigen::MatrixXd& X) {
-  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
-}
-
-// Centre at the area-weighted centroid and scale to the target total area.
-void normalize(Mesh& mesh, double target_area) {
+void normalize_area(Mesh& mesh, double target_area) {
   Eigen::MatrixXd X = vertex_matrix(mesh);
   const Eigen::VectorXd a = vertex_areas(mesh);
   const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
@@ -114,106 +304,61 @@ void normalize(Mesh& mesh, double target_area) {
   set_positions(mesh, X);
 }
 
-}  // namespace
-
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
   return (mean_curvature_half_density(mesh) - target_h).squaredNorm() / target_h.squaredNorm();
 }
 
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,
-                              const DiracOptions& o) {
+                              const DiracOptions& o, const DiracProgress& progress) {
   const int F = static_cast<int>(domain.n_faces());
   if (target_h.size() != F)
     throw InvalidInputError("dirac: target h has " + std::to_string(target_h.size()) +
                             " values for " + std::to_string(F) + " faces");
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
-  for (auto h : domain.halfedges())
-    if (domain.is_boundary(h))
-      throw InvalidInputError("dirac: the face operator needs a closed mesh");
-  if (o.steps < 0 || !(o.step_length > 0) || o.max_inverse_iterations < 1)
-    throw InvalidInputError("dirac: steps >= 0, step length > 0 and iterations >= 1 are required");
+  if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
+  if (o.steps < 0 || !(o.step_length > 0) || o.max_inverse_iterations < 1 || o.max_halvings < 0 ||
+      !(o.regularization >= 0))
+    throw InvalidInputError(
+        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0 and iterations "
+        ">= 1 are required");
 
   Mesh mesh = domain;
   const double area = o.target_area > 0 ? o.target_area : face_areas(domain).sum();
-  normalize(mesh, area);
+  normalize_area(mesh, area);
   DiracResult result;
   double rw = relative_willmore(mesh, target_h);
   result.initial_relative_willmore = rw;
-  SparseCholesky chol("dirac: eigen solve");
-  bool analyzed = false;
-
-  for (int step = 0; step < o.steps; ++step) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Eigen::VectorXd He = edge_mean_curvature(mesh);
-    const Eigen::VectorXd A = face_areas(mesh);
-    const Eigen::VectorXd h = mean_curvature_half_density(mesh);
-    Eigen::VectorXd rho = o.step_length * (target_h - h).cwiseProduct(A.cwiseSqrt());
-    rho -= (rho.sum() / A.sum()) * A;
-
-    const SpMat D = dirac_operator(mesh, He, rho);
-    double max_edge = 0;
-    for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
-    const SpMat E =
-        SpMat(D.transpose() * D) + (o.regularization * max_edge) * face_regularizer(mesh);
-    Eigen::VectorXd m(4 * F);
-    for (int i = 0; i < F; ++i) m.segment<4>(4 * i).setConstant(A[i]);
-    // Shift by a tiny multiple of M: E is only semi-definite when ρ = 0.
-    const double shift = 1e-10 * E.diagonal().mean() / m.mean();
-    SpMat K = E;
-    for (int k = 0; k < 4 * F; ++k) K.coeffRef(k, k) += shift * m[k];
-    if (!analyzed) {
-      chol.compute(K);
-      analyzed = true;
-    } else {
-      chol.factorize(K);
-    }
-    // Inverse iteration from φ ≡ 1.
-    Eigen::VectorXd phi = Eigen::VectorXd::Zero(4 * F);
-    for (int i = 0; i < F; ++i) phi[4 * i] = 1;
+  Solvers solvers;
+  double t = o.step_length;
+  int halvings = 0;
+  for (int accepted = 0; accepted < o.steps;) {
+    const auto t0 = Clock::now();
     DiracStepReport rep;
-    double lambda = 0, residual = INFINITY;
-    for (int it = 1; it <= o.max_inverse_iterations; ++it) {
-      phi = chol.solve(m.cwiseProduct(phi));
-      phi /= std::sqrt(phi.dot(m.cwiseProduct(phi)));
-      const Eigen::VectorXd Ephi = E * phi;
-      lambda = phi.dot(Ephi);
-      residual = (Ephi - lambda * m.cwiseProduct(phi)).norm() / m.cwiseProduct(phi).norm();
-      rep.inverse_iterations = it;
-      if (residual <= o.eigen_tolerance * std::max(1.0, E.diagonal().cwiseAbs().mean() / m.mean()))
-        break;
-    }
-    if (!(residual <= 1e-6 * std::max(1.0, E.diagonal().cwiseAbs().mean() / m.mean())))
-      throw SolverError("dirac: eigen solve did not converge in " +
-                        std::to_string(o.max_inverse_iterations) + " iterations (residual " +
-                        std::to_string(residual) + ")");
-
-    // New edge vectors: the two faces' estimates of each edge, averaged.
-    Eigen::MatrixXd target(mesh.n_edges(), 3);
-    for (auto e : mesh.edges()) {
-      const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
-      const int i = mesh.face_handle(h0).idx(), j = mesh.face_handle(h1).idx();
-      const Quaternion pi = Quaternion::from_vector(phi.segment<4>(4 * i));
-      const Quaternion pj = Quaternion::from_vector(phi.segment<4>(4 * j));
-      const Eigen::Vector3d from_i = (pi.conj() * edge_quaternion(mesh, h0, He) * pj).im();
-      const Eigen::Vector3d from_j = (pj.conj() * edge_quaternion(mesh, h1, He) * pi).im();
-      target.row(e.idx()) = (0.5 * (from_i - from_j)).transpose();
-    }
+    rep.step_length = t;
     Mesh next = mesh;
-    set_positions(next, integrate_edges(mesh, target));
-    if (!vertex_matrix(next).allFinite()) throw SolverError("dirac: non-finite vertex positions");
-    normalize(next, area);
+    set_positions(next, spin_step(mesh, target_h, t, o, solvers, rep));
+    normalize_area(next, area);
     const double rw_next = relative_willmore(next, target_h);
     rep.relative_willmore = rw_next;
-    rep.eigenvalue = lambda;
-    rep.eigen_residual = residual;
-    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rep.accepted = rw_next < rw;
+    rep.accepted = std::isfinite(rw_next) && (rw_next < rw || !o.undo_worse_steps);
+    rep.seconds = seconds_since(t0);
     result.steps.push_back(rep);
-    if (!rep.accepted) break;  // r.W stopped decreasing: keep the previous surface
-    mesh = next;
-    rw = rw_next;
+    if (progress) progress(rep);
+    if (rep.accepted) {
+      mesh = std::move(next);
+      rw = rw_next;
+      ++accepted;
+      halvings = 0;
+      t = std::min(o.step_length, 2 * t);  // after a shortened step, try the full one again
+    } else if (halvings < o.max_halvings) {
+      t *= 0.5;  // overshoot: retry the step shorter
+      ++halvings;
+    } else {
+      break;  // r.W stopped decreasing: keep the previous surface
+    }
   }
   result.vertices = vertex_matrix(mesh);
+  result.final_relative_willmore = rw;
   return result;
 }
 

@@ -1,16 +1,26 @@
 #pragma once
-// Surface reconstruction by the regularized face-based Dirac operator (DESIGN.md §4; Ye et al.
-// 2018): a spin transformation of a domain mesh that moves its mean curvature half-density h
-// toward a target h*, in a few small steps.
+// Surface reconstruction by spin transformations that move a mesh's mean curvature
+// half-density h toward a target h*, in a few steps (DESIGN.md §4).
 //
-// Per face i a quaternion φ_i. For the half-edge e_ij of face i shared with face j,
-// E_ij = 2H_ij + e_ij (real part twice the edge's integrated mean curvature, imaginary part the
-// edge vector seen from i), (D_f φ)_i = ½ Σ_j E_ij φ_j − H_i φ_i. A step prescribes
-// ρ_i = t (h*_i − h_i) √A_i (mean removed), D̂ = D_f − diag(ρ), and takes the eigenvector of the
-// smallest eigenvalue of (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with dual-edge
-// weights, M = diag(A) ⊗ I₄, by inverse iteration through one CHOLMOD factorization. New edges
-// ẽ_ij = Im(conj(φ_i) E_ij φ_j); positions by a cotan Poisson solve; then recentre and rescale
-// to the target area.
+// Face operator (default; Ye et al. 2018, regularized as in the paper): one quaternion φ_i per
+// face. For the half-edge e_ij of face i shared with face j, E_ij = 2H_ij + e_ij, and
+// (D_f φ)_i = ½ Σ_j E_ij φ_j − H_i φ_i. A step prescribes ρ_i = t (h*_i − h_i) √A_i (mean
+// removed), D̂ = D_f − diag(ρ), and takes the eigenvector of the smallest eigenvalue of
+// (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with dual-edge weights, M = diag(A) ⊗ I₄,
+// by inverse iteration through one CHOLMOD factorization. New edges ẽ_ij = Im(conj(φ_i) E_ij φ_j).
+//
+// Vertex operator (the baseline; Crane, Pinkall, Schröder 2011): one quaternion per vertex,
+// per face E(a,b) += −e_a e_b/(4A) + ρ/6 (e_b − e_a) + A ρ²/9 with ρ = t (h* − h)/√A the change
+// of the curvature function; the eigenvector of the smallest |eigenvalue| of that Hermitian
+// matrix (inverse iteration on its square); ẽ = ⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b.
+//
+// Both: positions by a cotan Poisson solve from the edges, then recentre and rescale to the
+// target area. A step that raises r.W = Σ(h − h*)² is retried with half the step length (up to
+// max_halvings times; the next step tries the full length again) and otherwise undone, which
+// ends the flow. Boundaries are allowed (disk
+// domains): boundary edges simply couple nothing.
+#include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,37 +29,60 @@
 
 namespace bonnet {
 
+enum class SpinOperator { Face, Vertex };
+
+/// "face" / "vertex"; throws InvalidInputError otherwise.
+SpinOperator parse_spin_operator(const std::string& name);
+
 struct DiracOptions {
-  int steps = 5;                    ///< at most this many flow steps
-  double step_length = 1.0;         ///< t
+  SpinOperator op = SpinOperator::Face;
+  int steps = 5;                    ///< at most this many accepted flow steps
+  double step_length = 0.5;         ///< t, the fraction of (h* − h) one step prescribes
+  int max_halvings = 2;             ///< retries with t/2 when a step raises r.W
   double regularization = 0.25e-3;  ///< c / max|e| (paper's D_f convention; 1e-3 in Ye's 2·D_f)
   int max_inverse_iterations = 50;  ///< per step
   double eigen_tolerance = 1e-10;   ///< relative eigen-residual that ends the inverse iteration
   double target_area = 0;           ///< rescale to this total area; 0 keeps the domain's area
+  bool undo_worse_steps = true;     ///< false: keep every step even if r.W rises (experiments)
 };
 
 struct DiracStepReport {
-  double relative_willmore = 0;  ///< r.W / W after the step, r.W = Σ(h − h*)², W = Σ h*²
+  double step_length = 0;        ///< t used
+  double relative_willmore = 0;  ///< r.W / W after the step, W = Σ h*²
   double eigenvalue = 0;
   double eigen_residual = 0;  ///< ‖E φ − λ M φ‖ / ‖M φ‖
   int inverse_iterations = 0;
-  double seconds = 0;
-  bool accepted = true;  ///< false: r.W rose, the step was undone and the flow stopped
+  double seconds = 0;  ///< total; the split below
+  double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0, poisson_seconds = 0;
+  bool accepted = true;  ///< false: r.W rose and the step was undone
 };
 
 struct DiracResult {
   Eigen::MatrixXd vertices;  ///< #V x 3, same connectivity as the domain
   double initial_relative_willmore = 0;
-  std::vector<DiracStepReport> steps;
+  double final_relative_willmore = 0;
+  std::vector<DiracStepReport> steps;  ///< every attempt, accepted or not, in order
 };
 
-/// Runs the flow from `domain` (closed mesh; e.g. a spherical parameterization or a CVT mesh)
-/// toward `target_h` (#F). Throws InvalidInputError (sizes, boundary), SolverError (the eigen
-/// solve does not converge within the iteration cap, or non-finite values).
+/// Per-step callback (for progress lines): the report of the attempt just made.
+using DiracProgress = std::function<void(const DiracStepReport&)>;
+
+/// Runs the flow from `domain` (e.g. a spherical parameterization or a CVT mesh) toward
+/// `target_h` (#F). Throws InvalidInputError (sizes, non-finite target, options), SolverError
+/// (the eigen solve does not converge within the iteration cap, or non-finite values). Never
+/// returns non-finite positions.
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,
-                              const DiracOptions& options);
+                              const DiracOptions& options, const DiracProgress& progress = {});
 
 /// r.W / W between a mesh's half-density and a target.
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h);
+
+/// Positions from per-edge vectors (#E x 3, along halfedge 0 of each edge): the least-squares
+/// fit Σ w_e |x_b − x_a − ẽ_e|² with the mesh's cotan weights (clamped to a small positive
+/// floor so the system stays definite), vertex 0 at the origin.
+Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& edges);
+
+/// Recentres at the area-weighted centroid and rescales to `area`.
+void normalize_area(Mesh& mesh, double area);
 
 }  // namespace bonnet

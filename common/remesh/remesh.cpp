@@ -40,6 +40,14 @@ class Remesher {
     input_samples_ =
         sample_surface(input, 0.25 * std::min(length_guess(input, opt), mean_edge_length(input)));
     length_ = length_guess(input, opt);
+    // Per input face, the sharpest bend of its edges: where the input is that sharp, the
+    // remesh may be too (a genuine crease); elsewhere no operation may create a fold.
+    const Eigen::VectorXd theta = dihedral_angles(input);
+    input_bend_.assign(input.n_faces(), 0.0);
+    for (auto f : input.faces())
+      for (auto e : input.fe_range(f))
+        input_bend_[f.idx()] = std::max(input_bend_[f.idx()], std::abs(theta[e.idx()]));
+    bend_limit_ = opt.max_bend_degrees * M_PI / 180.0;
   }
 
   Mesh run(const RemeshProgress& progress) {
@@ -144,6 +152,77 @@ class Remesher {
     return true;
   }
 
+  using Tri = std::array<VertexHandle, 3>;
+
+  std::vector<Tri> faces_around(VertexHandle v) const {
+    std::vector<Tri> out;
+    for (auto f : mesh_.vf_range(v)) out.push_back(corners(f));
+    return out;
+  }
+
+  Tri corners(FaceHandle f) const {
+    Tri t;
+    int k = 0;
+    for (auto w : mesh_.fv_range(f)) t[k++] = w;
+    return t;
+  }
+
+  // The sharpest bend (angle between face normals) across the edges of the oriented
+  // triangles `tris`, with vertex `moved` at `p`. An edge shared within `tris` pairs its two
+  // triangles; any other edge pairs with the mesh face across it, unless that face contains
+  // `gone` (a vertex the operation removes).
+  double max_bend(const std::vector<Tri>& tris, VertexHandle moved, const Vec3& p,
+                  VertexHandle gone = VertexHandle()) const {
+    auto at = [&](VertexHandle u) { return u == moved ? p : pos(u); };
+    auto normal = [&](const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); };
+    auto bend = [](const Vec3& n1, const Vec3& n2) {
+      return std::atan2(n1.cross(n2).norm(), n1.dot(n2));
+    };
+    double worst = 0;
+    for (size_t i = 0; i < tris.size(); ++i) {
+      const Tri& t = tris[i];
+      const Vec3 n = normal(at(t[0]), at(t[1]), at(t[2]));
+      for (int k = 0; k < 3; ++k) {
+        const VertexHandle u = t[k], w = t[(k + 1) % 3];
+        bool paired = false;
+        for (size_t j = 0; j < tris.size() && !paired; ++j) {
+          const Tri& s = tris[j];
+          for (int m = 0; m < 3 && !paired; ++m)
+            if (s[m] == w && s[(m + 1) % 3] == u) {
+              paired = true;
+              if (j > i) worst = std::max(worst, bend(n, normal(at(s[0]), at(s[1]), at(s[2]))));
+            }
+        }
+        if (paired) continue;
+        const auto h = mesh_.find_halfedge(w, u);
+        if (!h.is_valid() || mesh_.is_boundary(h)) continue;
+        const VertexHandle x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+        if (x == gone || x == moved) continue;
+        worst = std::max(worst, bend(n, normal(at(w), at(u), at(x))));
+      }
+    }
+    return worst;
+  }
+
+  // The bend an operation near p may reach: the global limit, or the input's own sharpness.
+  double bend_allowed(const Vec3& p) const {
+    return std::max(bend_limit_, input_bend_[tree_.closest(p).face]);
+  }
+
+  // Does replacing the triangles `before` by `after` keep bends within what is allowed at
+  // p, or at least not make the sharpest one sharper? (Folds make h = tan(θ/2)·… explode.)
+  bool bends_ok(const std::vector<Tri>& before, const std::vector<Tri>& after, VertexHandle moved,
+                const Vec3& p, VertexHandle gone = VertexHandle()) const {
+    const double now = max_bend(after, moved, p, gone);
+    if (now <= bend_limit_) return true;
+    return now <= std::max(max_bend(before, VertexHandle(), Vec3::Zero()), bend_allowed(p));
+  }
+
+  bool move_keeps_bends(VertexHandle v, const Vec3& p) const {
+    const auto fan = faces_around(v);
+    return bends_ok(fan, fan, v, p);
+  }
+
   // Triangles around v, with v moved to p, skipping faces that also contain `skip`.
   void moved_fan(VertexHandle v, const Vec3& p, VertexHandle skip,
                  std::vector<std::array<Vec3, 3>>& out) const {
@@ -199,7 +278,7 @@ class Remesher {
     const Vec3 mid = 0.5 * (pos(mesh_.from_vertex_handle(h)) + pos(mesh_.to_vertex_handle(h)));
     const VertexHandle v = mesh_.split(e, to_openmesh(mid));
     const Vec3 q = project(v, mid);
-    if (move_ok(v, q)) set_pos(v, q);
+    if (move_ok(v, q) && move_keeps_bends(v, q)) set_pos(v, q);
   }
 
   // Chooses the halfedge to collapse (from -> to) so that boundaries stay in place.
@@ -233,6 +312,18 @@ class Remesher {
     moved_fan(from, target, to, tris);
     moved_fan(to, target, from, tris);
     if (!stays_close(tris, {pos(from), pos(to)})) return false;
+    // The fan after the collapse: `from` relabelled `to`, the two faces on the edge gone.
+    std::vector<Tri> before = faces_around(from), after;
+    for (auto f : mesh_.vf_range(to)) {
+      const Tri t = corners(f);
+      if (std::find(t.begin(), t.end(), from) == t.end()) before.push_back(t);
+    }
+    for (const Tri& t : before) {
+      Tri r = t;
+      for (auto& w : r) w = w == from ? to : w;
+      if (std::count(r.begin(), r.end(), to) == 1) after.push_back(r);
+    }
+    if (!bends_ok(before, after, to, target, from)) return false;
     mesh_.collapse(h);
     set_pos(to, target);
     const Vec3 q = project(to, target);
@@ -265,8 +356,14 @@ class Remesher {
     const Vec3 n1 = (d - c).cross(a - c);  // face (c, d, a)
     const Vec3 n2 = (c - d).cross(b - d);  // face (d, c, b)
     const double tol = 0.2;
-    return n1.dot(n_old) > tol * n1.norm() * n_old.norm() &&
-           n2.dot(n_old) > tol * n2.norm() * n_old.norm() && n1.dot(n2) > 0;
+    if (!(n1.dot(n_old) > tol * n1.norm() * n_old.norm() &&
+          n2.dot(n_old) > tol * n2.norm() * n_old.norm() && n1.dot(n2) > 0))
+      return false;
+    const auto va = mesh_.to_vertex_handle(h0), vb = mesh_.to_vertex_handle(h1);
+    const auto vc = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
+    const auto vd = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1));
+    return bends_ok({{vb, va, vc}, {va, vb, vd}}, {{vc, vd, va}, {vd, vc, vb}}, VertexHandle(),
+                    0.5 * (c + d));
   }
 
   void flip_edges() {
@@ -309,7 +406,7 @@ class Remesher {
     for (auto v : mesh_.vertices()) {
       if (locked(v)) continue;
       const Vec3 q = project(v, next[v.idx()]);
-      if (move_ok(v, q) && move_keeps_shape(v, q)) set_pos(v, q);
+      if (move_ok(v, q) && move_keeps_shape(v, q) && move_keeps_bends(v, q)) set_pos(v, q);
     }
   }
 
@@ -478,7 +575,9 @@ class Remesher {
       if (near) continue;
       picked.push_back(s);
       const VertexHandle v = insert_vertex_near(FaceHandle(tree.closest(s).face), s);
-      if (!v.is_valid() || !move_ok(v, s)) continue;
+      // Pins reproduce tips the input has, so they may bend up to twice the limit.
+      if (!v.is_valid() || !move_ok(v, s) || max_bend(faces_around(v), v, s) > 2 * bend_limit_)
+        continue;
       set_pos(v, s);
       mesh_.property(locked_, v) = true;
       ++inserted;
@@ -559,6 +658,8 @@ class Remesher {
   double guard_tolerance_;
   Eigen::MatrixXd input_samples_;
   OpenMesh::VPropHandleT<bool> locked_;
+  std::vector<double> input_bend_;
+  double bend_limit_;
 };
 
 }  // namespace

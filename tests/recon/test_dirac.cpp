@@ -56,6 +56,7 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
       align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
   const Mesh sphere = mesh_from_matrices(S, face_matrix(m));
   DiracOptions o;
+  o.step_length = 1;
   o.target_area = face_areas(m).sum();
   const DiracResult r = dirac_reconstruct(sphere, h, o);
   REQUIRE(!r.steps.empty());
