@@ -24,6 +24,8 @@ add_library(bonnet_common STATIC
   raster/icosphere_grid.cpp
   raster/disk_grid.cpp
   recon/dirac.cpp
+  recon/cvt.cpp
+  eval/metrics.cpp
   raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC
@@ -39,4 +41,5 @@ target_link_libraries(bonnet_common PUBLIC
   CLI11::CLI11
   nanoflann::nanoflann
   ${HDF5_C_LIBRARIES}
-  ${CHOLMOD_LIBRARY})
+  ${CHOLMOD_LIBRARY}
+  qhull_r)

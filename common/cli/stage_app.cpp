@@ -110,10 +110,12 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
     body(run_);
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     m.peak_rss_mib = peak_rss_mib();
-    run_.outputs.commit(m);
     char took[64];
     std::snprintf(took, sizeof(took), " (%.2f s, peak %.0f MiB)", m.wall_time_s, m.peak_rss_mib);
-    Log::info("wrote " + run_.outputs.manifest_path() + took);
+    if (!run_.output.empty()) {  // an optional output (evaluate) may be left out
+      run_.outputs.commit(m);
+      Log::info("wrote " + run_.outputs.manifest_path() + took);
+    }
   } catch (const InvalidInputError& e) {
     return error(kExitInvalidInput, e.what());
   } catch (const SolverError& e) {

@@ -1,0 +1,179 @@
+#include "eval/metrics.h"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "geometry/curvature.h"
+#include "geometry/quality.h"
+#include "geometry/triangle_tree.h"
+
+namespace bonnet {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+Eigen::RowVector3d area_centroid(const Mesh& m) {
+  const Eigen::VectorXd a = vertex_areas(m);
+  return (a.asDiagonal() * vertex_matrix(m)).colwise().sum() / a.sum();
+}
+
+double rms_radius(const Eigen::MatrixXd& X) { return std::sqrt(X.rowwise().squaredNorm().mean()); }
+
+// Rotation R (no reflection) minimizing Σ |R x_i − y_i|².
+Eigen::Matrix3d best_rotation(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Y.transpose() * X, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+Eigen::Matrix3d pca_frame(const Eigen::MatrixXd& X) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(X.transpose() * X);
+  Eigen::Matrix3d E = es.eigenvectors();
+  if (E.determinant() < 0) E.col(0) *= -1;
+  return E;
+}
+
+// Mean squared distance of points to a surface, and the nearest points.
+double closest_all(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::MatrixXd* Q) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const auto hit = tree.closest(P.row(i).transpose());
+    s += hit.squared_distance;
+    if (Q) Q->row(i) = hit.point.transpose();
+  }
+  return s / static_cast<double>(P.rows());
+}
+
+// ICP of points P (moved by R) onto surface `tree`; returns the refined R.
+Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Matrix3d R, int iterations,
+                    double* error) {
+  Eigen::MatrixXd Q(P.rows(), 3);
+  double e = 0;
+  for (int it = 0; it < iterations; ++it) {
+    const Eigen::MatrixXd RP = P * R.transpose();
+    e = closest_all(tree, RP, &Q);
+    R = best_rotation(P, Q);
+  }
+  if (error) *error = closest_all(tree, P * R.transpose(), nullptr);
+  (void)e;
+  return R;
+}
+
+struct Aligned {
+  Eigen::MatrixXd B;  // B's vertices in A's frame (A centred)
+  Eigen::MatrixXd A;  // A's vertices, centred
+  double scale = 1;
+  bool same = false;
+};
+
+Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
+  Aligned r;
+  r.A = vertex_matrix(a).rowwise() - area_centroid(a);
+  Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_centroid(b);
+  r.scale = rms_radius(r.A) / rms_radius(B);
+  B *= r.scale;
+  r.same = a.n_vertices() == b.n_vertices() && a.n_faces() == b.n_faces() &&
+           face_matrix(a) == face_matrix(b);
+  if (r.same) {
+    r.B = B * best_rotation(B, r.A).transpose();
+    return r;
+  }
+  const TriangleTree tree(r.A, face_matrix(a));
+  // A subsample of B's vertices drives the rotation search.
+  const Eigen::Index stride = std::max<Eigen::Index>(1, B.rows() / 1500);
+  Eigen::MatrixXd S((B.rows() + stride - 1) / stride, 3);
+  for (Eigen::Index i = 0, k = 0; i < B.rows(); i += stride) S.row(k++) = B.row(i);
+  const Eigen::Matrix3d FA = pca_frame(r.A), FB = pca_frame(B);
+  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
+  double best_err = INFINITY;
+  // The 24 proper signed permutations.
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& p : perms)
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+      for (int k = 0; k < 3; ++k) P(p[k], k) = (signs >> k & 1) ? -1 : 1;
+      if (P.determinant() < 0) continue;
+      const Eigen::Matrix3d R0 = FA * P * FB.transpose();
+      double err;
+      const Eigen::Matrix3d R = icp(tree, S, R0, 4, &err);
+      if (err < best_err) {
+        best_err = err;
+        best = R;
+      }
+    }
+  best = icp(tree, S, best, o.icp_iterations, nullptr);
+  r.B = B * best.transpose();
+  return r;
+}
+
+}  // namespace
+
+Eigen::MatrixXd aligned_vertices(const Mesh& a, const Mesh& b, const EvalOptions& o) {
+  return align(a, b, o).B.rowwise() + area_centroid(a);
+}
+
+ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& o) {
+  const Aligned al = align(a, b, o);
+  ShapeMetrics m;
+  m.same_connectivity = al.same;
+  m.alignment = al.same ? "procrustes" : "pca+icp";
+  m.scale = al.scale;
+  const Mesh A = mesh_from_matrices(al.A, face_matrix(a));
+  const Mesh B = mesh_from_matrices(al.B, face_matrix(b));
+  const double diag = bounding_box_diagonal(A);
+  const double spacing = std::sqrt(face_areas(A).sum() / o.samples);
+  const Eigen::MatrixXd SA = sample_surface(A, spacing), SB = sample_surface(B, spacing);
+  const TriangleTree ta(A), tb(B);
+  auto directed = [](const TriangleTree& t, const Eigen::MatrixXd& P, double& mean, double& mean2,
+                     double& mx) {
+    mean = mean2 = mx = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const double d2 = t.closest(P.row(i).transpose()).squared_distance;
+      mean += std::sqrt(d2);
+      mean2 += d2;
+      mx = std::max(mx, std::sqrt(d2));
+    }
+    mean /= static_cast<double>(P.rows());
+    mean2 /= static_cast<double>(P.rows());
+  };
+  double m1, m2, x1, n1, n2, x2;
+  directed(tb, SA, m1, n1, x1);
+  directed(ta, SB, m2, n2, x2);
+  m.chamfer_l1 = 0.5 * (m1 + m2) / diag;
+  m.chamfer_l2 = 0.5 * (n1 + n2) / (diag * diag);
+  m.hausdorff = std::max(x1, x2) / diag;
+  if (al.same) {
+    const Eigen::VectorXd ha = mean_curvature_half_density(a), hb = mean_curvature_half_density(b);
+    m.willmore_difference = (ha - hb).squaredNorm();
+    m.relative_willmore = m.willmore_difference / ha.squaredNorm();
+  }
+  m.area_log_std_a = log_area_std(face_areas(a));
+  m.area_log_std_b = log_area_std(face_areas(b));
+  return m;
+}
+
+nlohmann::json to_json(const ShapeMetrics& m) {
+  nlohmann::json j = {
+      {"alignment", m.alignment},
+      {"same_connectivity", m.same_connectivity},
+      {"chamfer_l1", m.chamfer_l1},
+      {"chamfer_l2", m.chamfer_l2},
+      {"hausdorff", m.hausdorff},
+      {"area_log_std_reference", m.area_log_std_a},
+      {"area_log_std", m.area_log_std_b},
+      {"scale_applied", m.scale},
+      {"note",
+       "after centring, RMS-radius scaling and rigid alignment of B onto A; distances relative "
+       "to A's bounding-box diagonal; CD-L1 = (mean NN A->B + B->A)/2, CD-L2 the squared "
+       "variant / diag^2"}};
+  if (m.same_connectivity) {
+    j["relative_willmore"] = m.relative_willmore;
+    j["willmore_difference"] = m.willmore_difference;
+  }
+  return j;
+}
+
+}  // namespace bonnet

@@ -1,0 +1,39 @@
+#pragma once
+// Reconstruction metrics (DESIGN.md §11), always after alignment: both shapes are centred
+// (area-weighted), B is scaled to A's RMS radius, and B is rotated onto A — by Procrustes on
+// the vertices when the connectivity matches, otherwise by the best of the 24 axis-aligned
+// rotations between the PCA frames followed by ICP. No reflections: a mirrored result is an
+// orientation bug and must show as a large distance. Distances are relative to A's (the
+// reference's) bounding-box diagonal.
+#include <nlohmann/json.hpp>
+
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+struct EvalOptions {
+  int samples = 20000;     ///< about this many surface samples per mesh
+  int icp_iterations = 30;
+};
+
+struct ShapeMetrics {
+  bool same_connectivity = false;
+  std::string alignment;            ///< "procrustes" or "pca+icp"
+  double chamfer_l1 = 0;            ///< ½(mean NN A→B + B→A) / diag
+  double chamfer_l2 = 0;            ///< ½(mean NN² A→B + B→A) / diag²
+  double hausdorff = 0;             ///< max of the directed maxima / diag
+  double relative_willmore = -1;    ///< Σ(h_A − h_B)² / Σ h_A² (same connectivity), else −1
+  double willmore_difference = -1;  ///< r.W = Σ(h_A − h_B)² (same connectivity), else −1
+  double area_log_std_a = 0, area_log_std_b = 0;  ///< std log(A_i/Ā) of each mesh
+  double scale = 1;                 ///< factor applied to B to match A's RMS radius
+};
+
+/// A is the reference (e.g. the remeshed input), B the reconstruction.
+ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& options = {});
+
+/// B's vertices (#V x 3) after the alignment evaluate_shapes uses (for pictures side by side).
+Eigen::MatrixXd aligned_vertices(const Mesh& a, const Mesh& b, const EvalOptions& options = {});
+
+nlohmann::json to_json(const ShapeMetrics& m);
+
+}  // namespace bonnet

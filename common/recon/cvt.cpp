@@ -1,0 +1,294 @@
+#include "recon/cvt.h"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include "core/errors.h"
+#include "mesh/primitives.h"
+
+namespace bonnet {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Convex hull facets (triangulated) of 3D points, as point indices.
+std::vector<std::array<int, 3>> convex_hull(const Eigen::MatrixXd& P, std::vector<Vec3>* normals) {
+  const int n = static_cast<int>(P.rows());
+  std::vector<coordT> coords(3 * static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) coords[3 * i + k] = P(i, k);
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  qh_zero(qh, stderr);
+  char flags[] = "qhull Qt";
+  const int code = qh_new_qhull(qh, 3, n, coords.data(), False, flags, nullptr, stderr);
+  std::vector<std::array<int, 3>> tris;
+  if (code == 0) {
+    facetT* facet;
+    vertexT *vertex, **vertexp;
+    FORALLfacets {
+      std::array<int, 3> t{};
+      int k = 0;
+      FOREACHvertex_(facet->vertices) {
+        if (k < 3) t[k] = qh_pointid(qh, vertex->point);
+        ++k;
+      }
+      if (k != 3) continue;
+      tris.push_back(t);
+      if (normals) normals->push_back(Vec3(facet->normal[0], facet->normal[1], facet->normal[2]));
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong, totlong;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (code != 0) throw SolverError("cvt: Qhull failed (code " + std::to_string(code) + ")");
+  return tris;
+}
+
+// Uniform double in [0, 1) from 53 random bits (the same on every platform, unlike
+// std::uniform_real_distribution).
+double uniform(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
+
+bool is_sphere(const Representation& rep) { return rep.domain == "sphere"; }
+
+// Density m·𝔡 and h at points of the domain (disk points are clamped into the disk).
+Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
+  if (!is_sphere(rep))
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const double r = P.row(i).head<2>().norm();
+      if (r > 1 - 1e-9) P.row(i).head<2>() *= (1 - 1e-9) / r;
+      P(i, 2) = 0;
+    }
+  return lookup(rep, P);
+}
+
+struct Accumulator {
+  Eigen::MatrixXd sum;
+  Eigen::VectorXd weight;
+  // Adds the density-weighted triangle (v1, v2, v3) with densities d to site p; `n` the
+  // direction that makes its area positive.
+  void add(int p, const Vec3& v1, const Vec3& v2, const Vec3& v3, double d1, double d2, double d3,
+           const Vec3& n) {
+    const double A = 0.5 * (v2 - v1).cross(v3 - v1).dot(n);
+    const double ds = d1 + d2 + d3;
+    const double w = ds / 3.0 * A;
+    const Vec3 c = ((2 * d1 + d2 + d3) * v1 + (d1 + 2 * d2 + d3) * v2 + (d1 + d2 + 2 * d3) * v3) /
+                   (4 * ds);
+    sum.row(p) += w * c.transpose();
+    weight[p] += w;
+  }
+};
+
+Vec3 circumcentre_2d(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double d = 2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+  const double a2 = a.head<2>().squaredNorm(), b2 = b.head<2>().squaredNorm(),
+               c2 = c.head<2>().squaredNorm();
+  return {(a2 * (b.y() - c.y()) + b2 * (c.y() - a.y()) + c2 * (a.y() - b.y())) / d,
+          (a2 * (c.x() - b.x()) + b2 * (a.x() - c.x()) + c2 * (b.x() - a.x())) / d, 0.0};
+}
+
+// One Lloyd iteration: new sites (first n rows of P are the sites; on the disk the rest are
+// their reflections). Returns the moved sites.
+Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sites, double m) {
+  const int n = static_cast<int>(sites.rows());
+  const bool sphere = is_sphere(rep);
+  Eigen::MatrixXd P = sites;
+  Eigen::MatrixXi T;
+  std::vector<int> origin(n);
+  for (int i = 0; i < n; ++i) origin[i] = i;
+  if (sphere) {
+    T = spherical_delaunay(P);
+  } else {
+    // Reflect points near the circle so that boundary cells are bounded.
+    const double spacing = std::sqrt(M_PI / n);
+    std::vector<int> near;  // reflected point n + k mirrors site near[k]
+    for (int i = 0; i < n; ++i)
+      if (P.row(i).head<2>().norm() > 1 - 3 * spacing) near.push_back(i);
+    P.conservativeResize(n + static_cast<Eigen::Index>(near.size()), 3);
+    for (size_t k = 0; k < near.size(); ++k) {
+      const Eigen::RowVector3d p = sites.row(near[k]);
+      P.row(n + static_cast<Eigen::Index>(k)) = p / std::max(p.squaredNorm(), 1e-12);
+    }
+    T = planar_delaunay(P.leftCols<2>());
+    origin.insert(origin.end(), near.begin(), near.end());
+  }
+  // Circumcentres and densities.
+  Eigen::MatrixXd C(T.rows(), 3);
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    const Vec3 a = P.row(T(t, 0)), b = P.row(T(t, 1)), c = P.row(T(t, 2));
+    C.row(t) = sphere ? Vec3((b - a).cross(c - a).normalized()) : circumcentre_2d(a, b, c);
+  }
+  const Eigen::VectorXd dP = m * values_at(rep, P.topRows(n)).col(1).array().exp();
+  const Eigen::VectorXd dC = m * values_at(rep, C).col(1).array().exp();
+  auto density = [&](int i) { return dP[origin[i]]; };  // a reflection has its site's density
+  Accumulator acc{Eigen::MatrixXd::Zero(n, 3), Eigen::VectorXd::Zero(n)};
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    const Vec3 c = C.row(t);
+    for (int k = 0; k < 3; ++k) {
+      const int p = T(t, k), q = T(t, (k + 1) % 3), r = T(t, (k + 2) % 3);
+      if (p >= n) continue;
+      const Vec3 vp = P.row(p), vq = P.row(q), vr = P.row(r);
+      const Vec3 mq = 0.5 * (vp + vq), mr = 0.5 * (vp + vr);
+      const double dp = dP[p], dq = 0.5 * (dp + density(q)), dr = 0.5 * (dp + density(r));
+      const Vec3 nrm = sphere ? Vec3(vp) : Vec3::UnitZ();
+      // The part of p's cell inside triangle t: (p, m_pq, c) and (p, c, m_pr).
+      acc.add(p, vp, mq, c, dp, dq, dC[t], nrm);
+      acc.add(p, vp, c, mr, dp, dC[t], dr, nrm);
+    }
+  }
+  Eigen::MatrixXd next = sites;
+  for (int i = 0; i < n; ++i) {
+    if (!(acc.weight[i] > 0)) continue;
+    Vec3 c = acc.sum.row(i).transpose() / acc.weight[i];
+    if (sphere) {
+      c.normalize();
+    } else {
+      c.z() = 0;
+      const double r = c.head<2>().norm();
+      if (r > 1 - 1e-6) c.head<2>() *= (1 - 1e-6) / r;
+    }
+    if (c.allFinite()) next.row(i) = c.transpose();
+  }
+  return next;
+}
+
+}  // namespace
+
+Eigen::MatrixXi spherical_delaunay(const Eigen::MatrixXd& points) {
+  const auto tris = convex_hull(points, nullptr);
+  Eigen::MatrixXi T(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    std::array<int, 3> f = tris[t];
+    const Vec3 a = points.row(f[0]), b = points.row(f[1]), c = points.row(f[2]);
+    if ((b - a).cross(c - a).dot(a + b + c) < 0) std::swap(f[1], f[2]);
+    T.row(static_cast<Eigen::Index>(t)) << f[0], f[1], f[2];
+  }
+  return T;
+}
+
+Eigen::MatrixXi planar_delaunay(const Eigen::MatrixXd& points) {
+  // Lower convex hull of the points lifted to the paraboloid z = x² + y².
+  Eigen::MatrixXd L(points.rows(), 3);
+  L.leftCols<2>() = points.leftCols<2>();
+  L.col(2) = points.leftCols<2>().rowwise().squaredNorm();
+  std::vector<Vec3> normals;
+  const auto tris = convex_hull(L, &normals);
+  std::vector<std::array<int, 3>> lower;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    if (!(normals[t].z() < 0)) continue;
+    std::array<int, 3> f = tris[t];
+    const Eigen::Vector2d a = points.row(f[0]).head<2>(), b = points.row(f[1]).head<2>(),
+                          c = points.row(f[2]).head<2>();
+    const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    if (cross == 0) continue;
+    if (cross < 0) std::swap(f[1], f[2]);
+    lower.push_back(f);
+  }
+  Eigen::MatrixXi T(static_cast<Eigen::Index>(lower.size()), 3);
+  for (size_t t = 0; t < lower.size(); ++t)
+    T.row(static_cast<Eigen::Index>(t)) << lower[t][0], lower[t][1], lower[t][2];
+  return T;
+}
+
+CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o) {
+  if (o.iterations < 0 || !(o.density_scale > 0) || !(o.tolerance >= 0))
+    throw InvalidInputError("cvt: iterations >= 0, density scale > 0 and tolerance >= 0 required");
+  const bool sphere = is_sphere(rep);
+  const double m = o.density_scale;
+
+  // Integration mesh of the domain and the expected point count per face.
+  const Mesh grid = sphere ? icosphere(5) : disk(96);
+  const Eigen::MatrixXd GV = vertex_matrix(grid);
+  const Eigen::MatrixXi GF = face_matrix(grid);
+  Eigen::MatrixXd centres(GF.rows(), 3);
+  Eigen::VectorXd area(GF.rows());
+  for (Eigen::Index f = 0; f < GF.rows(); ++f) {
+    const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
+    area[f] = 0.5 * (b - a).cross(c - a).norm();
+    Vec3 g = (a + b + c) / 3.0;
+    centres.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
+  }
+  area *= (sphere ? 4 * M_PI : M_PI) / area.sum();  // the flat faces under-cover the domain
+  const Eigen::VectorXd expected =
+      m * values_at(rep, centres).col(1).array().exp().matrix().cwiseProduct(area);
+  CvtResult res;
+  res.expected_points = expected.sum();
+  if (!std::isfinite(res.expected_points) || res.expected_points < o.min_points ||
+      res.expected_points > o.max_points)
+    throw InvalidInputError("cvt: the density gives " + std::to_string(res.expected_points) +
+                            " points, outside [" + std::to_string(o.min_points) + ", " +
+                            std::to_string(o.max_points) + "]");
+
+  // Random samples, deterministic given the seed.
+  std::mt19937_64 gen(o.seed);
+  std::vector<Vec3> samples;
+  samples.reserve(static_cast<size_t>(res.expected_points * 1.1) + 16);
+  for (Eigen::Index f = 0; f < GF.rows(); ++f) {
+    const double x = expected[f];
+    const int count = static_cast<int>(std::floor(x)) + (uniform(gen) < x - std::floor(x) ? 1 : 0);
+    const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
+    for (int k = 0; k < count; ++k) {
+      double u = uniform(gen), v = uniform(gen);
+      if (u + v > 1) {
+        u = 1 - u;
+        v = 1 - v;
+      }
+      Vec3 p = a + u * (b - a) + v * (c - a);
+      samples.push_back(sphere ? Vec3(p.normalized()) : p);
+    }
+  }
+  Eigen::MatrixXd P(static_cast<Eigen::Index>(samples.size()), 3);
+  for (size_t i = 0; i < samples.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = samples[i];
+  const int n = static_cast<int>(P.rows());
+  const double spacing = std::sqrt((sphere ? 4 * M_PI : M_PI) / n);
+
+  for (int it = 0; it < o.iterations; ++it) {
+    const Eigen::MatrixXd next = lloyd_step(rep, P, m);
+    res.last_move = (next - P).rowwise().norm().mean() / spacing;
+    P = next;
+    res.iterations = it + 1;
+    if (res.last_move <= o.tolerance) break;
+  }
+  res.converged = res.last_move <= o.tolerance;
+
+  const Eigen::MatrixXi T = sphere ? spherical_delaunay(P) : planar_delaunay(P.leftCols<2>());
+  if (!sphere) P.col(2).setZero();
+  res.mesh = mesh_from_matrices(P, T);
+  // Target h at face centroids, rescaled for the density realized; area shares ∝ 𝔡·Ã.
+  const Eigen::Index F = T.rows();
+  Eigen::MatrixXd fc(F, 3);
+  Eigen::VectorXd fa(F);
+  double min_angle = M_PI;
+  int good = 0;
+  for (Eigen::Index f = 0; f < F; ++f) {
+    const Vec3 a = P.row(T(f, 0)), b = P.row(T(f, 1)), c = P.row(T(f, 2));
+    const Vec3 g = (a + b + c) / 3.0;
+    fc.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
+    fa[f] = 0.5 * (b - a).cross(c - a).norm();
+    const Vec3 p[3] = {a, b, c};
+    double worst = M_PI;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)));
+    }
+    min_angle = std::min(min_angle, worst);
+    good += worst >= 25 * M_PI / 180 ? 1 : 0;
+  }
+  const Eigen::MatrixXd vals = values_at(rep, fc);
+  const double nominal_faces = 2.0 * static_cast<double>(rep.vertex_count);
+  const double h_scale = std::sqrt(nominal_faces / static_cast<double>(F));
+  res.target_h = vals.col(0) * h_scale;
+  const Eigen::VectorXd w = vals.col(1).array().exp().matrix().cwiseProduct(fa);
+  res.target_area = w * (rep.surface_area / w.sum());
+  res.min_angle_deg = min_angle * 180 / M_PI;
+  res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
+  return res;
+}
+
+}  // namespace bonnet

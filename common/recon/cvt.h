@@ -1,0 +1,54 @@
+#pragma once
+// Domain meshes from a representation by density-weighted centroidal Voronoi tessellation
+// (the `cvt` stage; DESIGN.md §8, paper appendix "CVT").
+//
+// Points are sampled with n_i = m·𝔡_i·Ã_i per face of a fine integration mesh of the domain
+// (icosphere level 6 on the sphere, a 96-ring disk), then moved by density-weighted Lloyd
+// iterations. Voronoi cells come from the Delaunay triangulation: the convex hull of the points
+// (Qhull) on the sphere; on the disk the lower hull of the lifted points, with the points near
+// the boundary reflected across the unit circle so boundary cells stay bounded. A cell is split
+// into triangles (site, circumcentre, next circumcentre); each has weighted area
+// (𝔡₁+𝔡₂+𝔡₃)/3·A and centroid ((2𝔡₁+𝔡₂+𝔡₃)v₁ + …)/(4Σ𝔡). The output mesh is the Delaunay
+// triangulation of the final points with, per face, the target h looked up at its centroid
+// (scaled by 1/√m for --density-scale m) and the face's share of the surface area.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+#include "raster/representation.h"
+
+namespace bonnet {
+
+struct CvtOptions {
+  int iterations = 10;          ///< Lloyd iteration cap
+  double tolerance = 1e-4;      ///< stop when the mean site move / mean spacing is below this
+  double density_scale = 1.0;   ///< m: multiplies the density, divides h by √m
+  uint64_t seed = 0;            ///< sampling seed
+  int64_t min_points = 100;     ///< fewer expected points -> InvalidInputError
+  int64_t max_points = 1000000; ///< more expected points -> InvalidInputError
+};
+
+struct CvtResult {
+  Mesh mesh;                      ///< on the unit sphere or in the unit disk (z = 0)
+  Eigen::VectorXd target_h;       ///< #F, from the tensor
+  Eigen::VectorXd target_area;    ///< #F, the surface area each face stands for (sums to it)
+  int iterations = 0;             ///< Lloyd iterations done
+  double last_move = 0;           ///< mean site move / mean spacing of the last iteration
+  bool converged = false;         ///< last_move <= tolerance
+  double expected_points = 0;     ///< m·∫𝔡 dA
+  double min_angle_deg = 0, fraction_min_angle_ge_25 = 0;
+};
+
+/// Throws InvalidInputError (point count out of range, bad options), SolverError (Qhull).
+CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& options);
+
+/// Delaunay triangles of points on the unit sphere (#N x 3): the convex hull, oriented outward.
+/// Throws SolverError if Qhull fails.
+Eigen::MatrixXi spherical_delaunay(const Eigen::MatrixXd& points);
+
+/// Delaunay triangles of planar points (#N x 2), counter-clockwise.
+Eigen::MatrixXi planar_delaunay(const Eigen::MatrixXd& points);
+
+}  // namespace bonnet

@@ -1,0 +1,46 @@
+// bonnet-cvt REP.h5 -o DOMAIN.ply [--iterations 10] [--seed S] [--density-scale m]
+// A domain mesh from a representation: density-sampled points, density-weighted Lloyd
+// iterations, Delaunay triangulation; see common/recon/cvt.h. The output carries face fields
+// "h" (target half-density) and "target_area" (the surface area each face stands for), which
+// bonnet-dirac-reconstruct reads.
+#include "cli/stage_app.h"
+#include "mesh/io.h"
+#include "raster/representation.h"
+#include "recon/cvt.h"
+
+int main(int argc, char** argv) {
+  using namespace bonnet;
+  StageApp app("cvt", "Density-weighted CVT domain mesh from a representation tensor");
+  std::string input;
+  CvtOptions opt;
+  app.input("input", input, "representation (.h5) from rasterize-to-icosphere or sample");
+  app.param("--iterations", opt.iterations, "Lloyd iteration cap");
+  app.param("--tolerance", opt.tolerance, "stop when mean site move / spacing is below this");
+  app.param("--density-scale", opt.density_scale, "m: multiplies the density, divides h by sqrt(m)");
+  app.param("--min-points", opt.min_points, "fewer expected points is an error");
+  app.param("--max-points", opt.max_points, "more expected points is an error");
+
+  return app.run(argc, argv, [&](StageRun& run) {
+    const Representation rep = read_representation(input);
+    run.add_input(input);
+    opt.seed = run.seed;
+    const CvtResult r = cvt_from_representation(rep, opt);
+    MeshFields fields;
+    fields.set_face("h", std::vector<double>(r.target_h.data(),
+                                             r.target_h.data() + r.target_h.size()));
+    fields.set_face("target_area", std::vector<double>(r.target_area.data(),
+                                                       r.target_area.data() + r.target_area.size()));
+    write_ply(run.outputs.stage(run.output), r.mesh, fields);
+    run.manifest.quality = {{"domain", rep.domain},
+                            {"expected_points", r.expected_points},
+                            {"vertices", r.mesh.n_vertices()},
+                            {"faces", r.mesh.n_faces()},
+                            {"iterations", r.iterations},
+                            {"last_move", r.last_move},
+                            {"last_move_note", "mean site move / mean spacing, last iteration"},
+                            {"converged", r.converged},
+                            {"min_angle_deg", r.min_angle_deg},
+                            {"fraction_min_angle_ge_25", r.fraction_min_angle_ge_25},
+                            {"surface_area", r.target_area.sum()}};
+  });
+}
