@@ -18,6 +18,7 @@ add_library(bonnet_common STATIC
   remesh/remesh.cpp
   geometry/laplacian.cpp
   linalg/cholesky.cpp
+  linalg/eigen.cpp
   param/conformal_map.cpp
   param/mobius.cpp
   param/parameterize.cpp
@@ -25,6 +26,7 @@ add_library(bonnet_common STATIC
   raster/disk_grid.cpp
   recon/dirac.cpp
   recon/cvt.cpp
+  recon/area_calibration.cpp
   eval/metrics.cpp
   raster/representation.cpp
 )

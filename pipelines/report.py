@@ -37,7 +37,7 @@ def main():
             failed.add(shape)
         return m
 
-    remesh_rows, conformal_rows, align_rows, raster_rows = [], [], [], []
+    remesh_rows, conformal_rows, align_rows, raster_rows, trip_rows = [], [], [], [], []
     for s in a.shapes:
         m = manifest("remesh", s)
         if m:
@@ -68,6 +68,21 @@ def main():
             q = m["quality"]
             raster_rows.append("| {} | {} | {} | {} |".format(
                 s, "×".join(str(d) for d in q["shape"]), q["vertex_count"], fmt(m["wall_time_s"], ".2f")))
+
+        cvt, rec, fin = manifest("cvt", s), manifest("recon", s), manifest("final", s)
+        ev = load(os.path.join(a.work, "eval", s + ".json"))
+        if ev is None:
+            failed.add(s)
+        if cvt and rec and fin and ev:
+            steps = rec["quality"]["steps"]
+            secs = cvt["wall_time_s"] + rec["wall_time_s"] + fin["wall_time_s"]
+            trip_rows.append("| {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+                s, cvt["quality"]["vertices"], fmt(cvt["quality"]["min_angle_deg"], ".1f"),
+                fmt(rec["quality"]["relative_willmore"], ".3f"),
+                sum(1 for x in steps if x["accepted"]),
+                fmt(fin["quality"]["area_log_std_after"], ".3f"),
+                fmt(100 * ev["chamfer_l1"], ".2f"), fmt(100 * ev["hausdorff"], ".2f"),
+                fmt(secs, ".1f")))
 
     lines = [
         "# Bonnet pipeline report",
@@ -100,7 +115,18 @@ def main():
         "",
         "| shape | tensor | vertex count | time (s) |",
         "|---|---|---|---|",
-    ] + raster_rows
+    ] + raster_rows + [
+        "",
+        "## round trip (rasterize → cvt → dirac-reconstruct → area-calibrate), against the remesh",
+        "",
+        "CD-L1 and Hausdorff after centring, RMS-radius scaling and rigid alignment (PCA + ICP), "
+        "relative to the remeshed input's bounding-box diagonal. r.W/W is the flow's, against "
+        "the CVT mesh's target h.",
+        "",
+        "| shape | CVT V | CVT min angle (°) | r.W/W | steps | std log(A/A*) | CD-L1 (%) "
+        "| Hausdorff (%) | time (s) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ] + trip_rows
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"

@@ -8,7 +8,8 @@ import os
 import sys
 
 STAGES = [("remesh", "remesh", ".ply"), ("conformal-map", "conformal", ".ply"),
-          ("align", "aligned", ".ply"), ("rasterize", "raster", ".h5")]
+          ("align", "aligned", ".ply"), ("rasterize", "raster", ".h5"), ("cvt", "cvt", ".ply"),
+          ("dirac", "recon", ".ply"), ("calibrate", "final", ".ply"), ("evaluate", "eval", ".json")]
 
 
 def status(work, folder, shape, ext):

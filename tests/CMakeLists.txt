@@ -17,6 +17,7 @@ add_executable(bonnet_tests
   param/test_conformal_map.cpp
   raster/test_representation.cpp
   recon/test_dirac.cpp
+  recon/test_reconstruction.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
@@ -42,3 +43,6 @@ set_tests_properties(pipeline_dag PROPERTIES LABELS fast)
 add_test(NAME stage_raster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_raster_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_raster PROPERTIES LABELS fast)
+add_test(NAME stage_recon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_recon_cli.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_recon PROPERTIES LABELS fast)

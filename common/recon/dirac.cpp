@@ -10,6 +10,7 @@
 #include "geometry/laplacian.h"
 #include "geometry/quaternion.h"
 #include "linalg/cholesky.h"
+#include "linalg/eigen.h"
 
 namespace bonnet {
 
@@ -138,71 +139,26 @@ SpMat vertex_dirac(const Mesh& mesh, const Eigen::VectorXd& rho) {
   return E;
 }
 
-// New edge vectors from per-vertex φ (linear per edge, integrated exactly).
-Eigen::MatrixXd vertex_edges(const Mesh& mesh, const Eigen::VectorXd& phi) {
-  Eigen::MatrixXd target(mesh.n_edges(), 3);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge_handle(e, 0);
-    const Quaternion a = block(phi, mesh.from_vertex_handle(h).idx());
-    const Quaternion b = block(phi, mesh.to_vertex_handle(h).idx());
-    const Quaternion x = Quaternion::imaginary(edge_vector(mesh, h));
-    const Quaternion q = (1.0 / 3.0) * (a.conj() * x * a) + (1.0 / 6.0) * (a.conj() * x * b) +
-                         (1.0 / 6.0) * (b.conj() * x * a) + (1.0 / 3.0) * (b.conj() * x * b);
-    target.row(e.idx()) = q.im().transpose();
-  }
-  return target;
-}
-
 // ---------------------------------------------------------------- shared
-
-struct EigenSolve {
-  Eigen::VectorXd phi;
-  double lambda = 0, residual = 0;
-  int iterations = 0;
-};
-
-// Smallest eigenpair of E φ = λ diag(m) φ by inverse iteration from `start` through the
-// factorization of E + shift·diag(m) (E is only semi-definite when ρ = 0).
-EigenSolve smallest_eigenvector(const SpMat& E, const Eigen::VectorXd& m, Eigen::VectorXd start,
-                                SparseCholesky& chol, bool& analyzed, const DiracOptions& o,
-                                DiracStepReport& rep) {
-  auto t0 = Clock::now();
-  const double scale = std::max(1.0, E.diagonal().cwiseAbs().mean() / m.mean());
-  SpMat K = E;
-  const double shift = 1e-10 * E.diagonal().mean() / m.mean();
-  for (int k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += shift * m[k];
-  if (!analyzed) {
-    chol.compute(K);
-    analyzed = true;
-  } else {
-    chol.factorize(K);
-  }
-  rep.factorization_seconds = seconds_since(t0);
-  t0 = Clock::now();
-  EigenSolve s;
-  s.phi = std::move(start);
-  s.residual = INFINITY;
-  for (int it = 1; it <= o.max_inverse_iterations; ++it) {
-    s.phi = chol.solve(m.cwiseProduct(s.phi));
-    s.phi /= std::sqrt(s.phi.dot(m.cwiseProduct(s.phi)));
-    const Eigen::VectorXd Ephi = E * s.phi;
-    s.lambda = s.phi.dot(Ephi);
-    s.residual = (Ephi - s.lambda * m.cwiseProduct(s.phi)).norm() / m.cwiseProduct(s.phi).norm();
-    s.iterations = it;
-    if (s.residual <= o.eigen_tolerance * scale) break;
-  }
-  rep.solve_seconds = seconds_since(t0);
-  if (!(s.residual <= 1e-6 * scale))
-    throw SolverError("dirac: eigen solve did not converge in " +
-                      std::to_string(o.max_inverse_iterations) + " iterations (residual " +
-                      std::to_string(s.residual / scale) + ")");
-  return s;
-}
 
 struct Solvers {
   SparseCholesky eigen{"dirac: eigen solve"};
   bool analyzed = false;
 };
+
+EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd& start,
+                Solvers& solvers, const DiracOptions& o, DiracStepReport& rep) {
+  InverseIteration it;
+  it.max_iterations = o.max_inverse_iterations;
+  it.tolerance = o.eigen_tolerance;
+  EigenPair s = smallest_eigenpair(E, m, start, solvers.eigen, solvers.analyzed, it, "dirac");
+  rep.eigenvalue = s.value;
+  rep.eigen_residual = s.residual;
+  rep.inverse_iterations = s.iterations;
+  rep.factorization_seconds = s.factorization_seconds;
+  rep.solve_seconds = s.solve_seconds;
+  return s;
+}
 
 // One flow step of length t from `mesh`: the new positions (not yet normalized).
 Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, double t,
@@ -227,11 +183,8 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
       start[4 * i] = 1;
     }
     rep.assembly_seconds = seconds_since(t0);
-    const EigenSolve s = smallest_eigenvector(E, m, start, solvers.eigen, solvers.analyzed, o, rep);
-    rep.eigenvalue = s.lambda;
-    rep.eigen_residual = s.residual;
-    rep.inverse_iterations = s.iterations;
-    edges = face_edges(mesh, s.phi, He);
+    const EigenPair s = solve(E, m, start, solvers, o, rep);
+    edges = face_edges(mesh, s.vector, He);
   } else {
     const int V = static_cast<int>(mesh.n_vertices());
     // ρ as a function: the half-density change divided by √A, mean removed (Σ ρ A = 0).
@@ -242,11 +195,8 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
     Eigen::VectorXd m = Eigen::VectorXd::Ones(4 * V), start = Eigen::VectorXd::Zero(4 * V);
     for (int i = 0; i < V; ++i) start[4 * i] = 1;
     rep.assembly_seconds = seconds_since(t0);
-    const EigenSolve s = smallest_eigenvector(E, m, start, solvers.eigen, solvers.analyzed, o, rep);
-    rep.eigenvalue = s.lambda;
-    rep.eigen_residual = s.residual;
-    rep.inverse_iterations = s.iterations;
-    edges = vertex_edges(mesh, s.phi);
+    const EigenPair s = solve(E, m, start, solvers, o, rep);
+    edges = vertex_spin_edges(mesh, s.vector);
   }
   t0 = Clock::now();
   Eigen::MatrixXd X = integrate_edge_vectors(mesh, edges);
@@ -260,6 +210,20 @@ void set_positions(Mesh& mesh, const Eigen::MatrixXd& X) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi) {
+  Eigen::MatrixXd target(mesh.n_edges(), 3);
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const Quaternion a = block(phi, mesh.from_vertex_handle(h).idx());
+    const Quaternion b = block(phi, mesh.to_vertex_handle(h).idx());
+    const Quaternion x = Quaternion::imaginary(edge_vector(mesh, h));
+    const Quaternion q = (1.0 / 3.0) * (a.conj() * x * a) + (1.0 / 6.0) * (a.conj() * x * b) +
+                         (1.0 / 6.0) * (b.conj() * x * a) + (1.0 / 3.0) * (b.conj() * x * b);
+    target.row(e.idx()) = q.im().transpose();
+  }
+  return target;
+}
 
 SpinOperator parse_spin_operator(const std::string& name) {
   if (name == "face") return SpinOperator::Face;

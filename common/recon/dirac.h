@@ -82,6 +82,11 @@ double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h);
 /// floor so the system stays definite), vertex 0 at the origin.
 Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& edges);
 
+/// Edge vectors (#E x 3, along halfedge 0) of the spin transformation by per-vertex
+/// quaternions φ (4V, linear along each edge): Im(⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a +
+/// ⅓φ̄_b e φ_b). Used by the vertex operator and the area calibration.
+Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi);
+
 /// Recentres at the area-weighted centroid and rescales to `area`.
 void normalize_area(Mesh& mesh, double area);
 

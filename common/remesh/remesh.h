@@ -24,7 +24,7 @@ struct RemeshOptions {
   double hausdorff_tolerance = 0.004;  ///< input points farther than this (relative to the
                                        ///< bounding-box diagonal) get a pinned vertex
   int refine_rounds = 2;               ///< rounds of that pinning (0 disables)
-  double max_bend_degrees = 60;        ///< no operation creates a sharper bend between
+  double max_bend_degrees = 55;        ///< no operation creates a sharper bend between
                                        ///< neighbouring faces, unless the input is as sharp
                                        ///< there or the bend was already sharper
 };

@@ -1,7 +1,8 @@
 // bonnet-evaluate A.ply B.ply [--json] [-o METRICS.json]
 // Compares a reconstruction B with a reference A after alignment (common/eval/metrics.h):
 // CD-L1, CD-L2, Hausdorff, r.W and r.W/W when the connectivity matches, area distortion.
-// Prints JSON to stdout; with -o also writes it (and a manifest) as a pipeline output.
+// Prints JSON to stdout; with -o writes it (and a manifest) instead, as a pipeline output
+// (--json prints it as well).
 #include <fstream>
 #include <iostream>
 
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   EvalOptions opt;
   app.input("reference", a_path, "reference mesh A (e.g. the remeshed input)");
   app.input("result", b_path, "reconstruction B");
-  app.cli().add_flag("--json", json_only, "print only the JSON (the default output anyway)");
+  app.cli().add_flag("--json", json_only, "print the JSON to stdout even with -o");
   app.param("--samples", opt.samples, "surface samples per mesh");
   app.param("--icp-iterations", opt.icp_iterations, "ICP iterations after the rotation search");
   app.cli().get_option("--output")->required(false);
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     run.add_input(b_path);
     const ShapeMetrics m = evaluate_shapes(a, b, opt);
     const Json j = to_json(m);
-    std::cout << j.dump(2) << std::endl;
+    if (run.output.empty() || json_only) std::cout << j.dump(2) << std::endl;
     if (!run.output.empty()) {
       std::ofstream(run.outputs.stage(run.output)) << j.dump(2) << "\n";
     }

@@ -41,6 +41,7 @@ TEST_CASE("dirac: a vanishing step reproduces the domain", "[recon]") {
   DiracOptions o;
   o.steps = 1;
   o.step_length = 1e-12;
+  o.undo_worse_steps = false;  // r.W does not move: keep the step to compare it
   const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
   REQUIRE(r.steps.size() == 1);
   CHECK(r.steps[0].eigen_residual < 1e-10);

@@ -1,0 +1,141 @@
+#include <catch2/catch.hpp>
+
+#include "../helpers.h"
+#include "core/errors.h"
+#include "eval/metrics.h"
+#include "geometry/curvature.h"
+#include "geometry/quality.h"
+#include "mesh/primitives.h"
+#include "mesh/topology.h"
+#include "param/parameterize.h"
+#include "raster/representation.h"
+#include "recon/area_calibration.h"
+#include "recon/cvt.h"
+#include "recon/dirac.h"
+
+using namespace bonnet;
+
+namespace {
+Mesh ellipsoid(int level = 4) {
+  Mesh m = icosphere(level);
+  for (auto v : m.vertices()) {
+    const auto p = m.point(v);
+    m.set_point(v, {2.0 * p[0], p[1], 0.7 * p[2]});
+  }
+  return m;
+}
+
+Representation ellipsoid_representation() {
+  const Mesh m = ellipsoid();
+  const Parameterization p = parameterize(m, {}, "ellipsoid");
+  const Eigen::MatrixXd S =
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  return rasterize_sphere(m, S, {});
+}
+}  // namespace
+
+TEST_CASE("cvt: spherical Delaunay of icosphere vertices is the icosphere", "[recon]") {
+  const Mesh ico = icosphere(3);
+  const Eigen::MatrixXi T = spherical_delaunay(vertex_matrix(ico));
+  CHECK(T.rows() == static_cast<Eigen::Index>(ico.n_faces()));
+  const Mesh m = mesh_from_matrices(vertex_matrix(ico), T);  // validated: manifold, oriented
+  CHECK(topology(m).genus == 0);
+  CHECK(face_areas(m).minCoeff() > 0);
+}
+
+TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
+  const Representation rep = ellipsoid_representation();
+  CvtOptions o;
+  const CvtResult r = cvt_from_representation(rep, o);
+  INFO("vertices " << r.mesh.n_vertices() << " expected " << r.expected_points);
+  CHECK(std::abs(static_cast<double>(r.mesh.n_vertices()) - rep.vertex_count) <
+        0.05 * rep.vertex_count);
+  CHECK(topology(r.mesh).genus == 0);
+  CHECK(r.iterations == 10);
+  CHECK(r.fraction_min_angle_ge_25 > 0.97);  // measured 1.0 on real tensors after 10 iterations
+  CHECK(r.target_area.sum() == Approx(rep.surface_area));
+  // The target h carries the shape's Willmore energy (≈ the ellipsoid's own).
+  const double W = mean_curvature_half_density(ellipsoid()).squaredNorm();
+  CHECK(r.target_h.squaredNorm() == Approx(W).epsilon(0.1));
+  // Deterministic given the seed; another seed gives other points.
+  CHECK(vertex_matrix(cvt_from_representation(rep, o).mesh) == vertex_matrix(r.mesh));
+  o.seed = 7;
+  CHECK(vertex_matrix(cvt_from_representation(rep, o).mesh) != vertex_matrix(r.mesh));
+  // Density scale m: m times the points, h / √m (W kept).
+  o.density_scale = 2;
+  const CvtResult r2 = cvt_from_representation(rep, o);
+  CHECK(r2.mesh.n_vertices() == Approx(2.0 * r.mesh.n_vertices()).epsilon(0.05));
+  CHECK(r2.target_h.squaredNorm() == Approx(r.target_h.squaredNorm()).epsilon(0.1));
+  // Out-of-range point counts.
+  o.density_scale = 1e-3;
+  CHECK_THROWS_AS(cvt_from_representation(rep, o), InvalidInputError);
+  o.density_scale = 1e3;
+  CHECK_THROWS_AS(cvt_from_representation(rep, o), InvalidInputError);
+}
+
+TEST_CASE("area calibration: identity and kernel", "[recon]") {
+  const Mesh m = ellipsoid(3);
+  // u = 0: constants are in the kernel of K.
+  const auto K = calibration_energy(m, Eigen::VectorXd::Zero(m.n_vertices()));
+  Eigen::VectorXd one = Eigen::VectorXd::Zero(4 * m.n_vertices());
+  for (int i = 0; i < static_cast<int>(m.n_vertices()); ++i) one[4 * i] = 1;
+  CHECK((K * one).norm() < 1e-12 * K.norm());
+  // φ ≡ 1 through the edge formula and the Poisson solve returns the input.
+  Eigen::MatrixXd X = integrate_edge_vectors(m, vertex_spin_edges(m, one));
+  const Eigen::MatrixXd V = vertex_matrix(m);
+  X.rowwise() += V.row(0);
+  CHECK((X - V).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("area calibration lowers the area distortion of a sheared sphere", "[recon]") {
+  // Equal-area target; the input is an icosphere pulled toward one pole (unequal areas).
+  Mesh m = icosphere(3);
+  for (auto v : m.vertices()) {
+    const Eigen::Vector3d p = to_eigen(m.point(v));
+    m.set_point(v, to_openmesh((p + Eigen::Vector3d(0, 0, 0.6)).normalized()));
+  }
+  for (const CalibrationMode mode : {CalibrationMode::Prescribed, CalibrationMode::Paper}) {
+    AreaCalibrationOptions o;
+    o.mode = mode;
+    const AreaCalibrationResult r = calibrate_areas(m, o);
+    INFO("mode " << static_cast<int>(mode) << " before " << r.area_log_std_before << " after "
+                 << r.area_log_std_after);
+    if (mode == CalibrationMode::Prescribed) CHECK(r.area_log_std_after < 0.5 * r.area_log_std_before);
+    CHECK(r.vertices.allFinite());
+    CHECK(r.eigen_residual < 1e-6);
+  }
+}
+
+TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") {
+  const Mesh m = ellipsoid(3);
+  DiracOptions o;
+  o.op = SpinOperator::Vertex;
+  o.steps = 1;
+  o.step_length = 1e-12;
+  o.undo_worse_steps = false;
+  const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
+  const ShapeMetrics e = evaluate_shapes(m, mesh_from_matrices(r.vertices, face_matrix(m)));
+  CHECK(e.hausdorff < 1e-6);
+}
+
+TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]") {
+  const Mesh hand = test::remeshed("hand", 1500);
+  const Mesh moved = test::transformed(hand, test::random_rotation(3), {1, 2, 3}, 2.5);
+  const ShapeMetrics same = evaluate_shapes(hand, moved);
+  CHECK(same.same_connectivity);
+  CHECK(same.chamfer_l1 < 1e-9);
+  CHECK(same.relative_willmore < 1e-12);
+  // Different connectivity: PCA + ICP finds the rotation.
+  const Mesh other = test::transformed(test::remeshed("hand", 1200), test::random_rotation(5),
+                                       {0, 1, 0}, 0.5);
+  const ShapeMetrics diff = evaluate_shapes(hand, other);
+  CHECK_FALSE(diff.same_connectivity);
+  CHECK(diff.chamfer_l1 < 0.005);
+  // A mirror image is not aligned away.
+  Mesh mirror = hand;
+  for (auto v : mirror.vertices()) {
+    auto p = mirror.point(v);
+    mirror.set_point(v, {-p[0], p[1], p[2]});
+  }
+  CHECK(evaluate_shapes(hand, mirror).chamfer_l1 > 0.01);
+}

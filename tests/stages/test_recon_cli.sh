@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end checks of bonnet-cvt, bonnet-dirac-reconstruct, bonnet-area-calibrate and
+# bonnet-evaluate on a real mesh (hand, 1500 vertices), plus their bad-input behaviour.
+# usage: test_recon_cli.sh BIN_DIR MESH_DIR
+set -u
+BIN=$1
+MESHES=$2
+. "$(dirname "$0")/lib.sh"
+"$BIN/bonnet-remesh" "$MESHES/hand.off" -o "$T/hand.ply" --target-vertices 1500 --quiet &&
+  "$BIN/bonnet-conformal-map" "$T/hand.ply" -o "$T/hand.c.ply" --quiet &&
+  "$BIN/bonnet-align" "$T/hand.c.ply" --surface "$T/hand.ply" -o "$T/hand.a.ply" --quiet &&
+  "$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand.h5" --quiet || bad "prepare"
+
+# Round trip.
+"$BIN/bonnet-cvt" "$T/hand.h5" -o "$T/cvt.ply" --quiet && ok || bad "cvt"
+"$BIN/bonnet-cvt" "$T/hand.h5" -o "$T/cvt2.ply" --quiet
+cmp -s "$T/cvt.ply" "$T/cvt2.ply" && ok || bad "cvt not deterministic"
+"$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" -o "$T/rec.ply" --quiet && ok || bad "dirac-reconstruct"
+"$BIN/bonnet-area-calibrate" "$T/rec.ply" --target-areas "$T/cvt.ply" -o "$T/final.ply" --quiet && ok || bad "area-calibrate"
+"$BIN/bonnet-evaluate" "$T/hand.ply" "$T/final.ply" >"$T/eval.json" --quiet && ok || bad "evaluate"
+python3 - "$T" <<'PY' && ok || bad "round-trip figures"
+import json, sys
+t = sys.argv[1]
+e = json.load(open(t + "/eval.json"))
+rec = json.load(open(t + "/rec.ply.manifest.json"))["quality"]
+cal = json.load(open(t + "/final.ply.manifest.json"))["quality"]
+cvt = json.load(open(t + "/cvt.ply.manifest.json"))["quality"]
+assert e["alignment"] == "pca+icp", e
+assert e["chamfer_l1"] < 0.05, e            # measured 1.1 % at 5000 vertices
+assert rec["relative_willmore"] < rec["relative_willmore_initial"], rec
+assert all(k in rec["steps"][0] for k in ("eigenvalue", "eigen_residual", "factorization_seconds")), rec
+assert cal["area_log_std_after"] < cal["area_log_std_before"], cal
+assert cvt["fraction_min_angle_ge_25"] > 0.9, cvt
+PY
+
+# Direct reconstruction from the parameterization with the surface's own h, both operators.
+for op in face vertex; do
+  "$BIN/bonnet-dirac-reconstruct" "$T/hand.a.ply" --target-h "$T/hand.ply" --operator $op -o "$T/$op.ply" --quiet && ok || bad "dirac $op"
+  "$BIN/bonnet-evaluate" "$T/hand.ply" "$T/$op.ply" -o "$T/$op.json" --quiet && ok || bad "evaluate $op"
+done
+python3 - "$T" <<'PY' && ok || bad "face operator beats the vertex baseline"
+import json, sys
+t = sys.argv[1]
+f, v = (json.load(open(t + "/%s.json" % op)) for op in ("face", "vertex"))
+assert f["alignment"] == "procrustes" and "relative_willmore" in f, f
+assert f["relative_willmore"] < v["relative_willmore"], (f, v)
+PY
+
+# Bad input: exit 3 / 4 with one line, no output left behind.
+expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e-3 -o "$T/bad.ply"
+expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e4 -o "$T/bad.ply"
+: >"$T/empty.h5"
+expect_exit 3 "empty.h5" "$BIN/bonnet-cvt" "$T/empty.h5" -o "$T/bad.ply"
+expect_exit 4 "did not converge" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --max-inverse-iterations 1 -o "$T/bad.ply"
+expect_exit 3 "no face field" "$BIN/bonnet-dirac-reconstruct" "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "faces" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --target-h "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "operator" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --operator edge -o "$T/bad.ply"
+expect_exit 3 "target_area" "$BIN/bonnet-area-calibrate" "$T/rec.ply" --target-areas "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "mode" "$BIN/bonnet-area-calibrate" "$T/rec.ply" --mode other -o "$T/bad.ply"
+ls "$T"/bad.ply* >/dev/null 2>&1 && bad "partial output" || ok
+report
