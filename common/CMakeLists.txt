@@ -28,6 +28,8 @@ add_library(bonnet_common STATIC
   recon/cvt.cpp
   recon/area_calibration.cpp
   eval/metrics.cpp
+  render/font.cpp
+  render/render.cpp
   raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC
@@ -44,4 +46,5 @@ target_link_libraries(bonnet_common PUBLIC
   nanoflann::nanoflann
   ${HDF5_C_LIBRARIES}
   ${CHOLMOD_LIBRARY}
-  qhull_r)
+  qhull_r
+  PNG::PNG)

@@ -127,6 +127,10 @@ def main():
         "| Hausdorff (%) | time (s) |",
         "|---|---|---|---|---|---|---|---|---|",
     ] + trip_rows
+    pictures = [s for s in a.shapes if os.path.exists(os.path.join(a.work, "report", s + ".png"))]
+    if pictures:
+        lines += ["", "## pictures (input / round trip / vertex baseline; colour = h, one range per row)", ""]
+        lines += ["![{0}]({0}.png)".format(s) for s in pictures]
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"

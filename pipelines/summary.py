@@ -9,7 +9,8 @@ import sys
 
 STAGES = [("remesh", "remesh", ".ply"), ("conformal-map", "conformal", ".ply"),
           ("align", "aligned", ".ply"), ("rasterize", "raster", ".h5"), ("cvt", "cvt", ".ply"),
-          ("dirac", "recon", ".ply"), ("calibrate", "final", ".ply"), ("evaluate", "eval", ".json")]
+          ("dirac", "recon", ".ply"), ("calibrate", "final", ".ply"), ("evaluate", "eval", ".json"),
+          ("baseline", "baseline", ".ply"), ("render", "report", ".png")]
 
 
 def status(work, folder, shape, ext):

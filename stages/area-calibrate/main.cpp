@@ -26,14 +26,14 @@ int main(int argc, char** argv) {
   return app.run(argc, argv, [&](StageRun& run) {
     opt.mode = parse_calibration_mode(mode);
     MeshFields fields;
-    const Mesh surface = read_mesh(input, &fields);
+    MeshChecks relaxed;
+    relaxed.reject_degenerate = false;  // tiny faces are what calibration is there to fix
+    const Mesh surface = read_mesh(input, &fields, relaxed);
     run.add_input(input);
     if (!targets.empty()) {
       run.add_input(targets);
       MeshFields tf;
-      MeshChecks checks;
-      checks.reject_degenerate = false;
-      const Mesh t = read_mesh(targets, &tf, checks);
+      const Mesh t = read_mesh(targets, &tf, relaxed);
       const ScalarField* ta = tf.find_face("target_area");
       if (!ta) throw InvalidInputError(targets + ": no face field 'target_area'");
       if (ta->values.size() != surface.n_faces())

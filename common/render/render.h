@@ -1,0 +1,60 @@
+#pragma once
+// Headless pictures of meshes (the `render` stage): a small software rasterizer with a
+// z-buffer, orthographic view and two-sided Lambert shading, faces coloured by the mean
+// curvature half-density h (diverging blue–white–red, symmetric range, with a colour bar) or
+// by log vertex density (sequential), like the paper's figures. Several pictures tile into a
+// contact sheet with captions.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace bonnet {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  ///< row-major, 3 bytes per pixel, top row first
+  Eigen::Vector3i pixel(int x, int y) const;
+};
+
+enum class ColorBy { H, Density, None };
+
+/// "h" / "density" / "none"; throws InvalidInputError otherwise.
+ColorBy parse_color_by(const std::string& name);
+
+struct RenderOptions {
+  int width = 800, height = 800;
+  ColorBy color = ColorBy::H;
+  double range = 0;          ///< h: colours span [−range, range]; 0 = the 98th percentile of |h|
+  double azimuth_deg = 30;   ///< view direction about the y axis
+  double elevation_deg = 20;
+  bool color_bar = true;
+  std::string caption;
+};
+
+/// Per-face values the colouring uses: h (the mesh's own) or log(1 / vertex area) averaged
+/// per face. Empty for ColorBy::None.
+Eigen::VectorXd face_colors(const Mesh& mesh, ColorBy color);
+
+/// The automatic range of RenderOptions::range for these values.
+double automatic_range(const Eigen::VectorXd& values, ColorBy color);
+
+/// Renders `vertices` (#V x 3) with `faces`; `values` per face (or empty). The shape is centred
+/// and scaled to fit. Background white.
+Image render_mesh(const Eigen::MatrixXd& vertices, const Eigen::MatrixXi& faces,
+                  const Eigen::VectorXd& values, const RenderOptions& options);
+
+/// Tiles pictures (all of one size) in `columns` columns on a white background.
+Image contact_sheet(const std::vector<Image>& images, int columns);
+
+/// Writes an 8-bit RGB PNG directly at `path`. Throws IOError.
+void write_png(const std::string& path, const Image& image);
+
+/// Draws text (5x7 font scaled by `scale`) with its top-left corner at (x, y).
+void draw_text(Image& image, int x, int y, const std::string& text, int scale,
+               const Eigen::Vector3i& rgb);
+
+}  // namespace bonnet
