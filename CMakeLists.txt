@@ -45,6 +45,7 @@ add_custom_target(bench
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_remesh.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_param.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_raster.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_recon.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   DEPENDS bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
   USES_TERMINAL)
 

@@ -18,6 +18,7 @@ add_executable(bonnet_tests
   raster/test_representation.cpp
   recon/test_dirac.cpp
   recon/test_reconstruction.cpp
+  render/test_render.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")

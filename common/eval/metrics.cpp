@@ -19,11 +19,14 @@ Eigen::RowVector3d area_centroid(const Mesh& m) {
   return (a.asDiagonal() * vertex_matrix(m)).colwise().sum() / a.sum();
 }
 
-double rms_radius(const Eigen::MatrixXd& X) { return std::sqrt(X.rowwise().squaredNorm().mean()); }
+double rms_radius(const Eigen::MatrixXd& X) {
+  return std::sqrt(X.rowwise().squaredNorm().mean());
+}
 
 // Rotation R (no reflection) minimizing Σ |R x_i − y_i|².
 Eigen::Matrix3d best_rotation(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Y.transpose() * X, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Y.transpose() * X,
+                                        Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
   return svd.matrixU() * D * svd.matrixV().transpose();
@@ -48,8 +51,8 @@ double closest_all(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Ma
 }
 
 // ICP of points P (moved by R) onto surface `tree`; returns the refined R.
-Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Matrix3d R, int iterations,
-                    double* error) {
+Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Matrix3d R,
+                    int iterations, double* error) {
   Eigen::MatrixXd Q(P.rows(), 3);
   double e = 0;
   for (int it = 0; it < iterations; ++it) {

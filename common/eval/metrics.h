@@ -12,7 +12,7 @@
 namespace bonnet {
 
 struct EvalOptions {
-  int samples = 20000;     ///< about this many surface samples per mesh
+  int samples = 20000;  ///< about this many surface samples per mesh
   int icp_iterations = 30;
 };
 
@@ -25,7 +25,7 @@ struct ShapeMetrics {
   double relative_willmore = -1;    ///< Σ(h_A − h_B)² / Σ h_A² (same connectivity), else −1
   double willmore_difference = -1;  ///< r.W = Σ(h_A − h_B)² (same connectivity), else −1
   double area_log_std_a = 0, area_log_std_b = 0;  ///< std log(A_i/Ā) of each mesh
-  double scale = 1;                 ///< factor applied to B to match A's RMS radius
+  double scale = 1;                               ///< factor applied to B to match A's RMS radius
 };
 
 /// A is the reference (e.g. the remeshed input), B the reconstruction.

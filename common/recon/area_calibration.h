@@ -28,13 +28,13 @@ CalibrationMode parse_calibration_mode(const std::string& name);
 
 struct AreaCalibrationOptions {
   CalibrationMode mode = CalibrationMode::Prescribed;
-  int rounds = 1;                   ///< calibrations applied one after the other
+  int rounds = 1;  ///< calibrations applied one after the other
   int max_inverse_iterations = 50;
   Eigen::VectorXd target_face_areas;  ///< #F (any scale) or empty for equal areas
 };
 
 struct AreaCalibrationResult {
-  Eigen::MatrixXd vertices;  ///< #V x 3
+  Eigen::MatrixXd vertices;                                ///< #V x 3
   double area_log_std_before = 0, area_log_std_after = 0;  ///< std log(A_i / A*_i)
   double eigenvalue = 0, eigen_residual = 0;
   int inverse_iterations = 0;

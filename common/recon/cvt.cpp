@@ -53,9 +53,13 @@ std::vector<std::array<int, 3>> convex_hull(const Eigen::MatrixXd& P, std::vecto
 
 // Uniform double in [0, 1) from 53 random bits (the same on every platform, unlike
 // std::uniform_real_distribution).
-double uniform(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
+double uniform(std::mt19937_64& gen) {
+  return static_cast<double>(gen() >> 11) * 0x1.0p-53;
+}
 
-bool is_sphere(const Representation& rep) { return rep.domain == "sphere"; }
+bool is_sphere(const Representation& rep) {
+  return rep.domain == "sphere";
+}
 
 // Density m·𝔡 and h at points of the domain (disk points are clamped into the disk).
 Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
@@ -78,15 +82,16 @@ struct Accumulator {
     const double A = 0.5 * (v2 - v1).cross(v3 - v1).dot(n);
     const double ds = d1 + d2 + d3;
     const double w = ds / 3.0 * A;
-    const Vec3 c = ((2 * d1 + d2 + d3) * v1 + (d1 + 2 * d2 + d3) * v2 + (d1 + d2 + 2 * d3) * v3) /
-                   (4 * ds);
+    const Vec3 c =
+        ((2 * d1 + d2 + d3) * v1 + (d1 + 2 * d2 + d3) * v2 + (d1 + d2 + 2 * d3) * v3) / (4 * ds);
     sum.row(p) += w * c.transpose();
     weight[p] += w;
   }
 };
 
 Vec3 circumcentre_2d(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double d = 2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+  const double d =
+      2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
   const double a2 = a.head<2>().squaredNorm(), b2 = b.head<2>().squaredNorm(),
                c2 = c.head<2>().squaredNorm();
   return {(a2 * (b.y() - c.y()) + b2 * (c.y() - a.y()) + c2 * (a.y() - b.y())) / d,

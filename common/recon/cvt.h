@@ -22,22 +22,22 @@
 namespace bonnet {
 
 struct CvtOptions {
-  int iterations = 10;          ///< Lloyd iteration cap
-  double tolerance = 1e-4;      ///< stop when the mean site move / mean spacing is below this
-  double density_scale = 1.0;   ///< m: multiplies the density, divides h by √m
-  uint64_t seed = 0;            ///< sampling seed
-  int64_t min_points = 100;     ///< fewer expected points -> InvalidInputError
-  int64_t max_points = 1000000; ///< more expected points -> InvalidInputError
+  int iterations = 10;           ///< Lloyd iteration cap
+  double tolerance = 1e-4;       ///< stop when the mean site move / mean spacing is below this
+  double density_scale = 1.0;    ///< m: multiplies the density, divides h by √m
+  uint64_t seed = 0;             ///< sampling seed
+  int64_t min_points = 100;      ///< fewer expected points -> InvalidInputError
+  int64_t max_points = 1000000;  ///< more expected points -> InvalidInputError
 };
 
 struct CvtResult {
-  Mesh mesh;                      ///< on the unit sphere or in the unit disk (z = 0)
-  Eigen::VectorXd target_h;       ///< #F, from the tensor
-  Eigen::VectorXd target_area;    ///< #F, the surface area each face stands for (sums to it)
-  int iterations = 0;             ///< Lloyd iterations done
-  double last_move = 0;           ///< mean site move / mean spacing of the last iteration
-  bool converged = false;         ///< last_move <= tolerance
-  double expected_points = 0;     ///< m·∫𝔡 dA
+  Mesh mesh;                    ///< on the unit sphere or in the unit disk (z = 0)
+  Eigen::VectorXd target_h;     ///< #F, from the tensor
+  Eigen::VectorXd target_area;  ///< #F, the surface area each face stands for (sums to it)
+  int iterations = 0;           ///< Lloyd iterations done
+  double last_move = 0;         ///< mean site move / mean spacing of the last iteration
+  bool converged = false;       ///< last_move <= tolerance
+  double expected_points = 0;   ///< m·∫𝔡 dA
   double min_angle_deg = 0, fraction_min_angle_ge_25 = 0;
 };
 

@@ -88,7 +88,8 @@ SpMat face_regularizer(const Mesh& mesh) {
 }
 
 // New edge vectors from per-face φ: the two faces' estimates of each edge, averaged.
-Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi, const Eigen::VectorXd& He) {
+Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi,
+                           const Eigen::VectorXd& He) {
   Eigen::MatrixXd target(mesh.n_edges(), 3);
   for (auto e : mesh.edges()) {
     const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);

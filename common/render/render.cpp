@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 
-#include <Eigen/Geometry>
 #include <png.h>
+#include <Eigen/Geometry>
 
 #include "core/errors.h"
 #include "geometry/curvature.h"
@@ -18,7 +18,9 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return a + (b - a) * t; }
+Vec3 lerp(const Vec3& a, const Vec3& b, double t) {
+  return a + (b - a) * t;
+}
 
 // Diverging blue–white–red (the end points of Moreland's cool-warm map), t in [−1, 1].
 Vec3 diverging(double t) {
@@ -92,17 +94,21 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
   im.height = o.height;
   im.rgb.assign(3 * static_cast<size_t>(o.width) * o.height, 255);
   const bool colored = o.color != ColorBy::None && values.size() == F.rows();
-  const int bar = colored && o.color_bar ? std::max(70, o.width / 7) : 0;
-  const int text = o.caption.empty() ? 0 : std::max(16, o.height / 25);
+  int bar = colored && o.color_bar ? std::max(70, o.width / 7) : 0;
+  int text = o.caption.empty() ? 0 : std::max(16, o.height / 25);
+  if (2 * bar > o.width) bar = 0;  // too small a picture for a colour bar or a caption
+  if (2 * text > o.height) text = 0;
   const int W = o.width - bar, H = o.height - text;
 
   const double az = o.azimuth_deg * M_PI / 180, el = o.elevation_deg * M_PI / 180;
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(el, Vec3::UnitX()) *
-                             Eigen::AngleAxisd(-az, Vec3::UnitY())).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(el, Vec3::UnitX()) * Eigen::AngleAxisd(-az, Vec3::UnitY()))
+          .toRotationMatrix();
   const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
   const Vec3 centre = 0.5 * (lo + hi);
   double radius = 0;
-  for (Eigen::Index i = 0; i < V.rows(); ++i) radius = std::max(radius, (V.row(i).transpose() - centre).norm());
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    radius = std::max(radius, (V.row(i).transpose() - centre).norm());
   if (!(radius > 0)) radius = 1;
   const double scale = 0.92 * 0.5 * std::min(W, H) / radius;
   Eigen::MatrixXd P(V.rows(), 3);  // screen x, y (down), depth (toward the viewer)
@@ -176,7 +182,8 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
   return im;
 }
 
-void draw_text(Image& im, int x, int y, const std::string& s, int scale, const Eigen::Vector3i& rgb) {
+void draw_text(Image& im, int x, int y, const std::string& s, int scale,
+               const Eigen::Vector3i& rgb) {
   const Vec3 c = rgb.cast<double>();
   for (size_t i = 0; i < s.size(); ++i) {
     const uint8_t* rows = glyph_rows(s[i]);

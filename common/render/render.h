@@ -28,8 +28,8 @@ ColorBy parse_color_by(const std::string& name);
 struct RenderOptions {
   int width = 800, height = 800;
   ColorBy color = ColorBy::H;
-  double range = 0;          ///< h: colours span [−range, range]; 0 = the 98th percentile of |h|
-  double azimuth_deg = 30;   ///< view direction about the y axis
+  double range = 0;         ///< h: colours span [−range, range]; 0 = the 98th percentile of |h|
+  double azimuth_deg = 30;  ///< view direction about the y axis
   double elevation_deg = 20;
   bool color_bar = true;
   std::string caption;

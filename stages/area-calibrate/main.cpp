@@ -20,8 +20,7 @@ int main(int argc, char** argv) {
   app.input("input", input, "surface from dirac-reconstruct");
   app.param("--mode", mode, "prescribed (scale imposed) | paper (smallest eigenvector of E_u)");
   app.param("--rounds", opt.rounds, "calibrations applied one after the other");
-  app.param("--target-areas", targets,
-            "mesh with face field target_area (default: equal areas)");
+  app.param("--target-areas", targets, "mesh with face field target_area (default: equal areas)");
 
   return app.run(argc, argv, [&](StageRun& run) {
     opt.mode = parse_calibration_mode(mode);
@@ -40,7 +39,8 @@ int main(int argc, char** argv) {
         throw InvalidInputError(targets + ": " + std::to_string(ta->values.size()) +
                                 " target areas, " + input + " has " +
                                 std::to_string(surface.n_faces()) + " faces");
-      opt.target_face_areas = Eigen::Map<const Eigen::VectorXd>(ta->values.data(), ta->values.size());
+      opt.target_face_areas =
+          Eigen::Map<const Eigen::VectorXd>(ta->values.data(), ta->values.size());
     }
     const AreaCalibrationResult r = calibrate_areas(surface, opt);
     const Mesh out = mesh_from_matrices(r.vertices, face_matrix(surface));

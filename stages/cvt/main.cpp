@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.input("input", input, "representation (.h5) from rasterize-to-icosphere or sample");
   app.param("--iterations", opt.iterations, "Lloyd iteration cap");
   app.param("--tolerance", opt.tolerance, "stop when mean site move / spacing is below this");
-  app.param("--density-scale", opt.density_scale, "m: multiplies the density, divides h by sqrt(m)");
+  app.param("--density-scale", opt.density_scale,
+            "m: multiplies the density, divides h by sqrt(m)");
   app.param("--min-points", opt.min_points, "fewer expected points is an error");
   app.param("--max-points", opt.max_points, "more expected points is an error");
 
@@ -26,10 +27,11 @@ int main(int argc, char** argv) {
     opt.seed = run.seed;
     const CvtResult r = cvt_from_representation(rep, opt);
     MeshFields fields;
-    fields.set_face("h", std::vector<double>(r.target_h.data(),
-                                             r.target_h.data() + r.target_h.size()));
-    fields.set_face("target_area", std::vector<double>(r.target_area.data(),
-                                                       r.target_area.data() + r.target_area.size()));
+    fields.set_face("h",
+                    std::vector<double>(r.target_h.data(), r.target_h.data() + r.target_h.size()));
+    fields.set_face(
+        "target_area",
+        std::vector<double>(r.target_area.data(), r.target_area.data() + r.target_area.size()));
     write_ply(run.outputs.stage(run.output), r.mesh, fields);
     run.manifest.quality = {{"domain", rep.domain},
                             {"expected_points", r.expected_points},

@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
   app.param("--hausdorff-tolerance", opt.hausdorff_tolerance,
             "pin a vertex where the input is farther than this (relative to the diagonal)");
   app.param("--refine-rounds", opt.refine_rounds, "rounds of pinning (0 disables)");
-  app.param("--max-bend-degrees", opt.max_bend_degrees,
-            "no operation creates a sharper fold between faces than this (unless the input has it)");
+  app.param(
+      "--max-bend-degrees", opt.max_bend_degrees,
+      "no operation creates a sharper fold between faces than this (unless the input has it)");
 
   return app.run(argc, argv, [&](StageRun& run) {
     const Mesh mesh = read_mesh(input);

@@ -63,13 +63,15 @@ int main(int argc, char** argv) {
       o.caption = k < caps.size() ? caps[k] : "";
       pictures.push_back(render_mesh(V, face_matrix(meshes[k]), values[k], o));
     }
-    const Image out = pictures.size() == 1
-                          ? pictures[0]
-                          : contact_sheet(pictures, columns > 0 ? columns
-                                                                : static_cast<int>(pictures.size()));
+    const Image out =
+        pictures.size() == 1
+            ? pictures[0]
+            : contact_sheet(pictures, columns > 0 ? columns : static_cast<int>(pictures.size()));
     write_png(run.outputs.stage(run.output), out);
-    run.manifest.quality = {{"width", out.width}, {"height", out.height},
-                            {"meshes", inputs.size()}, {"color", color},
+    run.manifest.quality = {{"width", out.width},
+                            {"height", out.height},
+                            {"meshes", inputs.size()},
+                            {"color", color},
                             {"range", opt.range}};
   });
 }

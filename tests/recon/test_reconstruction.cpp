@@ -100,7 +100,8 @@ TEST_CASE("area calibration lowers the area distortion of a sheared sphere", "[r
     const AreaCalibrationResult r = calibrate_areas(m, o);
     INFO("mode " << static_cast<int>(mode) << " before " << r.area_log_std_before << " after "
                  << r.area_log_std_after);
-    if (mode == CalibrationMode::Prescribed) CHECK(r.area_log_std_after < 0.5 * r.area_log_std_before);
+    if (mode == CalibrationMode::Prescribed)
+      CHECK(r.area_log_std_after < 0.5 * r.area_log_std_before);
     CHECK(r.vertices.allFinite());
     CHECK(r.eigen_residual < 1e-6);
   }
@@ -126,8 +127,8 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]"
   CHECK(same.chamfer_l1 < 1e-9);
   CHECK(same.relative_willmore < 1e-12);
   // Different connectivity: PCA + ICP finds the rotation.
-  const Mesh other = test::transformed(test::remeshed("hand", 1200), test::random_rotation(5),
-                                       {0, 1, 0}, 0.5);
+  const Mesh other =
+      test::transformed(test::remeshed("hand", 1200), test::random_rotation(5), {0, 1, 0}, 0.5);
   const ShapeMetrics diff = evaluate_shapes(hand, other);
   CHECK_FALSE(diff.same_connectivity);
   CHECK(diff.chamfer_l1 < 0.005);
@@ -138,4 +139,43 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]"
     mirror.set_point(v, {-p[0], p[1], p[2]});
   }
   CHECK(evaluate_shapes(hand, mirror).chamfer_l1 > 0.01);
+}
+
+TEST_CASE("reconstruction from the parameterization with the original h (CGAL meshes, 5k)",
+          "[recon][real]") {
+  // Measured (README table): after the face flow + prescribed calibration CD-L1 is
+  // 0.36–4.8 % (homer, hand, triceratops < 0.6 %; camel 4.8 %); calibration lowers the area
+  // distortion on all six; the face operator beats the vertex baseline on most shapes.
+  int face_wins_rw = 0, face_wins_cd = 0;
+  for (const char* name : {"cow", "bull", "homer", "camel", "triceratops", "hand"}) {
+    INFO(name);
+    const Mesh& surface = test::remeshed(name, 5000);
+    const Parameterization p = parameterize(surface, {}, name);
+    const Mesh domain =
+        mesh_from_matrices(align_parameterization(mesh_from_matrices(p.uv, face_matrix(surface)),
+                                                  surface, p.domain, {})
+                               .uv,
+                           face_matrix(surface));
+    const Eigen::VectorXd h = mean_curvature_half_density(surface);
+    double rw[2], cd[2];
+    for (int k = 0; k < 2; ++k) {
+      DiracOptions o;
+      o.op = k == 0 ? SpinOperator::Face : SpinOperator::Vertex;
+      o.target_area = face_areas(surface).sum();
+      const DiracResult r = dirac_reconstruct(domain, h, o);
+      REQUIRE(r.vertices.allFinite());
+      CHECK(r.final_relative_willmore < r.initial_relative_willmore);
+      rw[k] = r.final_relative_willmore;
+      const AreaCalibrationResult c =
+          calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
+      CHECK(c.area_log_std_after < c.area_log_std_before);
+      cd[k] =
+          evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface))).chamfer_l1;
+    }
+    CHECK(cd[0] < 0.06);
+    face_wins_rw += rw[0] < rw[1] ? 1 : 0;
+    face_wins_cd += cd[0] < cd[1] ? 1 : 0;
+  }
+  CHECK(face_wins_rw >= 4);  // measured 4 of 6 (not cow, camel)
+  CHECK(face_wins_cd >= 5);  // measured 5 of 6 (not camel)
 }
