@@ -20,6 +20,7 @@ PACKAGES=(
   libpng-dev                # PNG output of render
   libcgal-demo              # real test meshes (data.tar.gz)
   python3                   # small helper scripts (bench, report)
+  slurm-wlm munge           # the localhost Slurm test of pipelines/slurm (ctest -L slurm)
 )
 
 missing=()

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Submits the Makefile.pipeline DAG to Slurm: one job array per per-shape stage over the
+# shapes that have anything out of date, chained task by task with --dependency=aftercorr
+# (task i of a stage starts when task i of the previous stage succeeded; a failing shape
+# stops only its own chain), then the all-shapes report with --dependency=afterok on every
+# array. Arrays longer than the cluster's MaxArraySize are split into chunks. Each task runs
+# `make <that shape's output>`, so the content stamps still decide what really runs; logs go
+# to WORK/logs/slurm/<stage>_<job>_<task>.out.
+#
+# usage: pipelines/slurm/submit.sh [make variables: DATASET=... WORK=... PARAMS=... FULL=1]
+#        [-- sbatch options for every job, e.g. -- --partition=cpu --cpus-per-task=2]
+# Prints the job ids; `squeue`, `sacct` and WORK/logs/slurm/ show progress.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/../.." && pwd)
+vars=() sbatch_opts=()
+while [ $# -gt 0 ]; do
+  if [ "$1" = "--" ]; then shift; sbatch_opts=("$@"); break; fi
+  vars+=("$1"); shift
+done
+mk() { make -s -C "$repo" -f Makefile.pipeline "${vars[@]}" "$@"; }
+work=$(mk print-WORK)
+case $work in /*) ;; *) work=$repo/$work ;; esac
+vars+=("WORK=$work")
+
+# The stages in DAG order: name and output pattern (relative to WORK).
+stages=(remesh:remesh/%.ply conformal-map:conformal/%.ply align:aligned/%.ply
+  rasterize:raster/%.h5 cvt:cvt/%.ply dirac-reconstruct:recon/%.ply
+  area-calibrate:final/%.ply evaluate:eval/%.json baseline:baseline/%.ply render:report/%.png)
+
+# Shared stamps (parameters, binaries) are refreshed here once, so concurrent tasks only ever
+# write their own shape's stamps.
+mk stamps
+mkdir -p "$work/logs/slurm"
+list=$work/logs/slurm/shapes.$$.txt
+: >"$list"
+for shape in $(mk print-SHAPES); do
+  stale=0
+  for s in "${stages[@]}"; do
+    target=$work/${s#*:}
+    mk -q "${target//%/$shape}" 2>/dev/null || { stale=1; break; }
+  done
+  [ $stale -eq 1 ] && echo "$shape" >>"$list"
+done
+n=$(wc -l <"$list")
+if [ "$n" -eq 0 ]; then
+  echo "submit: everything is up to date"
+  exit 0
+fi
+max=$(scontrol show config 2>/dev/null | awk '/^MaxArraySize/ {print $3}')
+max=${max:-1001}
+chunk=$((max - 1))
+echo "submit: $n shape(s) out of date: $(tr '\n' ' ' <"$list")(arrays of at most $chunk)"
+
+all_jobs=()
+for ((offset = 0; offset < n; offset += chunk)); do
+  size=$((n - offset < chunk ? n - offset : chunk))
+  previous=""
+  for s in "${stages[@]}"; do
+    name=${s%%:*} pattern=$work/${s#*:}
+    dep=()
+    [ -n "$previous" ] && dep=(--dependency=aftercorr:$previous --kill-on-invalid-dep=yes)
+    id=$(sbatch --parsable --job-name="bonnet-$name" --array=0-$((size - 1)) \
+      --output="$work/logs/slurm/${name}_%A_%a.out" "${dep[@]}" "${sbatch_opts[@]}" \
+      "$repo/pipelines/slurm/task.sh" "$repo" "$list" "$offset" "$pattern" "${vars[@]}")
+    id=${id%%;*}
+    echo "submit: $name (shapes $offset..$((offset + size - 1))): job $id"
+    previous=$id
+    all_jobs+=("$id")
+  done
+done
+deps=$(IFS=:; echo "${all_jobs[*]}")
+id=$(sbatch --parsable --job-name=bonnet-report --dependency=afterok:$deps --kill-on-invalid-dep=yes \
+  --output="$work/logs/slurm/report_%j.out" "${sbatch_opts[@]}" \
+  --wrap "cd '$repo' && make -f Makefile.pipeline ${vars[*]} report")
+echo "submit: report: job ${id%%;*}"

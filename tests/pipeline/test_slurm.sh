@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The DAG through a real one-node Slurm on localhost (pipelines/slurm/local-cluster.sh):
+# pipelines/slurm/submit.sh runs the round trip on three shapes plus one that must fail
+# (elephant, genus 3: conformal-map exits 3); the three finish, only the failing shape's chain
+# stops, its later tasks are cancelled, a resubmission finds only that shape stale.
+# usage: test_slurm.sh REPO BIN_DIR MESH_DIR
+set -u
+ROOT=$1
+BIN=$2
+MESHES=$3
+. "$ROOT/tests/stages/lib.sh"
+CLUSTER="$T/cluster"
+trap 'bash "$ROOT/pipelines/slurm/local-cluster.sh" stop "$CLUSTER"; rm -rf "$T"' EXIT
+bash "$ROOT/pipelines/slurm/local-cluster.sh" start "$CLUSTER" >/dev/null || { bad "cluster did not start"; report; exit 1; }
+export SLURM_CONF=$CLUSTER/slurm.conf
+
+mkdir -p "$T/raw" "$T/params"
+for m in hand bunny00 nefertiti elephant; do cp "$MESHES/$m.off" "$T/raw/"; done
+cp "$ROOT"/pipelines/params/*.json "$T/params/"
+echo '{"target_vertices": 800}' >"$T/params/remesh.json"
+echo '{"color": "h", "size": "200x200"}' >"$T/params/render.json"
+vars=(DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN")
+
+wait_idle() {  # until the queue is empty (at most $1 seconds)
+  for _ in $(seq "$1"); do
+    [ -z "$(squeue -h 2>/dev/null)" ] && return 0
+    sleep 1
+  done
+  return 1
+}
+
+bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit.out" 2>&1 && ok || bad "submit: $(cat "$T/submit.out")"
+grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
+wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"
+for m in hand bunny00 nefertiti; do
+  [ -f "$T/work/eval/$m.json" ] && [ -f "$T/work/report/$m.png" ] && ok || bad "$m: round trip outputs missing"
+done
+[ -f "$T/work/remesh/elephant.ply" ] && ok || bad "elephant remesh missing"
+[ -e "$T/work/conformal/elephant.ply" ] && bad "elephant conformal-map should have failed" || ok
+ls "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "no per-task logs"
+grep -l "genus 3" "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "failure message not in the task log"
+# The report waits (afterok) on every array, so the failure keeps it from running.
+[ -e "$T/work/report/index.md" ] && bad "report ran despite a failed shape" || ok
+
+# Resubmitting: only the failed shape is stale.
+bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit2.out" 2>&1
+grep -q "1 shape(s) out of date: elephant" "$T/submit2.out" && ok || bad "resubmit: $(cat "$T/submit2.out")"
+wait_idle 300 || bad "second round did not finish"
+# Without the failing shape everything is up to date and the report is built by make.
+rm "$T/raw/elephant.off"
+bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit3.out" 2>&1
+grep -q "everything is up to date" "$T/submit3.out" && ok || bad "third submit: $(cat "$T/submit3.out")"
+report
