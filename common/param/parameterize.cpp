@@ -64,15 +64,29 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
                                                describe_topology(topology(mesh))));
   }
   if (p.domain == Domain::kSphere) {
-    if (o.method == "flash")
-      p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
-    else if (o.method == "cmcf")
+    if (o.fallback != "cmcf" && o.fallback != "none")
+      throw InvalidInputError("unknown fallback '" + o.fallback + "' (cmcf or none)");
+    p.method = o.method;
+    if (o.method == "flash") {
+      try {
+        p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
+      } catch (const SolverError& e) {
+        // FLASH's untangling can fail where the map folds whole limbs; cMCF, slower, often
+        // succeeds there (armadillo at 5k).
+        if (o.fallback == "none") throw;
+        p.fallback_reason = e.what();
+        p.method = "cmcf";
+        p.solve = {};
+        p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
+      }
+    } else if (o.method == "cmcf")
       p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
     else
       throw InvalidInputError("unknown sphere method '" + o.method + "' (flash or cmcf)");
   } else {
     if (o.method != "flash" && o.method != "bff")
       throw InvalidInputError("unknown disk method '" + o.method + "' (bff)");
+    p.method = "bff";
     p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
   }
   p.quality = conformal_quality(mesh, p.uv, p.domain);

@@ -15,8 +15,9 @@
 namespace bonnet {
 
 struct ParameterizeOptions {
-  std::string domain = "auto";   ///< auto | sphere | disk
-  std::string method = "flash";  ///< sphere: flash | cmcf; disk: bff
+  std::string domain = "auto";    ///< auto | sphere | disk
+  std::string method = "flash";   ///< sphere: flash | cmcf; disk: bff
+  std::string fallback = "cmcf";  ///< sphere: when flash fails (SolverError), try this (or "none")
   SphereMapOptions sphere;
   DiskMapOptions disk;
   int cmcf_steps = 40;     ///< cmcf: implicit steps
@@ -28,6 +29,8 @@ struct Parameterization {
   Eigen::MatrixXd uv;  ///< #V x 3
   ConformalSolveReport solve;
   ConformalQuality quality;
+  std::string method;           ///< the method that produced uv
+  std::string fallback_reason;  ///< why the requested method was replaced, or empty
 };
 
 /// Conformal map of `mesh` onto its canonical domain. `path` names the input in errors.

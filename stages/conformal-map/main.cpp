@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.input("input", input, "remeshed surface (.ply .off .obj .stl)");
   app.param("--domain", opt.domain, "auto | sphere | disk");
   app.param("--method", opt.method, "sphere: flash | cmcf; disk: bff");
+  app.param("--fallback", opt.fallback, "sphere: method to try when flash fails (cmcf | none)");
   app.param("--correction-passes", opt.sphere.correction_passes, "flash: hemisphere re-solves");
   app.param("--overlap", opt.sphere.overlap, "flash: cap overlap of the re-solves");
   app.param("--disk-iterations", opt.disk.max_iterations, "bff: boundary fixed-point iterations");
@@ -31,6 +32,11 @@ int main(int argc, char** argv) {
     write_ply(run.outputs.stage(run.output), mesh_from_matrices(p.uv, face_matrix(mesh)));
     run.manifest.quality = to_json(p.quality);
     run.manifest.quality["domain"] = domain_name(p.domain);
+    run.manifest.quality["method"] = p.method;
+    if (!p.fallback_reason.empty()) {
+      run.manifest.quality["fallback_reason"] = p.fallback_reason;
+      Log::info("flash failed (" + p.fallback_reason + "); used cmcf");
+    }
     run.manifest.quality["solver"] = {{"puncture_face", p.solve.puncture_face},
                                       {"iterations", p.solve.iterations},
                                       {"fixed_point_change", p.solve.fixed_point_change},
