@@ -50,18 +50,16 @@ double closest_all(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Ma
   return s / static_cast<double>(P.rows());
 }
 
-// ICP of points P (moved by R) onto surface `tree`; returns the refined R.
+// ICP of points P (moved by R) onto surface `tree`; returns the refined R and, in `error`,
+// the final mean squared distance.
 Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Matrix3d R,
                     int iterations, double* error) {
   Eigen::MatrixXd Q(P.rows(), 3);
-  double e = 0;
   for (int it = 0; it < iterations; ++it) {
-    const Eigen::MatrixXd RP = P * R.transpose();
-    e = closest_all(tree, RP, &Q);
+    closest_all(tree, P * R.transpose(), &Q);
     R = best_rotation(P, Q);
   }
   if (error) *error = closest_all(tree, P * R.transpose(), nullptr);
-  (void)e;
   return R;
 }
 
