@@ -11,7 +11,11 @@ struct SparseCholesky::Impl {
   bool analyzed = false;
 };
 
-SparseCholesky::SparseCholesky(std::string what) : what_(std::move(what)), impl_(new Impl) {}
+SparseCholesky::SparseCholesky(std::string what) : what_(std::move(what)), impl_(new Impl) {
+  // Failures become SolverError with our one-line message; CHOLMOD's own warnings would add
+  // a second stderr line.
+  impl_->llt.cholmod().print = 0;
+}
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::compute(const Eigen::SparseMatrix<double>& A) {

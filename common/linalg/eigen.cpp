@@ -13,14 +13,23 @@ EigenPair smallest_eigenpair(const Eigen::SparseMatrix<double>& E, const Eigen::
   using Clock = std::chrono::steady_clock;
   auto t0 = Clock::now();
   const double scale = std::max(1.0, E.diagonal().cwiseAbs().mean() / m.mean());
-  Eigen::SparseMatrix<double> K = E;
-  const double shift = 1e-10 * E.diagonal().cwiseAbs().mean() / m.mean();
-  for (int k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += shift * m[k];
-  if (!analyzed) {
-    chol.compute(K);
-    analyzed = true;
-  } else {
-    chol.factorize(K);
+  // The shift only has to make the factorization exist; where rounding leaves E slightly
+  // indefinite (e.g. meshes with tiny faces) it grows, which moves no eigenvector.
+  for (double relative = 1e-10;; relative *= 100) {
+    Eigen::SparseMatrix<double> K = E;
+    const double shift = relative * E.diagonal().cwiseAbs().mean() / m.mean();
+    for (int k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += shift * m[k];
+    try {
+      if (!analyzed) {
+        chol.compute(K);
+        analyzed = true;
+      } else {
+        chol.factorize(K);
+      }
+      break;
+    } catch (const SolverError&) {
+      if (relative >= 1e-6) throw;
+    }
   }
   EigenPair s;
   s.factorization_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -24,10 +24,12 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// All 16 entries, zeros included: the sparsity pattern must depend on the connectivity only,
+// because the symbolic factorization is reused across steps (a flat disk has H = 0 at the
+// first step and not at the second).
 void add_block(std::vector<Trip>& t, int i, int j, const Eigen::Matrix4d& B) {
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c)
-      if (B(r, c) != 0) t.emplace_back(4 * i + r, 4 * j + c, B(r, c));
+    for (int c = 0; c < 4; ++c) t.emplace_back(4 * i + r, 4 * j + c, B(r, c));
 }
 
 Eigen::Vector3d edge_vector(const Mesh& mesh, HalfedgeHandle h) {
@@ -47,7 +49,7 @@ Quaternion block(const Eigen::VectorXd& x, int i) {
 
 // ---------------------------------------------------------------- face operator
 
-// D_f − diag(ρ) (4F x 4F, symmetric). Boundary half-edges couple nothing.
+// D_f − diag(ρ) (4F x 4F; symmetric on closed meshes).
 SpMat face_dirac(const Mesh& mesh, const Eigen::VectorXd& He, const Eigen::VectorXd& rho) {
   std::vector<Trip> t;
   t.reserve(mesh.n_faces() * 4 * 16);
@@ -56,8 +58,10 @@ SpMat face_dirac(const Mesh& mesh, const Eigen::VectorXd& He, const Eigen::Vecto
     for (auto h : mesh.fh_range(f)) {
       Hi += He[mesh.edge_handle(h).idx()];
       const FaceHandle j = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-      if (j.is_valid())
-        add_block(t, f.idx(), j.idx(), 0.5 * left_matrix(edge_quaternion(mesh, h, He)));
+      // A boundary edge couples the face to itself, so that constants stay in the kernel
+      // (the face's edges still close up); this block is not symmetric, D̂ᵀD̂ is.
+      add_block(t, f.idx(), j.is_valid() ? j.idx() : f.idx(),
+                0.5 * left_matrix(edge_quaternion(mesh, h, He)));
     }
     add_block(t, f.idx(), f.idx(), -(Hi + rho[f.idx()]) * Eigen::Matrix4d::Identity());
   }

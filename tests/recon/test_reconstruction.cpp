@@ -179,3 +179,26 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
   CHECK(face_wins_rw >= 4);  // measured 4 of 6 (not cow, camel)
   CHECK(face_wins_cd >= 5);  // measured 5 of 6 (not camel)
 }
+
+TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps keep converging",
+          "[recon][real]") {
+  // Regression: a flat disk has H = 0 at the first step, and a sparsity pattern that dropped
+  // those zeros broke the reused symbolic factorization at the second step.
+  const Mesh& surface = test::remeshed("mushroom", 2000);
+  const Parameterization p = parameterize(surface, {}, "mushroom");
+  REQUIRE(p.domain == Domain::kDisk);
+  const Mesh domain = mesh_from_matrices(p.uv, face_matrix(surface));
+  DiracOptions o;
+  o.target_area = face_areas(surface).sum();
+  const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface), o);
+  int accepted = 0;
+  for (const auto& s : r.steps) accepted += s.accepted ? 1 : 0;
+  CHECK(accepted == 5);
+  CHECK(r.final_relative_willmore < 0.05);  // measured 0.0055 at 5000 vertices
+  const AreaCalibrationResult c =
+      calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
+  const ShapeMetrics e =
+      evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface)));
+  WARN("mushroom 2000: r.W/W " << r.final_relative_willmore << ", CD-L1 " << e.chamfer_l1);
+  CHECK(e.chamfer_l1 < 0.03);  // measured 0.95 % at 5000 vertices
+}
