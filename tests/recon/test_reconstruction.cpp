@@ -60,7 +60,9 @@ TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
   // Deterministic given the seed; another seed gives other points.
   CHECK(vertex_matrix(cvt_from_representation(rep, o).mesh) == vertex_matrix(r.mesh));
   o.seed = 7;
-  CHECK(vertex_matrix(cvt_from_representation(rep, o).mesh) != vertex_matrix(r.mesh));
+  const Eigen::MatrixXd other = vertex_matrix(cvt_from_representation(rep, o).mesh);
+  CHECK((other.rows() != static_cast<Eigen::Index>(r.mesh.n_vertices()) ||
+         other != vertex_matrix(r.mesh)));
   // Density scale m: m times the points, h / √m (W kept).
   o.density_scale = 2;
   const CvtResult r2 = cvt_from_representation(rep, o);
