@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 
 extern "C" {
@@ -163,6 +164,54 @@ Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sit
   return next;
 }
 
+// The Delaunay triangulation of the disk points ends at their convex hull, whose edge
+// carries slivers (near-collinear boundary points); their h is meaningless and stalls the flow.
+// Removes boundary triangles with a corner under 15° whose third vertex is interior (so the
+// mesh stays a disk), a few rounds.
+Eigen::MatrixXi drop_boundary_slivers(const Eigen::MatrixXd& P, Eigen::MatrixXi T) {
+  for (int round = 0; round < 4; ++round) {
+    std::map<std::pair<int, int>, int> edge_count;
+    for (Eigen::Index f = 0; f < T.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = T(f, k), b = T(f, (k + 1) % 3);
+        ++edge_count[{std::min(a, b), std::max(a, b)}];
+      }
+    std::vector<char> on_boundary(P.rows(), 0);
+    for (const auto& [e, c] : edge_count)
+      if (c == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
+    std::vector<char> drop(T.rows(), 0);
+    std::vector<char> touched(P.rows(), 0);
+    int dropped = 0;
+    for (Eigen::Index f = 0; f < T.rows(); ++f) {
+      int boundary_edges = 0, apex = -1;
+      for (int k = 0; k < 3; ++k) {
+        const int a = T(f, k), b = T(f, (k + 1) % 3);
+        if (edge_count[{std::min(a, b), std::max(a, b)}] == 1) {
+          ++boundary_edges;
+          apex = T(f, (k + 2) % 3);
+        }
+      }
+      if (boundary_edges != 1 || on_boundary[apex] || touched[apex]) continue;
+      double worst = M_PI;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 p = P.row(T(f, k)), u = Vec3(P.row(T(f, (k + 1) % 3))) - p,
+                   w = Vec3(P.row(T(f, (k + 2) % 3))) - p;
+        worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)));
+      }
+      if (worst >= 15 * M_PI / 180) continue;
+      drop[f] = 1;
+      touched[apex] = 1;  // one removal per new boundary vertex and round
+      ++dropped;
+    }
+    if (dropped == 0) break;
+    Eigen::MatrixXi kept(T.rows() - dropped, 3);
+    for (Eigen::Index f = 0, k = 0; f < T.rows(); ++f)
+      if (!drop[f]) kept.row(k++) = T.row(f);
+    T = kept;
+  }
+  return T;
+}
+
 }  // namespace
 
 Eigen::MatrixXi spherical_delaunay(const Eigen::MatrixXd& points) {
@@ -262,8 +311,11 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   }
   res.converged = res.last_move <= o.tolerance;
 
-  const Eigen::MatrixXi T = sphere ? spherical_delaunay(P) : planar_delaunay(P.leftCols<2>());
-  if (!sphere) P.col(2).setZero();
+  Eigen::MatrixXi T = sphere ? spherical_delaunay(P) : planar_delaunay(P.leftCols<2>());
+  if (!sphere) {
+    P.col(2).setZero();
+    T = drop_boundary_slivers(P, T);
+  }
   res.mesh = mesh_from_matrices(P, T);
   // Target h at face centroids, rescaled for the density realized; area shares ∝ 𝔡·Ã.
   const Eigen::Index F = T.rows();

@@ -204,3 +204,22 @@ TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps ke
   WARN("mushroom 2000: r.W/W " << r.final_relative_willmore << ", CD-L1 " << e.chamfer_l1);
   CHECK(e.chamfer_l1 < 0.03);  // measured 0.95 % at 5000 vertices
 }
+
+TEST_CASE("cvt: a disk domain mesh keeps its boundary free of slivers", "[recon]") {
+  Mesh cap = disk(20);  // a paraboloid cap, one boundary loop
+  for (auto v : cap.vertices()) {
+    const auto p = cap.point(v);
+    cap.set_point(v, {p[0], p[1], 0.4 * (1 - p[0] * p[0] - p[1] * p[1])});
+  }
+  const Parameterization p = parameterize(cap, {}, "cap");
+  REQUIRE(p.domain == Domain::kDisk);
+  const Representation rep = rasterize_disk(cap, p.uv, {});
+  const CvtResult r = cvt_from_representation(rep, {});
+  const TopologyInfo t = topology(r.mesh);
+  CHECK(t.boundary_loops == 1);
+  CHECK(t.genus == 0);
+  CHECK(r.min_angle_deg > 10);  // the convex-hull slivers are dropped (measured 15–18°)
+  CHECK(r.fraction_min_angle_ge_25 > 0.95);
+  CHECK(std::abs(static_cast<double>(r.mesh.n_vertices()) - rep.vertex_count) <
+        0.05 * rep.vertex_count);
+}
