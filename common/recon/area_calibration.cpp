@@ -45,7 +45,14 @@ SpMat calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u) {
     }
     const Vec3 n2 = (p[1] - p[0]).cross(p[2] - p[0]);
     const double A = 0.5 * n2.norm();
-    if (!(A > 0)) continue;
+    if (!(A > 0)) {
+      // Degenerate: no energy, but the same pattern (the symbolic factorization is reused).
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) trips.emplace_back(4 * idx[a] + r, 4 * idx[b] + c, 0.0);
+      continue;
+    }
     const Vec3 n = n2.normalized();
     // ∇λ_a = n × e_a / (2A), e_a the edge opposite corner a (counter-clockwise).
     Vec3 grad[3];
