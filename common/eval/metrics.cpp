@@ -14,11 +14,6 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-Eigen::RowVector3d area_centroid(const Mesh& m) {
-  const Eigen::VectorXd a = vertex_areas(m);
-  return (a.asDiagonal() * vertex_matrix(m)).colwise().sum() / a.sum();
-}
-
 double rms_radius(const Eigen::MatrixXd& X) {
   return std::sqrt(X.rowwise().squaredNorm().mean());
 }
@@ -72,8 +67,8 @@ struct Aligned {
 
 Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   Aligned r;
-  r.A = vertex_matrix(a).rowwise() - area_centroid(a);
-  Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_centroid(b);
+  r.A = vertex_matrix(a).rowwise() - area_weighted_centroid(a);
+  Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_weighted_centroid(b);
   r.scale = rms_radius(r.A) / rms_radius(B);
   B *= r.scale;
   r.same = a.n_vertices() == b.n_vertices() && a.n_faces() == b.n_faces() &&
@@ -113,7 +108,7 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
 }  // namespace
 
 Eigen::MatrixXd aligned_vertices(const Mesh& a, const Mesh& b, const EvalOptions& o) {
-  return align(a, b, o).B.rowwise() + area_centroid(a);
+  return align(a, b, o).B.rowwise() + area_weighted_centroid(a);
 }
 
 ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& o) {

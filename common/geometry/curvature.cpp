@@ -28,6 +28,20 @@ Eigen::VectorXd vertex_areas(const Mesh& mesh) {
   return a;
 }
 
+Eigen::RowVector3d area_weighted_centroid(const Mesh& mesh) {
+  const Eigen::VectorXd a = vertex_areas(mesh);
+  return (a.asDiagonal() * vertex_matrix(mesh)).colwise().sum() / a.sum();
+}
+
+void normalize_area(Mesh& mesh, double area) {
+  const Eigen::VectorXd a = vertex_areas(mesh);
+  Eigen::MatrixXd X = vertex_matrix(mesh);
+  const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
+  X.rowwise() -= c;
+  X /= std::sqrt(a.sum() / area);
+  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+}
+
 Eigen::MatrixXd face_normals(const Mesh& mesh) {
   Eigen::MatrixXd N(mesh.n_faces(), 3);
   for (auto f : mesh.faces()) N.row(f.idx()) = face_cross(mesh, f).normalized().transpose();

@@ -17,6 +17,13 @@ Eigen::VectorXd face_areas(const Mesh& mesh);
 /// Barycentric vertex areas (one third of the adjacent triangle areas), #V.
 Eigen::VectorXd vertex_areas(const Mesh& mesh);
 
+/// Centroid weighted by the vertex areas (the surface's centre of area, up to O(h²)).
+Eigen::RowVector3d area_weighted_centroid(const Mesh& mesh);
+
+/// Moves the mesh so its area-weighted centroid is at the origin and scales it to total
+/// area `area`.
+void normalize_area(Mesh& mesh, double area);
+
 /// Unit face normals, #F x 3.
 Eigen::MatrixXd face_normals(const Mesh& mesh);
 

@@ -20,6 +20,11 @@ namespace bonnet {
 struct ScalarField {
   std::string name;
   std::vector<double> values;
+  /// The values as an Eigen vector.
+  Eigen::VectorXd vector() const {
+    return Eigen::Map<const Eigen::VectorXd>(values.data(),
+                                             static_cast<Eigen::Index>(values.size()));
+  }
 };
 
 /// Named scalar fields that travel with a mesh in a PLY file.
@@ -33,6 +38,9 @@ struct MeshFields {
   /// Adds or replaces a field.
   void set_vertex(const std::string& name, std::vector<double> values);
   void set_face(const std::string& name, std::vector<double> values);
+  void set_face(const std::string& name, const Eigen::VectorXd& values) {
+    set_face(name, std::vector<double>(values.data(), values.data() + values.size()));
+  }
 };
 
 /// Triangles exactly as the file has them (polygons fan-triangulated), before any checks.

@@ -21,11 +21,8 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step,
   Mesh cur = mesh;
   auto normalize = [&]() {
     for (auto v : cur.vertices()) cur.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
-    const Eigen::VectorXd a = vertex_areas(cur);
-    const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
-    X.rowwise() -= c;
-    X /= std::sqrt(a.sum() / (4 * M_PI));
-    for (auto v : cur.vertices()) cur.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+    normalize_area(cur, 4 * M_PI);
+    X = vertex_matrix(cur);
   };
   normalize();
   SparseCholesky chol("cmcf");
@@ -212,9 +209,8 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
         if (std::abs(ref.point(v).norm() - 1) > 1e-6)
           throw InvalidInputError(file_message(o.reference, "is not a spherical parameterization"));
       double score = 0;
-      const Eigen::Matrix3d R = register_rotation(
-          surface, r.uv, r.h, ref, vertex_matrix(ref),
-          Eigen::Map<const Eigen::VectorXd>(h->values.data(), h->values.size()), &score);
+      const Eigen::Matrix3d R =
+          register_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref), h->vector(), &score);
       r.uv = (r.uv * R.transpose()).eval();
       r.uv.rowwise().normalize();
       rep["registration"] = {{"reference", o.reference}, {"correlation", score}};

@@ -264,15 +264,6 @@ Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& 
   return X;
 }
 
-void normalize_area(Mesh& mesh, double target_area) {
-  Eigen::MatrixXd X = vertex_matrix(mesh);
-  const Eigen::VectorXd a = vertex_areas(mesh);
-  const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
-  X.rowwise() -= c;
-  X *= std::sqrt(target_area / a.sum());
-  set_positions(mesh, X);
-}
-
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
   return (mean_curvature_half_density(mesh) - target_h).squaredNorm() / target_h.squaredNorm();
 }

@@ -87,7 +87,4 @@ Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& 
 /// ⅓φ̄_b e φ_b). Used by the vertex operator and the area calibration.
 Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi);
 
-/// Recentres at the area-weighted centroid and rescales to `area`.
-void normalize_area(Mesh& mesh, double area);
-
 }  // namespace bonnet

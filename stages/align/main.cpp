@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     const Domain domain = check_parameterization(param, surface, input, surface_path);
     const AlignResult r = align_parameterization(param, surface, domain, opt);
     MeshFields fields;
-    fields.set_face("h", std::vector<double>(r.h.data(), r.h.data() + r.h.size()));
+    fields.set_face("h", r.h);
     write_ply(run.outputs.stage(run.output), mesh_from_matrices(r.uv, face_matrix(surface)),
               fields);
     run.manifest.quality = r.report;

@@ -39,14 +39,13 @@ int main(int argc, char** argv) {
         throw InvalidInputError(targets + ": " + std::to_string(ta->values.size()) +
                                 " target areas, " + input + " has " +
                                 std::to_string(surface.n_faces()) + " faces");
-      opt.target_face_areas =
-          Eigen::Map<const Eigen::VectorXd>(ta->values.data(), ta->values.size());
+      opt.target_face_areas = ta->vector();
     }
     const AreaCalibrationResult r = calibrate_areas(surface, opt);
     const Mesh out = mesh_from_matrices(r.vertices, face_matrix(surface));
     const Eigen::VectorXd ho = mean_curvature_half_density(out);
     MeshFields of;
-    of.set_face("h", std::vector<double>(ho.data(), ho.data() + ho.size()));
+    of.set_face("h", ho);
     Json q = {{"mode", mode},
               {"area_log_std_before", r.area_log_std_before},
               {"area_log_std_after", r.area_log_std_after},
@@ -56,8 +55,8 @@ int main(int argc, char** argv) {
               {"inverse_iterations", r.inverse_iterations},
               {"seconds", r.seconds}};
     if (const ScalarField* th = fields.find_face("target_h")) {
-      const Eigen::Map<const Eigen::VectorXd> h(th->values.data(), th->values.size());
-      of.set_face("target_h", th->values);
+      const Eigen::VectorXd h = th->vector();
+      of.set_face("target_h", h);
       q["relative_willmore_before"] = relative_willmore(surface, h);
       q["relative_willmore_after"] = relative_willmore(out, h);
     }

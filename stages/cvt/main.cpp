@@ -27,11 +27,8 @@ int main(int argc, char** argv) {
     opt.seed = run.seed;
     const CvtResult r = cvt_from_representation(rep, opt);
     MeshFields fields;
-    fields.set_face("h",
-                    std::vector<double>(r.target_h.data(), r.target_h.data() + r.target_h.size()));
-    fields.set_face(
-        "target_area",
-        std::vector<double>(r.target_area.data(), r.target_area.data() + r.target_area.size()));
+    fields.set_face("h", r.target_h);
+    fields.set_face("target_area", r.target_area);
     write_ply(run.outputs.stage(run.output), r.mesh, fields);
     run.manifest.quality = {{"domain", rep.domain},
                             {"expected_points", r.expected_points},

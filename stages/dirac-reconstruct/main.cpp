@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
         throw InvalidInputError(target_path + ": " + std::to_string(target.n_faces()) +
                                 " faces, the domain " + input + " has " + std::to_string(F));
       if (const ScalarField* th = tf.find_face("h")) {
-        h = Eigen::Map<const Eigen::VectorXd>(th->values.data(), F);
+        h = th->vector();
       } else {
         if (face_matrix(target) != face_matrix(domain))
           throw InvalidInputError(target_path + ": connectivity differs from " + input);
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
         if (area <= 0) area = face_areas(target).sum();
       }
     } else if (const ScalarField* th = fields.find_face("h")) {
-      h = Eigen::Map<const Eigen::VectorXd>(th->values.data(), F);
+      h = th->vector();
     } else {
       throw InvalidInputError(input + ": no face field 'h' and no --target-h given");
     }
@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
     const Mesh out = mesh_from_matrices(r.vertices, face_matrix(domain));
     const Eigen::VectorXd ho = mean_curvature_half_density(out);
     MeshFields of;
-    of.set_face("h", std::vector<double>(ho.data(), ho.data() + F));
-    of.set_face("target_h", std::vector<double>(h.data(), h.data() + F));
+    of.set_face("h", ho);
+    of.set_face("target_h", h);
     write_ply(run.outputs.stage(run.output), out, of);
 
     Json steps = Json::array();
