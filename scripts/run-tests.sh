@@ -5,11 +5,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-ctest --test-dir build --output-on-failure -LE slow
+# The test programs are independent processes (own temp dirs), so ctest runs them side by side.
+ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
 if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
   # -O1 without -g: sanitizers keep their checks, the build is much quicker than RelWithDebInfo.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON >/dev/null
   cmake --build build-asan -j"$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -L fast
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -L fast
 fi

@@ -319,6 +319,17 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   }
   result.vertices = vertex_matrix(mesh);
   result.final_relative_willmore = rw;
+  const Eigen::VectorXd a = face_areas(domain) / face_areas(domain).mean();
+  const Eigen::VectorXd err = (mean_curvature_half_density(mesh) - target_h).array().square();
+  const double W = target_h.squaredNorm();
+  int compressed = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (a[i] < 0.01) {
+      ++compressed;
+      if (W > 0) result.compressed_relative_willmore += err[i] / W;
+    }
+  result.compressed_face_fraction = static_cast<double>(compressed) / a.size();
+  result.min_domain_area_ratio = a.minCoeff();
   return result;
 }
 

@@ -108,6 +108,12 @@ int main(int argc, char** argv) {
         {"relative_willmore_initial", r.initial_relative_willmore},
         {"relative_willmore", r.final_relative_willmore},
         {"relative_willmore_note", "r.W/W = sum_i (h_i - h*_i)^2 / sum_i h*_i^2, per face"},
+        {"compressed_face_fraction", r.compressed_face_fraction},
+        {"compressed_relative_willmore", r.compressed_relative_willmore},
+        {"min_domain_area_ratio", r.min_domain_area_ratio},
+        {"compressed_note",
+         "faces whose domain area is under 1% of the mean (conformally compressed limbs) and "
+         "their part of the final r.W/W"},
         {"surface_area", face_areas(out).sum()},
         {"steps", steps}};
   });

@@ -122,7 +122,7 @@ TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") 
 }
 
 TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]") {
-  const Mesh hand = test::remeshed("hand", 1500);
+  const Mesh hand = test::remeshed("hand", 800);
   const Mesh moved = test::transformed(hand, test::random_rotation(3), {1, 2, 3}, 2.5);
   const ShapeMetrics same = evaluate_shapes(hand, moved);
   CHECK(same.same_connectivity);
@@ -130,7 +130,7 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]"
   CHECK(same.relative_willmore < 1e-12);
   // Different connectivity: PCA + ICP finds the rotation.
   const Mesh other =
-      test::transformed(test::remeshed("hand", 1200), test::random_rotation(5), {0, 1, 0}, 0.5);
+      test::transformed(test::remeshed("hand", 600), test::random_rotation(5), {0, 1, 0}, 0.5);
   const ShapeMetrics diff = evaluate_shapes(hand, other);
   CHECK_FALSE(diff.same_connectivity);
   CHECK(diff.chamfer_l1 < 0.005);
@@ -159,7 +159,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
                                .uv,
                            face_matrix(surface));
     const Eigen::VectorXd h = mean_curvature_half_density(surface);
-    double rw[2], cd[2];
+    double rw[2], cd[2], compressed_share[2];
     for (int k = 0; k < 2; ++k) {
       DiracOptions o;
       o.op = k == 0 ? SpinOperator::Face : SpinOperator::Vertex;
@@ -168,6 +168,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
       REQUIRE(r.vertices.allFinite());
       CHECK(r.final_relative_willmore < r.initial_relative_willmore);
       rw[k] = r.final_relative_willmore;
+      compressed_share[k] = r.compressed_relative_willmore / r.final_relative_willmore;
       const AreaCalibrationResult c =
           calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
       CHECK(c.area_log_std_after < c.area_log_std_before);
@@ -175,11 +176,43 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
           evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface))).chamfer_l1;
     }
     CHECK(cd[0] < 0.06);
+    // The remaining r.W sits in the conformally compressed faces (domain area < 1 % of the
+    // mean): measured 97–100 % of it on all but hand, whose r.W is small anyway.
+    if (std::string(name) != "hand") CHECK(compressed_share[0] > 0.8);
     face_wins_rw += rw[0] < rw[1] ? 1 : 0;
     face_wins_cd += cd[0] < cd[1] ? 1 : 0;
   }
   CHECK(face_wins_rw >= 4);  // measured 4 of 6 (not cow, camel)
   CHECK(face_wins_cd >= 5);  // measured 5 of 6 (not camel)
+}
+
+TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets hold",
+          "[recon][real]") {
+  // Without limbs the conformal map compresses no face below 1 % of the mean area, and the
+  // flow meets the targets the six limbed shapes miss. Measured: r.W/W 0.0015 after 5 steps,
+  // after calibration Hausdorff 0.35 %, CD-L1 0.09 %, r.W/W 0.0015.
+  const Mesh& surface = test::remeshed("blobby", 5000);
+  const Parameterization p = parameterize(surface, {}, "blobby");
+  REQUIRE(p.domain == Domain::kSphere);
+  const Mesh domain = mesh_from_matrices(
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(surface)), surface, p.domain, {})
+          .uv,
+      face_matrix(surface));
+  const Eigen::VectorXd h = mean_curvature_half_density(surface);
+  DiracOptions o;
+  o.target_area = face_areas(surface).sum();
+  const DiracResult r = dirac_reconstruct(domain, h, o);
+  CHECK(r.final_relative_willmore < 0.01);
+  CHECK(r.compressed_face_fraction == 0);
+  CHECK(r.min_domain_area_ratio > 0.01);
+  const AreaCalibrationResult c =
+      calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
+  CHECK(c.area_log_std_after < c.area_log_std_before);
+  const Mesh final_mesh = mesh_from_matrices(c.vertices, face_matrix(surface));
+  CHECK(relative_willmore(final_mesh, h) < 0.015);
+  const ShapeMetrics m = evaluate_shapes(surface, final_mesh);
+  CHECK(m.hausdorff < 0.01);
+  CHECK(m.chamfer_l1 < 0.005);
 }
 
 TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps keep converging",

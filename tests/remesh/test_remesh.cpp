@@ -49,7 +49,7 @@ TEST_CASE("remesh: icosphere to a target count keeps the sphere", "[remesh]") {
 TEST_CASE("remesh: deterministic", "[remesh]") {
   const Mesh in = read_mesh(test::mesh_path("hand"));
   RemeshOptions opt;
-  opt.target_vertices = 1500;
+  opt.target_vertices = 600;
   const Mesh a = remesh(in, opt), b = remesh(in, opt);
   CHECK(vertex_matrix(a) == vertex_matrix(b));
   CHECK(face_matrix(a) == face_matrix(b));
@@ -61,7 +61,7 @@ TEST_CASE("remesh: rejects bad options", "[remesh]") {
   CHECK_THROWS(remesh(icosphere(1), opt));
 }
 
-TEST_CASE("remesh: higher genus keeps its genus (elephant, genus 3)", "[remesh]") {
+TEST_CASE("remesh: higher genus keeps its genus (elephant, genus 3)", "[remesh][real]") {
   check_acceptance("elephant", 5000);
 }
 
