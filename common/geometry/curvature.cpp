@@ -39,7 +39,7 @@ void normalize_area(Mesh& mesh, double area) {
   const Eigen::RowVector3d c = (a.asDiagonal() * X).colwise().sum() / a.sum();
   X.rowwise() -= c;
   X /= std::sqrt(a.sum() / area);
-  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+  set_vertex_matrix(mesh, X);
 }
 
 Eigen::MatrixXd face_normals(const Mesh& mesh) {

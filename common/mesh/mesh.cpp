@@ -10,6 +10,10 @@ Eigen::MatrixXd vertex_matrix(const Mesh& mesh) {
   return V;
 }
 
+void set_vertex_matrix(Mesh& mesh, const Eigen::MatrixXd& X) {
+  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+}
+
 Eigen::MatrixXi face_matrix(const Mesh& mesh) {
   Eigen::MatrixXi F(mesh.n_faces(), 3);
   for (auto f : mesh.faces()) {

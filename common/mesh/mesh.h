@@ -32,6 +32,8 @@ inline OpenMesh::Vec3d to_openmesh(const Eigen::Vector3d& p) {
 
 /// Vertex positions, #V x 3.
 Eigen::MatrixXd vertex_matrix(const Mesh& mesh);
+/// Moves the vertices to the rows of X (#V x 3); the connectivity stays.
+void set_vertex_matrix(Mesh& mesh, const Eigen::MatrixXd& X);
 /// Triangle vertex indices, #F x 3, counter-clockwise seen from outside.
 Eigen::MatrixXi face_matrix(const Mesh& mesh);
 /// Builds a mesh from #V x 3 positions and #F x 3 indices, without checks (see topology.h

@@ -20,7 +20,7 @@ Eigen::MatrixXd cmcf_spherical_map(const Mesh& mesh, int steps, double step,
   Eigen::MatrixXd X = vertex_matrix(mesh);
   Mesh cur = mesh;
   auto normalize = [&]() {
-    for (auto v : cur.vertices()) cur.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+    set_vertex_matrix(cur, X);
     normalize_area(cur, 4 * M_PI);
     X = vertex_matrix(cur);
   };

@@ -49,7 +49,7 @@ Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
 // log 𝔡 per vertex, 𝔡_v = 1 / (barycentric vertex area of the parameterization).
 Eigen::VectorXd log_vertex_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
   Mesh domain = surface;
-  for (auto v : domain.vertices()) domain.set_point(v, to_openmesh(uv.row(v.idx()).transpose()));
+  set_vertex_matrix(domain, uv);
   const Eigen::VectorXd a = vertex_areas(domain);
   Eigen::VectorXd log_density(uv.rows());
   for (Eigen::Index i = 0; i < uv.rows(); ++i) {

@@ -148,7 +148,7 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
     res.inverse_iterations = s.iterations;
     const Eigen::MatrixXd X = integrate_edge_vectors(mesh, vertex_spin_edges(mesh, phi));
     if (!X.allFinite()) throw SolverError("area calibration: non-finite vertex positions");
-    for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
+    set_vertex_matrix(mesh, X);
     normalize_area(mesh, total);
   }
   res.vertices = vertex_matrix(mesh);

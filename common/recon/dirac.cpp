@@ -210,10 +210,6 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
   return X;
 }
 
-void set_positions(Mesh& mesh, const Eigen::MatrixXd& X) {
-  for (auto v : mesh.vertices()) mesh.set_point(v, to_openmesh(X.row(v.idx()).transpose()));
-}
-
 }  // namespace
 
 Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi) {
@@ -296,7 +292,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     DiracStepReport rep;
     rep.step_length = t;
     Mesh next = mesh;
-    set_positions(next, spin_step(mesh, target_h, t, o, solvers, rep));
+    set_vertex_matrix(next, spin_step(mesh, target_h, t, o, solvers, rep));
     normalize_area(next, area);
     const double rw_next = relative_willmore(next, target_h);
     rep.relative_willmore = rw_next;
