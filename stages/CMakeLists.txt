@@ -2,6 +2,7 @@
 function(bonnet_stage name)
   add_executable(bonnet-${name} ${name}/main.cpp)
   target_link_libraries(bonnet-${name} PRIVATE bonnet_common)
+  target_precompile_headers(bonnet-${name} REUSE_FROM bonnet_common)
 endfunction()
 
 bonnet_stage(remesh)

@@ -21,13 +21,21 @@ add_executable(bonnet_tests
   render/test_render.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
+target_precompile_headers(bonnet_tests PRIVATE
+  <vector> <string> <Eigen/Core> <Eigen/Dense> <Eigen/Sparse>
+  <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh> <nlohmann/json.hpp> <catch2/catch.hpp>)
+# main.cpp defines CATCH_CONFIG_MAIN before including Catch, so it cannot take the header.
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
 
 # Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
 add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]")
 set_tests_properties(unit PROPERTIES LABELS fast)
-add_test(NAME real_meshes COMMAND bonnet_tests "[real]~[slow]")
-set_tests_properties(real_meshes PROPERTIES LABELS real)
+# The real-mesh tests in two processes, so that ctest -j runs the reconstruction half (the
+# longest) beside the rest.
+add_test(NAME real_meshes COMMAND bonnet_tests "[real]~[recon]~[slow]")
+add_test(NAME real_reconstruction COMMAND bonnet_tests "[real][recon]~[slow]")
+set_tests_properties(real_meshes real_reconstruction PROPERTIES LABELS real)
 add_test(NAME slow COMMAND bonnet_tests "[slow]")
 set_tests_properties(slow PROPERTIES LABELS slow)
 

@@ -315,7 +315,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   }
   result.vertices = vertex_matrix(mesh);
   result.final_relative_willmore = rw;
-  const Eigen::VectorXd a = face_areas(domain) / face_areas(domain).mean();
+  Eigen::VectorXd a = face_areas(domain);
+  a /= a.mean();
   const Eigen::VectorXd err = (mean_curvature_half_density(mesh) - target_h).array().square();
   const double W = target_h.squaredNorm();
   int compressed = 0;

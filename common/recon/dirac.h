@@ -63,7 +63,7 @@ struct DiracResult {
   double final_relative_willmore = 0;
   std::vector<DiracStepReport> steps;  ///< every attempt, accepted or not, in order
   /// Where the remaining r.W sits. Faces whose domain area is under 1 % of the mean are the
-  /// conformally compressed regions (limbs, ears, horns: down to 1e-20 of the mean on cow),
+  /// conformally compressed regions (limbs, ears, horns: down to 1e-23 of the mean on cow),
   /// which a few flow steps cannot inflate; the paper names this limitation.
   double compressed_face_fraction = 0;      ///< share of faces with A_domain < 0.01 · mean
   double compressed_relative_willmore = 0;  ///< their part of final r.W / W

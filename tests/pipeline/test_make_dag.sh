@@ -59,9 +59,11 @@ got=$(run | stages_run)
 rm -f "$T/work/remesh/mushroom.ply" "$T/work/remesh/mushroom.ply.manifest.json"
 run >/dev/null 2>&1 &
 mk=$!
-for _ in $(seq 100); do pgrep -f "bonnet-remesh .*mushroom" >/dev/null && break; sleep 0.05; done
+# The pattern names this test's own work dir: other tests may run bonnet-remesh beside it.
+victim="bonnet-remesh .*$T/raw/mushroom"
+for _ in $(seq 100); do pgrep -f "$victim" >/dev/null && break; sleep 0.05; done
 sleep 0.2
-pkill -9 -f "bonnet-remesh .*mushroom"
+pkill -9 -f "$victim"
 wait $mk
 [ ! -e "$T/work/remesh/mushroom.ply" ] && ok || bad "killed stage left an output"
 echo "partial" >"$T/work/remesh/mushroom.ply.tmp.99999"

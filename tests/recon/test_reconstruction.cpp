@@ -177,7 +177,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
     }
     CHECK(cd[0] < 0.06);
     // The remaining r.W sits in the conformally compressed faces (domain area < 1 % of the
-    // mean): measured 97–100 % of it on all but hand, whose r.W is small anyway.
+    // mean): measured 83 % (cow) to 99 % of it on all but hand, whose r.W is small anyway.
     if (std::string(name) != "hand") CHECK(compressed_share[0] > 0.8);
     face_wins_rw += rw[0] < rw[1] ? 1 : 0;
     face_wins_cd += cd[0] < cd[1] ? 1 : 0;
