@@ -38,11 +38,7 @@ target_include_directories(bonnet_common PUBLIC
   ${HDF5_INCLUDE_DIRS}
   ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(bonnet_common PUBLIC _USE_MATH_DEFINES)
-# Eigen and OpenMesh are parsed by nearly every file; one precompiled header (reused by the
-# stages) cuts a clean Release build from 5 min 44 s to 4 min 47 s on 2 cores.
-target_precompile_headers(bonnet_common PRIVATE
-  <vector> <string> <Eigen/Core> <Eigen/Dense> <Eigen/Sparse>
-  <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh> <nlohmann/json.hpp>)
+target_precompile_headers(bonnet_common PRIVATE ${BONNET_PRECOMPILED_HEADERS})
 target_link_libraries(bonnet_common PUBLIC
   OpenMeshCore
   Eigen3::Eigen

@@ -21,9 +21,7 @@ add_executable(bonnet_tests
   render/test_render.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
-target_precompile_headers(bonnet_tests PRIVATE
-  <vector> <string> <Eigen/Core> <Eigen/Dense> <Eigen/Sparse>
-  <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh> <nlohmann/json.hpp> <catch2/catch.hpp>)
+target_precompile_headers(bonnet_tests PRIVATE ${BONNET_PRECOMPILED_HEADERS} <catch2/catch.hpp>)
 # main.cpp defines CATCH_CONFIG_MAIN before including Catch, so it cannot take the header.
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
