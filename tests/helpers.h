@@ -12,6 +12,7 @@
 
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
+#include "param/parameterize.h"
 #include "remesh/remesh.h"
 
 namespace bonnet::test {
@@ -19,6 +20,15 @@ namespace bonnet::test {
 /// Path of a CGAL demo mesh, e.g. mesh_path("cow") -> .../data/meshes/cow.off
 inline std::string mesh_path(const std::string& name) {
   return std::string(BONNET_MESH_DIR) + "/" + name + ".off";
+}
+
+/// The default parameterization of `surface`, aligned with the default options: #V x 3 (on
+/// the unit sphere or, z = 0, in the unit disk). `name` labels error messages.
+inline Eigen::MatrixXd aligned_parameterization(const Mesh& surface, const std::string& name) {
+  const Parameterization p = parameterize(surface, {}, name);
+  return align_parameterization(mesh_from_matrices(p.uv, face_matrix(surface)), surface, p.domain,
+                                {})
+      .uv;
 }
 
 /// A CGAL mesh remeshed to `vertices` (default options otherwise), computed once per run.

@@ -130,11 +130,8 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
   const Mesh& m = test::remeshed("hand");
   const Mesh moved =
       test::transformed(m, test::random_rotation(11), Eigen::Vector3d(3, -1, 2), 7.5);
-  auto canonical = [](const Mesh& s) {
-    const Parameterization p = parameterize(s, {}, "hand");
-    return align_parameterization(mesh_from_matrices(p.uv, face_matrix(s)), s, p.domain, {}).uv;
-  };
-  const Eigen::MatrixXd a = canonical(m), b = canonical(moved);
+  const Eigen::MatrixXd a = test::aligned_parameterization(m, "hand"),
+                        b = test::aligned_parameterization(moved, "hand");
   const Eigen::Matrix3d R = fit_rotation(a, b);
   const double err = ((a * R.transpose()) - b).rowwise().norm().maxCoeff();
   CHECK(err <= 1e-3);

@@ -170,9 +170,7 @@ TEST_CASE("rasterize: grid -> mesh -> grid round trip on a smooth shape", "[rast
     auto p = m.point(v);
     m.set_point(v, {1.4 * p[0], p[1], 0.8 * p[2]});
   }
-  const Parameterization p = parameterize(m, {}, "ellipsoid");
-  const Eigen::MatrixXd S =
-      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Eigen::MatrixXd S = test::aligned_parameterization(m, "ellipsoid");
   const Representation rep = rasterize_sphere(m, S, {});
   // grid -> mesh: look the tensor up at the samples; mesh -> grid: rasterize those values.
   Eigen::MatrixXd C(m.n_faces(), 3);
@@ -245,9 +243,7 @@ TEST_CASE("disk grid: symmetric Schwarz–Christoffel map and its inverse", "[ra
 
 TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][real]") {
   const Mesh& m = test::remeshed("mushroom");
-  const Parameterization p = parameterize(m, {}, "mushroom");
-  const Eigen::MatrixXd D =
-      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Eigen::MatrixXd D = test::aligned_parameterization(m, "mushroom");
   const Representation rep = rasterize_disk(m, D, {});
   CHECK(rep.tensor.shape == std::vector<int64_t>{2, 256, 256});
   const Mesh q = disk(150);

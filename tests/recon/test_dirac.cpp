@@ -51,10 +51,8 @@ TEST_CASE("dirac: a vanishing step reproduces the domain", "[recon]") {
 TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[recon]") {
   const Mesh m = ellipsoid();
   const Eigen::VectorXd h = mean_curvature_half_density(m);
-  const Parameterization p = parameterize(m, {}, "ellipsoid");
   // Canonical Möbius centring first: the flow starts best from balanced areas.
-  const Eigen::MatrixXd S =
-      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
+  const Eigen::MatrixXd S = test::aligned_parameterization(m, "ellipsoid");
   const Mesh sphere = mesh_from_matrices(S, face_matrix(m));
   DiracOptions o;
   o.step_length = 1;

@@ -27,10 +27,7 @@ Mesh ellipsoid(int level = 4) {
 
 Representation ellipsoid_representation() {
   const Mesh m = ellipsoid();
-  const Parameterization p = parameterize(m, {}, "ellipsoid");
-  const Eigen::MatrixXd S =
-      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {}).uv;
-  return rasterize_sphere(m, S, {});
+  return rasterize_sphere(m, test::aligned_parameterization(m, "ellipsoid"), {});
 }
 }  // namespace
 
@@ -152,12 +149,8 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
   for (const char* name : {"cow", "bull", "homer", "camel", "triceratops", "hand"}) {
     INFO(name);
     const Mesh& surface = test::remeshed(name, 5000);
-    const Parameterization p = parameterize(surface, {}, name);
     const Mesh domain =
-        mesh_from_matrices(align_parameterization(mesh_from_matrices(p.uv, face_matrix(surface)),
-                                                  surface, p.domain, {})
-                               .uv,
-                           face_matrix(surface));
+        mesh_from_matrices(test::aligned_parameterization(surface, name), face_matrix(surface));
     const Eigen::VectorXd h = mean_curvature_half_density(surface);
     double rw[2], cd[2], compressed_share[2];
     for (int k = 0; k < 2; ++k) {
@@ -192,12 +185,9 @@ TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets ho
   // flow meets the targets the six limbed shapes miss. Measured: r.W/W 0.0015 after 5 steps,
   // after calibration Hausdorff 0.35 %, CD-L1 0.09 %, r.W/W 0.0015.
   const Mesh& surface = test::remeshed("blobby", 5000);
-  const Parameterization p = parameterize(surface, {}, "blobby");
-  REQUIRE(p.domain == Domain::kSphere);
-  const Mesh domain = mesh_from_matrices(
-      align_parameterization(mesh_from_matrices(p.uv, face_matrix(surface)), surface, p.domain, {})
-          .uv,
-      face_matrix(surface));
+  REQUIRE(parameterize(surface, {}, "blobby").domain == Domain::kSphere);
+  const Mesh domain =
+      mesh_from_matrices(test::aligned_parameterization(surface, "blobby"), face_matrix(surface));
   const Eigen::VectorXd h = mean_curvature_half_density(surface);
   DiracOptions o;
   o.target_area = face_areas(surface).sum();
