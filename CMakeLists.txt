@@ -32,6 +32,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Torch REQUIRED)  # Debian's libtorch-dev (CPU)
 # SuiteSparse 5 on Debian ships no CMake package: find CHOLMOD directly.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
@@ -59,3 +60,8 @@ if(BONNET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Example data generators (not pipeline stages).
+add_executable(bonnet-generate-family examples/generate-family/main.cpp)
+target_link_libraries(bonnet-generate-family PRIVATE bonnet_common)
+target_precompile_headers(bonnet-generate-family REUSE_FROM bonnet_common)

@@ -30,6 +30,7 @@ add_library(bonnet_common STATIC
   eval/metrics.cpp
   render/font.cpp
   render/render.cpp
+  render/plot.cpp
   raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC
@@ -49,3 +50,13 @@ target_link_libraries(bonnet_common PUBLIC
   ${CHOLMOD_LIBRARY}
   qhull_r
   PNG::PNG)
+
+# The learning code: the only place that includes <torch/torch.h> (each such file costs ~20 s
+# to compile). Its public header learn/vae.h is LibTorch-free.
+add_library(bonnet_learn STATIC
+  learn/network.cpp
+  learn/train.cpp
+  learn/sample.cpp
+  learn/samples_io.cpp
+)
+target_link_libraries(bonnet_learn PUBLIC bonnet_common PRIVATE ${TORCH_LIBRARIES})

@@ -1,7 +1,7 @@
 # One binary per stage: build/bin/bonnet-<stage>. Stages not implemented yet are absent.
 function(bonnet_stage name)
   add_executable(bonnet-${name} ${name}/main.cpp)
-  target_link_libraries(bonnet-${name} PRIVATE bonnet_common)
+  target_link_libraries(bonnet-${name} PRIVATE bonnet_common ${ARGN})
   target_precompile_headers(bonnet-${name} REUSE_FROM bonnet_common)
 endfunction()
 
@@ -15,3 +15,5 @@ bonnet_stage(cvt)
 bonnet_stage(evaluate)
 bonnet_stage(area-calibrate)
 bonnet_stage(render)
+bonnet_stage(train-vae bonnet_learn)
+bonnet_stage(sample bonnet_learn)

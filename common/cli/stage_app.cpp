@@ -103,7 +103,9 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   for (const auto& p : params_) m.params[p.key] = p.to_json();
 
   auto error = [&](int code, const std::string& what) {
-    std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), what.c_str());
+    // One line: library exceptions (LibTorch's) may append a backtrace after a newline.
+    const std::string line = what.substr(0, what.find('\n'));
+    std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), line.c_str());
     return code;
   };
   try {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 
 #include <nanoflann.hpp>
 
@@ -72,7 +74,64 @@ Points face_points(const Mesh& mesh, const Eigen::MatrixXd& uv, bool normalize) 
   return P;
 }
 
+// Tensor [F, C, P·P] (channel-major per face) from C grid-value vectors of F·P·P entries.
+Tensor assemble(const std::vector<Eigen::VectorXd>& grid_values, int64_t F, int64_t PP) {
+  const int64_t C = static_cast<int64_t>(grid_values.size());
+  Tensor t;
+  t.data.resize(static_cast<size_t>(F * C * PP));
+  for (int64_t f = 0; f < F; ++f)
+    for (int64_t c = 0; c < C; ++c)
+      for (int64_t ij = 0; ij < PP; ++ij)
+        t.data[static_cast<size_t>((f * C + c) * PP + ij)] =
+            static_cast<float>(grid_values[static_cast<size_t>(c)][f * PP + ij]);
+  return t;
+}
+
+// The grid values of every channel at `grid_points`: curvature = h (from face barycentres)
+// and log 𝔡 (from vertices); coords = x, y, z of the surface (from vertices).
+std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::MatrixXd& uv,
+                                            bool sphere, const Eigen::MatrixXd& grid_points,
+                                            const RasterOptions& o) {
+  const Points vert_pts = uv;
+  if (o.channels == RasterChannels::kCoords) {
+    const Eigen::MatrixXd X = vertex_matrix(surface);
+    std::vector<Eigen::VectorXd> g;
+    for (int c = 0; c < 3; ++c)
+      g.push_back(idw(vert_pts, X.col(c), grid_points, o.knn, o.idw_power));
+    return g;
+  }
+  return {idw(face_points(surface, uv, sphere), mean_curvature_half_density(surface), grid_points,
+              o.knn, o.idw_power),
+          idw(vert_pts, log_vertex_density(surface, uv), grid_points, o.knn, o.idw_power)};
+}
+
+// Bilinear value of channel c of a [.., P, P] image at fractional grid position (x, y).
+double bilinear(const float* img, int P, double x, double y) {
+  x = std::clamp(x, 0.0, P - 1.0);
+  y = std::clamp(y, 0.0, P - 1.0);
+  const int j0 = std::min(static_cast<int>(x), P - 2), i0 = std::min(static_cast<int>(y), P - 2);
+  const double a = x - j0, b = y - i0;
+  auto at = [&](int i, int j) { return static_cast<double>(img[i * P + j]); };
+  return (1 - b) * ((1 - a) * at(i0, j0) + a * at(i0, j0 + 1)) +
+         b * ((1 - a) * at(i0 + 1, j0) + a * at(i0 + 1, j0 + 1));
+}
+
 }  // namespace
+
+RasterChannels parse_raster_channels(const std::string& name) {
+  if (name == "curvature") return RasterChannels::kCurvature;
+  if (name == "coords") return RasterChannels::kCoords;
+  throw InvalidInputError("unknown channel set '" + name + "' (curvature or coords)");
+}
+
+std::vector<std::string> channel_names(RasterChannels channels) {
+  if (channels == RasterChannels::kCoords) return {"x", "y", "z"};
+  return {"h", "log_density"};
+}
+
+bool is_coords(const Representation& rep) {
+  return rep.channels == channel_names(RasterChannels::kCoords);
+}
 
 Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
                               const RasterOptions& o) {
@@ -84,42 +143,28 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
                               " is not in the unit disk");
   const DiskGrid& grid = DiskGrid::get(o.disk_size);
   const int n = o.disk_size;
-  const Points vert_pts = D;
-  const Eigen::VectorXd gh =
-      idw(face_points(surface, D, false), mean_curvature_half_density(surface), grid.disk_points(),
-          o.knn, o.idw_power);
-  const Eigen::VectorXd gd =
-      idw(vert_pts, log_vertex_density(surface, D), grid.disk_points(), o.knn, o.idw_power);
   Representation rep;
   rep.domain = "disk";
   rep.patch = n;
   rep.vertex_count = static_cast<int64_t>(surface.n_vertices());
   rep.surface_area = face_areas(surface).sum();
-  rep.tensor.shape = {2, n, n};
-  rep.tensor.data.resize(2 * static_cast<size_t>(n) * n);
-  for (size_t k = 0; k < static_cast<size_t>(n) * n; ++k) {
-    rep.tensor.data[k] = static_cast<float>(gh[k]);
-    rep.tensor.data[static_cast<size_t>(n) * n + k] = static_cast<float>(gd[k]);
-  }
+  rep.channels = channel_names(o.channels);
+  rep.tensor = assemble(channel_values(surface, D, false, grid.disk_points(), o), 1,
+                        static_cast<int64_t>(n) * n);
+  rep.tensor.shape = {static_cast<int64_t>(rep.channels.size()), n, n};
   return rep;
 }
 
 Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& points) {
   const DiskGrid& grid = DiskGrid::get(rep.patch);
   const int n = rep.patch;
-  Eigen::MatrixXd out(points.rows(), 2);
+  const int C = static_cast<int>(rep.tensor.shape[0]);
+  Eigen::MatrixXd out(points.rows(), C);
   for (Eigen::Index q = 0; q < points.rows(); ++q) {
     const Eigen::Vector2d s = grid.square_coordinates(points.row(q).head<2>().transpose());
-    const double x = std::clamp((s[0] + 1) / 2 * (n - 1), 0.0, n - 1.0);
-    const double y = std::clamp((s[1] + 1) / 2 * (n - 1), 0.0, n - 1.0);
-    const int j0 = std::min(static_cast<int>(x), n - 2), i0 = std::min(static_cast<int>(y), n - 2);
-    const double a = x - j0, b = y - i0;
-    for (int c = 0; c < 2; ++c) {
-      const float* img = rep.tensor.data.data() + static_cast<size_t>(c) * n * n;
-      auto at = [&](int i, int j) { return static_cast<double>(img[i * n + j]); };
-      out(q, c) = (1 - b) * ((1 - a) * at(i0, j0) + a * at(i0, j0 + 1)) +
-                  b * ((1 - a) * at(i0 + 1, j0) + a * at(i0 + 1, j0 + 1));
-    }
+    for (int c = 0; c < C; ++c)
+      out(q, c) = bilinear(rep.tensor.data.data() + static_cast<size_t>(c) * n * n, n,
+                           (s[0] + 1) / 2 * (n - 1), (s[1] + 1) / 2 * (n - 1));
   }
   return out;
 }
@@ -128,8 +173,9 @@ Eigen::MatrixXd lookup(const Representation& rep, const Eigen::MatrixXd& points)
   return rep.domain == "disk" ? lookup_disk(rep, points) : lookup_sphere(rep, points);
 }
 
-Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
-                                const RasterOptions& o) {
+namespace {
+void check_sphere_parameterization(const Mesh& surface, const Eigen::MatrixXd& S,
+                                   const RasterOptions& o) {
   if (S.rows() != static_cast<Eigen::Index>(surface.n_vertices()))
     throw InvalidInputError("rasterize: parameterization has " + std::to_string(S.rows()) +
                             " vertices, surface " + std::to_string(surface.n_vertices()));
@@ -138,15 +184,23 @@ Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
     if (!(std::abs(S.row(i).norm() - 1) < 1e-6))
       throw InvalidInputError("rasterize: parameterization vertex " + std::to_string(i) +
                               " is not on the unit sphere");
+}
+}  // namespace
 
+Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
+                                const RasterOptions& o) {
+  check_sphere_parameterization(surface, S, o);
+  const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
   Representation rep;
   rep.level = o.level;
   rep.patch = o.patch;
-  rep.half_width = IcosphereGrid::get(o.level, o.patch).half_width();
+  rep.half_width = grid.half_width();
   rep.vertex_count = static_cast<int64_t>(surface.n_vertices());
   rep.surface_area = face_areas(surface).sum();
-  rep.tensor = rasterize_values(surface, S, mean_curvature_half_density(surface),
-                                log_vertex_density(surface, S), o);
+  rep.channels = channel_names(o.channels);
+  const int64_t F = grid.n_faces(), P = o.patch;
+  rep.tensor = assemble(channel_values(surface, S, true, grid.grid_points(), o), F, P * P);
+  rep.tensor.shape = {F, static_cast<int64_t>(rep.channels.size()), P, P};
   return rep;
 }
 
@@ -156,43 +210,29 @@ Tensor rasterize_values(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen:
       vertex_log_density.size() != S.rows())
     throw InvalidInputError("rasterize: sample counts do not match the mesh");
   const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
-  const Points face_pts = face_points(mesh, S, true);
   const Points vert_pts = S;
-  const Eigen::VectorXd gh = idw(face_pts, face_h, grid.grid_points(), o.knn, o.idw_power);
-  const Eigen::VectorXd gd =
-      idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power);
-  const int F = grid.n_faces(), P = o.patch;
-  Tensor t;
+  const int64_t F = grid.n_faces(), P = o.patch;
+  Tensor t = assemble({idw(face_points(mesh, S, true), face_h, grid.grid_points(), o.knn,
+                           o.idw_power),
+                       idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
+                      F, P * P);
   t.shape = {F, 2, P, P};
-  t.data.resize(static_cast<size_t>(F) * 2 * P * P);
-  for (int f = 0; f < F; ++f)
-    for (int ij = 0; ij < P * P; ++ij) {
-      const Eigen::Index g = static_cast<Eigen::Index>(f) * P * P + ij;
-      t.data[(static_cast<size_t>(f) * 2 + 0) * P * P + ij] = static_cast<float>(gh[g]);
-      t.data[(static_cast<size_t>(f) * 2 + 1) * P * P + ij] = static_cast<float>(gd[g]);
-    }
   return t;
 }
 
 Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& points) {
   const IcosphereGrid& grid = IcosphereGrid::get(rep.level, rep.patch);
   const int P = rep.patch;
+  const int C = static_cast<int>(rep.tensor.shape[1]);
   const double l = grid.half_width();
-  Eigen::MatrixXd out(points.rows(), 2);
+  Eigen::MatrixXd out(points.rows(), C);
   for (Eigen::Index q = 0; q < points.rows(); ++q) {
     const Eigen::Vector3d p = points.row(q).transpose().normalized();
     const int f = grid.locate(p);
     const Eigen::Vector2d uv = grid.patch_coordinates(f, p);
-    const double x = std::clamp((uv[0] + l) / (2 * l) * (P - 1), 0.0, P - 1.0);
-    const double y = std::clamp((uv[1] + l) / (2 * l) * (P - 1), 0.0, P - 1.0);
-    const int j0 = std::min(static_cast<int>(x), P - 2), i0 = std::min(static_cast<int>(y), P - 2);
-    const double s = x - j0, t = y - i0;
-    for (int c = 0; c < 2; ++c) {
-      const float* patch = rep.tensor.data.data() + (static_cast<size_t>(f) * 2 + c) * P * P;
-      auto at = [&](int i, int j) { return static_cast<double>(patch[i * P + j]); };
-      out(q, c) = (1 - t) * ((1 - s) * at(i0, j0) + s * at(i0, j0 + 1)) +
-                  t * ((1 - s) * at(i0 + 1, j0) + s * at(i0 + 1, j0 + 1));
-    }
+    for (int c = 0; c < C; ++c)
+      out(q, c) = bilinear(rep.tensor.data.data() + (static_cast<size_t>(f) * C + c) * P * P, P,
+                           (uv[0] + l) / (2 * l) * (P - 1), (uv[1] + l) / (2 * l) * (P - 1));
   }
   return out;
 }
@@ -217,7 +257,9 @@ void write_grid_attributes(H5File& f, const Representation& rep) {
         std::string(
             "Schwarz-Christoffel disk -> [-1,1]^2 (discrete conformal), row i = y, column j = x"));
   }
-  f.set_attribute(ds, "channels", std::string("h,log_density"));
+  std::string channels;
+  for (const auto& c : rep.channels) channels += (channels.empty() ? "" : ",") + c;
+  f.set_attribute(ds, "channels", channels);
   f.set_attribute(ds, "tool_version", std::string(kVersion));
 }
 }  // namespace
@@ -231,19 +273,31 @@ void write_representation(const std::string& path, const Representation& rep) {
   f.set_attribute("representation", "provenance", rep.provenance.dump());
 }
 
-Representation read_representation(const std::string& path) {
-  const H5File f = H5File::open(path);
+namespace {
+// The grid attributes of /representation and the expected shape of one item ([F, C, P, P] or
+// [C, n, n]).
+Representation read_grid_attributes(const H5File& f, const std::string& path,
+                                    std::vector<int64_t>* item_shape) {
   Representation rep;
   const std::string ds = "representation";
   if (!f.has(ds)) throw InvalidInputError(file_message(path, "no dataset '/representation'"));
   rep.domain = f.string_attribute(ds, "domain");
+  if (f.has_attribute(ds, "channels")) {
+    rep.channels.clear();
+    std::stringstream ss(f.string_attribute(ds, "channels"));
+    for (std::string c; std::getline(ss, c, ',');) rep.channels.push_back(c);
+    if (rep.channels != channel_names(RasterChannels::kCurvature) && !is_coords(rep))
+      throw InvalidInputError(file_message(path, "unknown channels '" +
+                                                     f.string_attribute(ds, "channels") + "'"));
+  }
+  const int64_t C = static_cast<int64_t>(rep.channels.size());
   if (rep.domain == "sphere") {
     rep.level = static_cast<int>(f.number_attribute(ds, "level"));
     rep.patch = static_cast<int>(f.number_attribute(ds, "patch"));
     if (rep.level < 0 || rep.level > 7 || rep.patch < 2 || rep.patch > 512)
       throw InvalidInputError(file_message(path, "level/patch attributes out of range"));
     const int64_t F = 20 * (int64_t{1} << (2 * rep.level));
-    rep.tensor = f.read_tensor(ds, {F, 2, rep.patch, rep.patch});
+    *item_shape = {F, C, rep.patch, rep.patch};
     rep.half_width = f.number_attribute(ds, "patch_half_width");
     const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
     if (std::abs(rep.half_width - expected) > 1e-9)
@@ -253,41 +307,95 @@ Representation read_representation(const std::string& path) {
     rep.patch = static_cast<int>(f.number_attribute(ds, "size"));
     if (rep.patch < 3 || rep.patch > 2048)
       throw InvalidInputError(file_message(path, "size attribute out of range"));
-    rep.tensor = f.read_tensor(ds, {2, rep.patch, rep.patch});
+    *item_shape = {C, rep.patch, rep.patch};
   } else {
     throw InvalidInputError(file_message(path, "unknown domain '" + rep.domain + "'"));
   }
-  rep.vertex_count = static_cast<int64_t>(f.number_attribute(ds, "vertex_count"));
-  rep.surface_area = f.number_attribute(ds, "surface_area");
+  return rep;
+}
+}  // namespace
+
+Representation read_representation(const std::string& path) {
+  const H5File f = H5File::open(path);
+  std::vector<int64_t> shape;
+  Representation rep = read_grid_attributes(f, path, &shape);
+  rep.tensor = f.read_tensor("representation", shape);
+  rep.vertex_count = static_cast<int64_t>(f.number_attribute("representation", "vertex_count"));
+  rep.surface_area = f.number_attribute("representation", "surface_area");
   return rep;
 }
 
+RepresentationStack read_representation_stack(const std::string& path) {
+  const H5File f = H5File::open(path);
+  std::vector<int64_t> shape;
+  RepresentationStack s;
+  s.grid = read_grid_attributes(f, path, &shape);
+  if (!f.has("names")) {  // a single representation: a stack of one
+    s.grid = read_representation(path);
+    s.data = s.grid.tensor;
+    s.data.shape.insert(s.data.shape.begin(), 1);
+    s.names = {std::filesystem::path(path).stem().string()};
+    s.surface_area = {s.grid.surface_area};
+    s.vertex_count = {static_cast<double>(s.grid.vertex_count)};
+    return s;
+  }
+  std::vector<int64_t> stacked = {-1};
+  stacked.insert(stacked.end(), shape.begin(), shape.end());
+  s.data = f.read_tensor("representation", stacked);
+  s.names = f.read_strings("names");
+  const int64_t n = s.data.shape[0];
+  if (n == 0) throw InvalidInputError(file_message(path, "the stack has no items"));
+  if (static_cast<int64_t>(s.names.size()) != n)
+    throw InvalidInputError(file_message(path, "names and items differ in count"));
+  const Tensor a = f.read_tensor("surface_area", {n}), c = f.read_tensor("vertex_count", {n});
+  s.surface_area.assign(a.data.begin(), a.data.end());
+  s.vertex_count.assign(c.data.begin(), c.data.end());
+  s.grid.tensor.shape = shape;
+  return s;
+}
+
 void stack_representations(const std::vector<std::string>& inputs,
-                           const std::vector<std::string>& names, const std::string& output) {
+                           const std::vector<std::string>& names, const std::string& output,
+                           const std::string& domain, std::vector<std::string>* skipped) {
   if (inputs.empty()) throw InvalidInputError("stack: no inputs");
   if (names.size() != inputs.size()) throw InvalidInputError("stack: one name per input is needed");
   Tensor all;
   Representation first;
   std::vector<double> areas, counts;
+  std::vector<std::string> kept;
+  std::string first_path;
   for (size_t i = 0; i < inputs.size(); ++i) {
     const Representation r = read_representation(inputs[i]);
-    if (i == 0) {
+    if (!domain.empty() && r.domain != domain) {
+      if (skipped) skipped->push_back(inputs[i]);
+      continue;
+    }
+    kept.push_back(names[i]);
+    if (kept.size() == 1) {
       first = r;
+      first_path = inputs[i];
       all.shape = {static_cast<int64_t>(inputs.size())};
       all.shape.insert(all.shape.end(), r.tensor.shape.begin(), r.tensor.shape.end());
       all.data.reserve(inputs.size() * r.tensor.data.size());
-    } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain) {
-      throw InvalidInputError(file_message(inputs[i], "shape " + r.tensor.shape_string() +
-                                                          " differs from " + inputs[0] + " " +
-                                                          first.tensor.shape_string()));
+    } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain ||
+               r.channels != first.channels) {
+      auto what = [](const Representation& x) {
+        std::string c;
+        for (const auto& n : x.channels) c += (c.empty() ? "" : ",") + n;
+        return x.domain + " " + x.tensor.shape_string() + " (" + c + ")";
+      };
+      throw InvalidInputError(
+          file_message(inputs[i], what(r) + " differs from " + first_path + " " + what(first)));
     }
     all.data.insert(all.data.end(), r.tensor.data.begin(), r.tensor.data.end());
     areas.push_back(r.surface_area);
     counts.push_back(static_cast<double>(r.vertex_count));
   }
+  if (kept.empty()) throw InvalidInputError("stack: no input has the domain '" + domain + "'");
+  all.shape[0] = static_cast<int64_t>(kept.size());
   H5File f = H5File::create(output);
   f.write_tensor("representation", all);
-  f.write_strings("names", names);
+  f.write_strings("names", kept);
   Tensor a{{static_cast<int64_t>(areas.size())}, std::vector<float>(areas.begin(), areas.end())};
   Tensor c{{static_cast<int64_t>(counts.size())}, std::vector<float>(counts.begin(), counts.end())};
   f.write_tensor("surface_area", a);

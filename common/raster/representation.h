@@ -18,7 +18,19 @@
 
 namespace bonnet {
 
+/// What the tensor's channels hold.
+enum class RasterChannels {
+  kCurvature,  ///< h, log 𝔡 (the representation)
+  kCoords      ///< x, y, z of the surface (the paper's coordinate baseline; not invariant)
+};
+
+/// "curvature" / "coords"; throws InvalidInputError otherwise.
+RasterChannels parse_raster_channels(const std::string& name);
+/// The channel names written to the `channels` attribute.
+std::vector<std::string> channel_names(RasterChannels channels);
+
 struct RasterOptions {
+  RasterChannels channels = RasterChannels::kCurvature;
   int level = 2;           ///< sphere: icosphere subdivision level L
   int disk_size = 256;     ///< disk: grid size n ([2, n, n])
   int patch = 32;          ///< sphere: patch resolution P
@@ -34,7 +46,8 @@ struct Representation {
   double half_width = 0;                                 ///< patch half-width l
   int64_t vertex_count = 0;                              ///< of the remeshed surface
   double surface_area = 0;                               ///< of the remeshed surface
-  Tensor tensor;                                         ///< sphere [F, 2, P, P]; disk [2, n, n]
+  std::vector<std::string> channels = {"h", "log_density"};  ///< or x, y, z
+  Tensor tensor;  ///< sphere [F, C, P, P]; disk [C, n, n] (C = channels.size())
   nlohmann::json provenance = nlohmann::json::object();  ///< tool version, params, inputs
 };
 
@@ -56,10 +69,13 @@ Tensor rasterize_values(const Mesh& connectivity, const Eigen::MatrixXd& S,
 Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
                               const RasterOptions& options);
 
-/// Values at unit vectors `points` (#N x 3): #N x 2, columns h and log 𝔡.
+/// True when the channels are the coordinate baseline's x, y, z.
+bool is_coords(const Representation& rep);
+
+/// Values at unit vectors `points` (#N x 3): #N x C, one column per channel (h, log 𝔡).
 Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& points);
 
-/// Values at points of the unit disk (#N x 3, z ignored): #N x 2.
+/// Values at points of the unit disk (#N x 3, z ignored): #N x C.
 Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& points);
 
 /// lookup_sphere or lookup_disk by rep.domain.
@@ -73,9 +89,27 @@ void write_representation(const std::string& path, const Representation& rep);
 /// values. Throws InvalidInputError naming the file.
 Representation read_representation(const std::string& path);
 
+/// A stacked training set (the output of bonnet-stack).
+struct RepresentationStack {
+  Representation grid;  ///< domain, level, patch, channels; grid.tensor holds one item's shape
+  Tensor data;          ///< [N, ...] (N = names.size())
+  std::vector<std::string> names;
+  std::vector<double> surface_area, vertex_count;  ///< per item
+  int64_t count() const { return static_cast<int64_t>(names.size()); }
+};
+
+/// Reads and validates a stack (or a single representation file as a stack of one). Throws
+/// InvalidInputError naming the file: no items, shapes inconsistent with the attributes,
+/// non-finite values.
+RepresentationStack read_representation_stack(const std::string& path);
+
 /// Gathers representations of one domain and shape into `/representation` [N, ...] with a
 /// `/names` string dataset. Throws InvalidInputError if they disagree.
+/// Inputs of another domain than `domain` ("sphere", "disk"; empty = all must agree) are
+/// skipped and listed in `skipped`.
 void stack_representations(const std::vector<std::string>& inputs,
-                           const std::vector<std::string>& names, const std::string& output);
+                           const std::vector<std::string>& names, const std::string& output,
+                           const std::string& domain = "",
+                           std::vector<std::string>* skipped = nullptr);
 
 }  // namespace bonnet

@@ -73,6 +73,38 @@ Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
   return lookup(rep, P);
 }
 
+// log 𝔡 at points of the domain. A coordinate-baseline tensor has no density channel: its
+// CVT is uniform, with the vertex count of the tensor's attributes.
+Eigen::VectorXd log_density_at(const Representation& rep, const Eigen::MatrixXd& P) {
+  if (is_coords(rep))
+    return Eigen::VectorXd::Constant(
+        P.rows(), std::log(static_cast<double>(rep.vertex_count) / (is_sphere(rep) ? 4 : 1) / M_PI));
+  return values_at(rep, P).col(1);
+}
+
+// A fine mesh of the domain and the expected point count m·𝔡·Ã of each of its faces.
+struct IntegrationGrid {
+  Eigen::MatrixXd vertices;
+  Eigen::MatrixXi faces;
+  Eigen::VectorXd expected;
+};
+IntegrationGrid integration_grid(const Representation& rep, double m) {
+  const bool sphere = is_sphere(rep);
+  const Mesh grid = sphere ? icosphere(5) : disk(96);
+  const Eigen::MatrixXd GV = vertex_matrix(grid);
+  const Eigen::MatrixXi GF = face_matrix(grid);
+  Eigen::MatrixXd centres(GF.rows(), 3);
+  Eigen::VectorXd area(GF.rows());
+  for (Eigen::Index f = 0; f < GF.rows(); ++f) {
+    const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
+    area[f] = 0.5 * (b - a).cross(c - a).norm();
+    Vec3 g = (a + b + c) / 3.0;
+    centres.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
+  }
+  area *= (sphere ? 4 * M_PI : M_PI) / area.sum();  // the flat faces under-cover the domain
+  return {GV, GF, m * log_density_at(rep, centres).array().exp().matrix().cwiseProduct(area)};
+}
+
 struct Accumulator {
   Eigen::MatrixXd sum;
   Eigen::VectorXd weight;
@@ -130,8 +162,8 @@ Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sit
     const Vec3 a = P.row(T(t, 0)), b = P.row(T(t, 1)), c = P.row(T(t, 2));
     C.row(t) = sphere ? Vec3((b - a).cross(c - a).normalized()) : circumcentre_2d(a, b, c);
   }
-  const Eigen::VectorXd dP = m * values_at(rep, P.topRows(n)).col(1).array().exp();
-  const Eigen::VectorXd dC = m * values_at(rep, C).col(1).array().exp();
+  const Eigen::VectorXd dP = m * log_density_at(rep, P.topRows(n)).array().exp();
+  const Eigen::VectorXd dC = m * log_density_at(rep, C).array().exp();
   auto density = [&](int i) { return dP[origin[i]]; };  // a reflection has its site's density
   Accumulator acc{Eigen::MatrixXd::Zero(n, 3), Eigen::VectorXd::Zero(n)};
   for (Eigen::Index t = 0; t < T.rows(); ++t) {
@@ -214,6 +246,10 @@ Eigen::MatrixXi drop_boundary_slivers(const Eigen::MatrixXd& P, Eigen::MatrixXi 
 
 }  // namespace
 
+double expected_point_count(const Representation& rep, double density_scale) {
+  return integration_grid(rep, density_scale).expected.sum();
+}
+
 Eigen::MatrixXi spherical_delaunay(const Eigen::MatrixXd& points) {
   const auto tris = convex_hull(points, nullptr);
   Eigen::MatrixXi T(static_cast<Eigen::Index>(tris.size()), 3);
@@ -256,21 +292,10 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   const bool sphere = is_sphere(rep);
   const double m = o.density_scale;
 
-  // Integration mesh of the domain and the expected point count per face.
-  const Mesh grid = sphere ? icosphere(5) : disk(96);
-  const Eigen::MatrixXd GV = vertex_matrix(grid);
-  const Eigen::MatrixXi GF = face_matrix(grid);
-  Eigen::MatrixXd centres(GF.rows(), 3);
-  Eigen::VectorXd area(GF.rows());
-  for (Eigen::Index f = 0; f < GF.rows(); ++f) {
-    const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
-    area[f] = 0.5 * (b - a).cross(c - a).norm();
-    Vec3 g = (a + b + c) / 3.0;
-    centres.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
-  }
-  area *= (sphere ? 4 * M_PI : M_PI) / area.sum();  // the flat faces under-cover the domain
-  const Eigen::VectorXd expected =
-      m * values_at(rep, centres).col(1).array().exp().matrix().cwiseProduct(area);
+  const IntegrationGrid grid = integration_grid(rep, m);
+  const Eigen::MatrixXd& GV = grid.vertices;
+  const Eigen::MatrixXi& GF = grid.faces;
+  const Eigen::VectorXd& expected = grid.expected;
   CvtResult res;
   res.expected_points = expected.sum();
   if (!std::isfinite(res.expected_points) || res.expected_points < o.min_points ||
@@ -336,6 +361,14 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
     }
     min_angle = std::min(min_angle, worst);
     good += worst >= 25 * M_PI / 180 ? 1 : 0;
+  }
+  if (is_coords(rep)) {  // the surface itself: the coordinate channels at the sites
+    res.positions = values_at(rep, P);
+    res.target_h = Eigen::VectorXd::Zero(F);
+    res.target_area = fa * (rep.surface_area / fa.sum());
+    res.min_angle_deg = min_angle * 180 / M_PI;
+    res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
+    return res;
   }
   const Eigen::MatrixXd vals = values_at(rep, fc);
   const double nominal_faces = 2.0 * static_cast<double>(rep.vertex_count);

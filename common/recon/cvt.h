@@ -3,7 +3,7 @@
 // (the `cvt` stage; DESIGN.md §8, paper appendix "CVT").
 //
 // Points are sampled with n_i = m·𝔡_i·Ã_i per face of a fine integration mesh of the domain
-// (icosphere level 6 on the sphere, a 96-ring disk), then moved by density-weighted Lloyd
+// (icosphere level 5 on the sphere, a 96-ring disk), then moved by density-weighted Lloyd
 // iterations. Voronoi cells come from the Delaunay triangulation: the convex hull of the points
 // (Qhull) on the sphere; on the disk the lower hull of the lifted points, with the points near
 // the boundary reflected across the unit circle so boundary cells stay bounded. A cell is split
@@ -11,6 +11,9 @@
 // (𝔡₁+𝔡₂+𝔡₃)/3·A and centroid ((2𝔡₁+𝔡₂+𝔡₃)v₁ + …)/(4Σ𝔡). The output mesh is the Delaunay
 // triangulation of the final points with, per face, the target h looked up at its centroid
 // (scaled by 1/√m for --density-scale m) and the face's share of the surface area.
+//
+// A coordinate-baseline tensor (channels x, y, z) has no density: its CVT is uniform with the
+// tensor's vertex count, and CvtResult::positions holds the surface at the sites.
 #include <cstdint>
 #include <vector>
 
@@ -34,12 +37,17 @@ struct CvtResult {
   Mesh mesh;                    ///< on the unit sphere or in the unit disk (z = 0)
   Eigen::VectorXd target_h;     ///< #F, from the tensor
   Eigen::VectorXd target_area;  ///< #F, the surface area each face stands for (sums to it)
+  Eigen::MatrixXd positions;    ///< coordinate tensors only: #V x 3 surface positions
   int iterations = 0;           ///< Lloyd iterations done
   double last_move = 0;         ///< mean site move / mean spacing of the last iteration
   bool converged = false;       ///< last_move <= tolerance
   double expected_points = 0;   ///< m·∫𝔡 dA
   double min_angle_deg = 0, fraction_min_angle_ge_25 = 0;
 };
+
+/// m·∫𝔡 dA over the domain: the number of points the CVT of `rep` will have (for a
+/// coordinate tensor, its vertex count).
+double expected_point_count(const Representation& rep, double density_scale = 1.0);
 
 /// Throws InvalidInputError (point count out of range, bad options), SolverError (Qhull).
 CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& options);

@@ -27,10 +27,17 @@ int main(int argc, char** argv) {
     opt.seed = run.seed;
     const CvtResult r = cvt_from_representation(rep, opt);
     MeshFields fields;
-    fields.set_face("h", r.target_h);
-    fields.set_face("target_area", r.target_area);
-    write_ply(run.outputs.stage(run.output), r.mesh, fields);
+    Mesh out = r.mesh;
+    if (is_coords(rep)) {  // the coordinate baseline: the surface itself, nothing to rebuild
+      set_vertex_matrix(out, r.positions);
+    } else {
+      fields.set_face("h", r.target_h);
+      fields.set_face("target_area", r.target_area);
+    }
+    write_ply(run.outputs.stage(run.output), out, fields);
     run.manifest.quality = {{"domain", rep.domain},
+                            {"output", is_coords(rep) ? "surface (coordinate channels)"
+                                                      : "domain mesh with target h"},
                             {"expected_points", r.expected_points},
                             {"vertices", r.mesh.n_vertices()},
                             {"faces", r.mesh.n_faces()},

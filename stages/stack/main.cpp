@@ -11,9 +11,10 @@ int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("stack", "Stack representation tensors into one dataset");
   std::vector<std::string> inputs;
-  std::string names_csv;
+  std::string names_csv, domain;
   app.cli().add_option("inputs", inputs, "representation files (.h5)")->required();
   app.param("--names", names_csv, "comma-separated names (default: file stems)");
+  app.param("--domain", domain, "keep only inputs of this domain (sphere, disk; empty: all)");
   return app.run(argc, argv, [&](StageRun& run) {
     std::vector<std::string> names;
     if (names_csv.empty()) {
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
       for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
     }
     for (const auto& p : inputs) run.add_input(p);
-    stack_representations(inputs, names, run.outputs.stage(run.output));
-    run.manifest.quality = {{"count", inputs.size()}, {"names", names}};
+    std::vector<std::string> skipped;
+    stack_representations(inputs, names, run.outputs.stage(run.output), domain, &skipped);
+    run.manifest.quality = {
+        {"count", inputs.size() - skipped.size()}, {"names", names}, {"skipped", skipped}};
   });
 }

@@ -1,0 +1,359 @@
+#include "learn/network.h"
+
+#include <malloc.h>
+
+#include <climits>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace bonnet {
+
+namespace {
+
+constexpr double kLeakySlope = 0.2;
+
+bool is_power_of_two(int64_t n) {
+  return n > 0 && (n & (n - 1)) == 0;
+}
+
+int log2i(int64_t n) {
+  int k = 0;
+  while ((int64_t{1} << k) < n) ++k;
+  return k;
+}
+
+int64_t parameter_count(const torch::nn::Module& m) {
+  int64_t n = 0;
+  for (const auto& p : m.parameters()) n += p.numel();
+  return n;
+}
+
+}  // namespace
+
+std::vector<int64_t> VaeConfig::item_shape() const {
+  const int64_t C = static_cast<int64_t>(channels.size());
+  if (domain == "disk") return {C, patch, patch};
+  return {20 * (int64_t{1} << (2 * level)), C, patch, patch};
+}
+
+void to_json(nlohmann::json& j, const VaeConfig& c) {
+  j = {{"domain", c.domain},
+       {"level", c.level},
+       {"patch", c.patch},
+       {"patch_half_width", c.half_width},
+       {"channels", c.channels},
+       {"latent", c.latent},
+       {"channel_mean", c.channel_mean},
+       {"channel_std", c.channel_std},
+       {"mean_surface_area", c.mean_surface_area},
+       {"mean_vertex_count", c.mean_vertex_count},
+       {"dataset_sha256", c.dataset_sha256},
+       {"parameters", c.parameters},
+       {"item_shape", c.item_shape()}};
+}
+
+void from_json(const nlohmann::json& j, VaeConfig& c) {
+  j.at("domain").get_to(c.domain);
+  j.at("level").get_to(c.level);
+  j.at("patch").get_to(c.patch);
+  j.at("patch_half_width").get_to(c.half_width);
+  j.at("channels").get_to(c.channels);
+  j.at("latent").get_to(c.latent);
+  j.at("channel_mean").get_to(c.channel_mean);
+  j.at("channel_std").get_to(c.channel_std);
+  j.at("mean_surface_area").get_to(c.mean_surface_area);
+  j.at("mean_vertex_count").get_to(c.mean_vertex_count);
+  j.at("dataset_sha256").get_to(c.dataset_sha256);
+  j.at("parameters").get_to(c.parameters);
+}
+
+VaeConfig vae_config_for(const Representation& grid, int latent) {
+  VaeConfig c;
+  c.domain = grid.domain;
+  c.level = grid.level;
+  c.patch = grid.patch;
+  c.half_width = grid.half_width;
+  c.channels = grid.channels;
+  if (latent < 0) throw InvalidInputError("train-vae: latent size must be positive");
+  c.latent = latent > 0 ? latent : (c.domain == "disk" ? 100 : 200);
+  if (c.domain == "sphere" && (!is_power_of_two(c.patch) || c.patch < 2))
+    throw InvalidInputError("train-vae: the sphere network needs a patch size P that is a "
+                            "power of two, not " +
+                            std::to_string(c.patch));
+  if (c.domain == "disk" && (c.patch % 16 != 0 || c.patch < 16))
+    throw InvalidInputError("train-vae: the disk network needs a grid size divisible by 16, not " +
+                            std::to_string(c.patch));
+  return c;
+}
+
+VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
+  sphere_ = config.domain == "sphere";
+  channels_ = static_cast<int64_t>(config.channels.size());
+  size_ = config.patch;
+  const int64_t Z = config.latent;
+  if (sphere_) {
+    faces_ = 20 * (int64_t{1} << (2 * config.level));
+    const int k = log2i(size_);
+    // Encoder: 4×4 'same' to 4 channels, then k stride-2 convs doubling them: 1×1×4P.
+    enc_conv_.push_back(conv("enc_conv0", channels_, 4, 4, 1, false, true));
+    int64_t c = 4;
+    for (int i = 1; i <= k; ++i, c *= 2)
+      enc_conv_.push_back(conv("enc_conv" + std::to_string(i), c, 2 * c, 4, 2, false, true));
+    int64_t d = c;  // per-face width at the finest level (4P)
+    for (int l = 0; l < config.level; ++l, d *= 2)
+      enc_fc_.push_back(dense("enc_merge" + std::to_string(l), 4 * d, 2 * d, true));
+    mu_ = register_module("enc_mu", torch::nn::Linear(20 * d, Z));
+    logvar_ = register_module("enc_logvar", torch::nn::Linear(20 * d, Z));
+    // Decoder: widths twice the encoder's at every level.
+    int64_t w = 2 * d;
+    dec_in_ = dense("dec_fc", Z, 20 * w, true);
+    for (int l = 0; l < config.level; ++l, w /= 2)
+      dec_fc_.push_back(dense("dec_split" + std::to_string(l), w, 2 * w, true));
+    // w = 8P per face = [2P, 2, 2]; k − 1 up-convs to [4, P, P].
+    dec_start_ = {w / 4, 2, 2};
+    c = w / 4;
+    for (int i = 1; i < k; ++i, c /= 2)
+      dec_conv_.push_back(conv("dec_upconv" + std::to_string(i), c, c / 2, 3, 1, true, true));
+    dec_conv_.push_back(conv("dec_out", c, channels_, 4, 1, false, false));
+  } else {
+    faces_ = 1;
+    int64_t c = channels_;
+    for (int i = 0; i < 4; ++i) {
+      const int64_t out = int64_t{4} << i;
+      enc_conv_.push_back(conv("enc_conv" + std::to_string(i), c, out, 4, 2, false, true));
+      c = out;
+    }
+    const int64_t s = size_ / 16, flat = c * s * s;
+    mu_ = register_module("enc_mu", torch::nn::Linear(flat, Z));
+    logvar_ = register_module("enc_logvar", torch::nn::Linear(flat, Z));
+    dec_in_ = dense("dec_fc", Z, flat, true);
+    dec_start_ = {c, s, s};
+    for (int i = 0; i < 3; ++i, c /= 2)
+      dec_conv_.push_back(conv("dec_upconv" + std::to_string(i), c, c / 2, 3, 1, true, true));
+    dec_conv_.push_back(conv("dec_out", c, channels_, 3, 1, true, false));
+  }
+}
+
+VaeNetImpl::Conv VaeNetImpl::conv(const std::string& name, int64_t in, int64_t out, int kernel,
+                                  int stride, bool upsample, bool norm) {
+  Conv c;
+  c.upsample = upsample;
+  c.same = !upsample && stride == 1;
+  torch::nn::Conv2dOptions o(in, upsample ? 4 * out : out, kernel);
+  if (upsample)
+    o.padding(1);
+  else if (stride == 1)
+    o.padding(0);  // 'same' for the even kernel: padded (1, 2) in apply()
+  else
+    o.stride(stride).padding(1);
+  c.conv = register_module(name, torch::nn::Conv2d(o));
+  if (norm) c.bn = register_module(name + "_bn", torch::nn::BatchNorm2d(out));
+  return c;
+}
+
+VaeNetImpl::Dense VaeNetImpl::dense(const std::string& name, int64_t in, int64_t out, bool norm) {
+  Dense d;
+  d.fc = register_module(name, torch::nn::Linear(in, out));
+  if (norm) d.bn = register_module(name + "_bn", torch::nn::BatchNorm1d(out));
+  return d;
+}
+
+torch::Tensor VaeNetImpl::apply(Conv c, torch::Tensor x) {
+  if (c.same) x = torch::constant_pad_nd(x, {1, 2, 1, 2});
+  x = c.conv->forward(x);
+  if (c.upsample) x = torch::pixel_shuffle(x, 2);
+  if (!c.bn.is_empty()) x = torch::leaky_relu(c.bn->forward(x), kLeakySlope);
+  return x;
+}
+
+torch::Tensor VaeNetImpl::apply(Dense d, torch::Tensor x) {
+  x = d.fc->forward(x);
+  if (!d.bn.is_empty()) x = torch::leaky_relu(d.bn->forward(x), kLeakySlope);
+  return x;
+}
+
+namespace {
+// Paper-style shape of a [B·F, C, H, W] conv output: F × H × W × C (disk: H × W × C).
+std::vector<int64_t> conv_shape(const torch::Tensor& x, int64_t faces, bool sphere) {
+  std::vector<int64_t> s;
+  if (sphere) s.push_back(faces);
+  s.insert(s.end(), {x.size(2), x.size(3), x.size(1)});
+  return s;
+}
+int64_t module_parameters(const torch::nn::Module& a) {
+  return parameter_count(a);
+}
+template <class Norm>
+int64_t module_parameters(const torch::nn::Module& a, const Norm& norm) {
+  return parameter_count(a) + (norm.is_empty() ? 0 : parameter_count(*norm));
+}
+}  // namespace
+
+std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
+                                                           std::vector<LayerTrace>* trace) {
+  const int64_t B = x.size(0);
+  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params) {
+    if (trace) trace->push_back({name, std::move(shape), params});
+  };
+  if (sphere_) x = x.reshape({B * faces_, channels_, size_, size_});
+  for (size_t i = 0; i < enc_conv_.size(); ++i) {
+    x = apply(enc_conv_[i], x);
+    record("Conv2D 4x4" + std::string(i == 0 && sphere_ ? " same" : " stride 2") + " + BN + LReLU",
+           conv_shape(x, faces_, sphere_),
+           module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn));
+  }
+  if (sphere_) {
+    int64_t n = faces_, d = x.size(1);
+    for (const Dense& fc : enc_fc_) {
+      x = x.reshape({B * n / 4, 4 * d});  // the 4 children of a face are consecutive
+      record("Reshape (merge 4 children)", {n / 4, 4 * d}, 0);
+      x = apply(fc, x);
+      n /= 4;
+      d = x.size(1);
+      record("FC per face + BN + LReLU", {n, d}, module_parameters(*fc.fc, fc.bn));
+    }
+  }
+  x = x.reshape({B, -1});
+  // log σ² is kept in [−12, 8]: one batch with an extreme variance otherwise sends the
+  // sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
+  torch::Tensor mu = mu_->forward(x), logvar = torch::clamp(logvar_->forward(x), -12.0, 8.0);
+  record("FC -> mu", {mu.size(1)}, module_parameters(*mu_));
+  record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_));
+  return {mu, logvar};
+}
+
+torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace) {
+  const int64_t B = z.size(0);
+  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params) {
+    if (trace) trace->push_back({name, std::move(shape), params});
+  };
+  torch::Tensor x = apply(dec_in_, z);
+  record("FC + BN + LReLU", {x.size(1)}, module_parameters(*dec_in_.fc, dec_in_.bn));
+  if (sphere_) {
+    int64_t n = 20;
+    x = x.reshape({B * n, -1});
+    record("Reshape", {n, x.size(1)}, 0);
+    for (const Dense& fc : dec_fc_) {
+      x = apply(fc, x);
+      record("FC per face + BN + LReLU", {n, x.size(1)}, module_parameters(*fc.fc, fc.bn));
+      x = x.reshape({B * n * 4, -1});  // split into the 4 children
+      n *= 4;
+      record("Reshape (split into 4 children)", {n, x.size(1)}, 0);
+    }
+  }
+  x = x.reshape({B * faces_, dec_start_[0], dec_start_[1], dec_start_[2]});
+  record("Reshape", conv_shape(x, faces_, sphere_), 0);
+  for (size_t i = 0; i < dec_conv_.size(); ++i) {
+    const Conv& c = dec_conv_[i];
+    x = apply(c, x);
+    const bool last = i + 1 == dec_conv_.size();
+    record(std::string(c.upsample ? "Deconv2D 4x4 stride 2 (sub-pixel)" : "Deconv2D 4x4 same") +
+               (last ? "" : " + BN + LReLU"),
+           conv_shape(x, faces_, sphere_), module_parameters(*c.conv, c.bn));
+  }
+  if (sphere_) x = x.reshape({B, faces_, channels_, size_, size_});
+  return x;
+}
+
+std::string describe_vae(const VaeConfig& config) {
+  torch::NoGradGuard no_grad;
+  VaeNet net(config);
+  net->eval();
+  std::vector<int64_t> shape = {1};
+  const auto item = config.item_shape();
+  shape.insert(shape.end(), item.begin(), item.end());
+  std::vector<LayerTrace> enc, dec;
+  auto [mu, logvar] = net->encode(torch::zeros(shape), &enc);
+  net->decode(mu, &dec);
+  std::ostringstream out;
+  auto dims = [](const std::vector<int64_t>& s) {
+    std::string t;
+    for (size_t i = 0; i < s.size(); ++i) t += (i ? " x " : "") + std::to_string(s[i]);
+    return t;
+  };
+  out << "VAE for " << config.domain << " tensors " << dims(item) << " (channels";
+  for (const auto& c : config.channels) out << " " << c;
+  out << "), latent " << config.latent << "\n";
+  auto table = [&](const char* title, const std::vector<LayerTrace>& layers) {
+    out << title << "\n";
+    for (const auto& l : layers) {
+      char line[256];
+      std::snprintf(line, sizeof(line), "  %-44s %-24s %10lld\n", l.name.c_str(),
+                    dims(l.shape).c_str(), static_cast<long long>(l.parameters));
+      out << line;
+    }
+  };
+  table("Encoder (layer, output shape, parameters)", enc);
+  table("Decoder (layer, output shape, parameters)", dec);
+  out << "parameters: " << parameter_count(*net) << "\n";
+  return out.str();
+}
+
+LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const torch::Tensor& mu,
+                   const torch::Tensor& logvar, double kl_weight) {
+  LossTerms t;
+  t.recon = torch::mse_loss(x_hat, x);
+  t.kl = (-0.5 * torch::sum(1 + logvar - mu.pow(2) - logvar.exp(), 1)).mean();
+  const double n = static_cast<double>(x[0].numel());
+  t.loss = t.recon + (kl_weight / n) * t.kl;
+  return t;
+}
+
+namespace {
+torch::Tensor channel_view(const VaeConfig& c, const std::vector<double>& v) {
+  std::vector<float> f(v.begin(), v.end());
+  torch::Tensor t = torch::tensor(f);
+  return c.domain == "disk" ? t.view({1, -1, 1, 1}) : t.view({1, 1, -1, 1, 1});
+}
+}  // namespace
+
+torch::Tensor normalize(const VaeConfig& c, const torch::Tensor& x) {
+  return (x - channel_view(c, c.channel_mean)) / channel_view(c, c.channel_std);
+}
+
+torch::Tensor denormalize(const VaeConfig& c, const torch::Tensor& x) {
+  return x * channel_view(c, c.channel_std) + channel_view(c, c.channel_mean);
+}
+
+torch::Tensor to_torch(const Tensor& t) {
+  return torch::from_blob(const_cast<float*>(t.data.data()), t.shape, torch::kFloat32).clone();
+}
+
+Tensor from_torch(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous().to(torch::kFloat32);
+  Tensor out;
+  out.shape.assign(c.sizes().begin(), c.sizes().end());
+  out.data.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  return out;
+}
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, INT_MAX);
+}
+
+VaeNet load_model(const ModelFiles& files, VaeConfig* config) {
+  std::ifstream in(files.config());
+  if (!in) throw InvalidInputError(file_message(files.config(), "cannot open the model config"));
+  try {
+    nlohmann::json j;
+    in >> j;
+    *config = j.get<VaeConfig>();
+  } catch (const std::exception& e) {
+    throw InvalidInputError(file_message(files.config(), "not a model config (" +
+                                                             std::string(e.what()) + ")"));
+  }
+  VaeNet net(*config);
+  try {
+    torch::load(net, files.weights());
+  } catch (const c10::Error&) {
+    throw InvalidInputError(
+        file_message(files.weights(), "cannot load the weights (missing, corrupt or truncated)"));
+  }
+  net->eval();
+  return net;
+}
+
+}  // namespace bonnet

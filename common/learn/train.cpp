@@ -1,0 +1,362 @@
+// train_vae(): the training loop, checkpoints and the model files (learn/vae.h).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "cli/progress.h"
+#include "core/errors.h"
+#include "io/staged_outputs.h"
+#include "learn/network.h"
+#include "render/plot.h"
+
+namespace bonnet {
+
+void to_json(nlohmann::json& j, const TrainOptions& o) {
+  j = {{"epochs", o.epochs},       {"batch", o.batch},         {"latent", o.latent},
+       {"lr", o.lr},               {"kl_weight", o.kl_weight}, {"val_split", o.val_split},
+       {"seed", o.seed},           {"threads", o.threads}};
+}
+
+void to_json(nlohmann::json& j, const EpochRecord& r) {
+  j = {{"epoch", r.epoch},         {"train_loss", r.train_loss}, {"train_recon", r.train_recon},
+       {"train_kl", r.train_kl},   {"val_loss", r.val_loss},     {"val_recon", r.val_recon},
+       {"val_kl", r.val_kl},       {"seconds", r.seconds}};
+}
+
+void to_json(nlohmann::json& j, const TrainResult& r) {
+  j = {{"config", r.config},
+       {"history", r.history},
+       {"train_count", r.train_names.size()},
+       {"val_count", r.val_names.size()},
+       {"val_names", r.val_names},
+       {"resumed_from_epoch", r.resumed_from}};
+}
+
+namespace {
+
+// Uniform index in [0, n) from the generator (the same on every platform).
+size_t below(std::mt19937_64& gen, size_t n) {
+  return static_cast<size_t>(gen() % n);
+}
+
+void shuffle(std::vector<int64_t>& v, std::mt19937_64& gen) {
+  for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[below(gen, i)]);
+}
+
+// Bytes of a string as a uint8 tensor, and back (strings inside a torch archive).
+torch::Tensor bytes_tensor(const std::string& s) {
+  torch::Tensor t = torch::empty({static_cast<int64_t>(s.size())}, torch::kUInt8);
+  std::memcpy(t.data_ptr<uint8_t>(), s.data(), s.size());
+  return t;
+}
+std::string tensor_bytes(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous();
+  return std::string(reinterpret_cast<const char*>(c.data_ptr<uint8_t>()),
+                     static_cast<size_t>(c.numel()));
+}
+
+// The options that must agree for a checkpoint to be continued (threads and epochs may change).
+nlohmann::json resumable(const TrainOptions& o, const std::string& dataset_sha256) {
+  nlohmann::json j = o;
+  j.erase("threads");
+  j.erase("epochs");
+  j["dataset_sha256"] = dataset_sha256;
+  return j;
+}
+
+struct Checkpoint {
+  int epoch = 0;
+  std::vector<EpochRecord> history;
+};
+
+void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
+                     const at::Generator& noise, const std::mt19937_64& order,
+                     const Checkpoint& ck, const nlohmann::json& key) {
+  torch::serialize::OutputArchive ar, model_ar, opt_ar;
+  net->save(model_ar);
+  opt.save(opt_ar);
+  ar.write("model", model_ar);
+  ar.write("optimizer", opt_ar);
+  ar.write("epoch", torch::tensor(static_cast<int64_t>(ck.epoch)));
+  ar.write("noise_rng", noise.get_state());
+  std::ostringstream rng;
+  rng << order;
+  ar.write("order_rng", bytes_tensor(rng.str()));
+  ar.write("history", bytes_tensor(nlohmann::json(ck.history).dump()));
+  ar.write("key", bytes_tensor(canonical_json(key)));
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  ar.save_to(tmp);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw IOError(file_message(path, "cannot write the checkpoint: " + ec.message()));
+}
+
+EpochRecord epoch_from_json(const nlohmann::json& j) {
+  EpochRecord r;
+  r.epoch = j.at("epoch");
+  r.train_loss = j.at("train_loss");
+  r.train_recon = j.at("train_recon");
+  r.train_kl = j.at("train_kl");
+  r.val_loss = j.at("val_loss");
+  r.val_recon = j.at("val_recon");
+  r.val_kl = j.at("val_kl");
+  r.seconds = j.at("seconds");
+  return r;
+}
+
+Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
+                           at::Generator& noise, std::mt19937_64& order,
+                           const nlohmann::json& key) {
+  Checkpoint ck;
+  try {
+    torch::serialize::InputArchive ar, model_ar, opt_ar;
+    ar.load_from(path);
+    torch::Tensor t;
+    ar.read("key", t);
+    if (tensor_bytes(t) != canonical_json(key))
+      throw InvalidInputError(file_message(
+          path, "the checkpoint was made with another dataset or other options (" +
+                    tensor_bytes(t) + "); train without --resume or into another directory"));
+    ar.read("model", model_ar);
+    net->load(model_ar);
+    ar.read("optimizer", opt_ar);
+    opt.load(opt_ar);
+    ar.read("epoch", t);
+    ck.epoch = static_cast<int>(t.item<int64_t>());
+    ar.read("noise_rng", t);
+    noise.set_state(t);
+    ar.read("order_rng", t);
+    std::istringstream rng(tensor_bytes(t));
+    rng >> order;
+    ar.read("history", t);
+    for (const auto& e : nlohmann::json::parse(tensor_bytes(t))) ck.history.push_back(epoch_from_json(e));
+  } catch (const InvalidInputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InvalidInputError(file_message(path, "corrupt or truncated checkpoint"));
+  }
+  if (ck.epoch != static_cast<int>(ck.history.size()))
+    throw InvalidInputError(file_message(path, "corrupt checkpoint (epoch and history differ)"));
+  return ck;
+}
+
+// Channel mean and standard deviation over the items `idx` of `data` [N, ...].
+void channel_statistics(const torch::Tensor& data, const std::vector<int64_t>& idx,
+                        VaeConfig& config) {
+  const int64_t cdim = config.domain == "disk" ? 1 : 2;  // channel axis in [N, ...]
+  torch::Tensor x = data.index_select(0, torch::tensor(idx)).to(torch::kFloat64);
+  x = x.transpose(0, cdim).reshape({x.size(cdim), -1});
+  const torch::Tensor mean = x.mean(1), sd = x.std(1, /*unbiased=*/false);
+  config.channel_mean.clear();
+  config.channel_std.clear();
+  for (int64_t c = 0; c < x.size(0); ++c) {
+    config.channel_mean.push_back(mean[c].item<double>());
+    config.channel_std.push_back(std::max(sd[c].item<double>(), 1e-8));
+  }
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (s >= 60)
+    std::snprintf(b, sizeof(b), "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else
+    std::snprintf(b, sizeof(b), "%.0fs", s);
+  return b;
+}
+
+void write_history_csv(const std::string& path, const std::vector<EpochRecord>& h) {
+  std::ofstream out(path);
+  out << "epoch,train_loss,train_recon,train_kl,val_loss,val_recon,val_kl,seconds\n";
+  char line[256];
+  for (const auto& r : h) {
+    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n", r.epoch,
+                  r.train_loss, r.train_recon, r.train_kl, r.val_loss, r.val_recon, r.val_kl,
+                  r.seconds);
+    out << line;
+  }
+  if (!out) throw IOError(file_message(path, "cannot write"));
+}
+
+void write_loss_plot(const std::string& path, const std::vector<EpochRecord>& h, bool has_val) {
+  PlotOptions p;
+  p.title = "VAE loss per epoch";
+  p.x_label = "epoch";
+  p.y_label = "loss (log scale)";
+  p.log_y = true;
+  PlotSeries train{"train loss", {}, {}, {31, 119, 180}, true};
+  PlotSeries val{"validation loss", {}, {}, {214, 39, 40}, true};
+  PlotSeries recon{"validation recon (MSE)", {}, {}, {44, 160, 44}, true};
+  for (const auto& r : h) {
+    train.x.push_back(r.epoch);
+    train.y.push_back(r.train_loss);
+    val.x.push_back(r.epoch);
+    val.y.push_back(r.val_loss);
+    recon.x.push_back(r.epoch);
+    recon.y.push_back(r.val_recon);
+  }
+  std::vector<PlotSeries> series = {train};
+  if (has_val) {
+    series.push_back(val);
+    series.push_back(recon);
+  }
+  write_png(path, plot(series, p));
+}
+
+}  // namespace
+
+TrainResult train_vae(const RepresentationStack& data, const std::string& dataset_sha256,
+                      const ModelFiles& files, const TrainOptions& o, const StageFile& stage) {
+  if (o.epochs < 1) throw InvalidInputError("train-vae: --epochs must be at least 1");
+  if (o.batch < 2) throw InvalidInputError("train-vae: --batch must be at least 2 (batch norm)");
+  if (!(o.val_split >= 0 && o.val_split < 1))
+    throw InvalidInputError("train-vae: --val-split must be in [0, 1)");
+  if (!(o.lr > 0) || !(o.kl_weight >= 0))
+    throw InvalidInputError("train-vae: --lr must be > 0 and --kl-weight >= 0");
+  if (o.threads > 0) torch::set_num_threads(o.threads);
+  keep_freed_memory();
+
+  TrainResult res;
+  res.config = vae_config_for(data.grid, o.latent);
+  VaeConfig& config = res.config;
+  config.dataset_sha256 = dataset_sha256;
+
+  // Split, deterministic given the seed.
+  const int64_t N = data.count();
+  std::vector<int64_t> order(static_cast<size_t>(N));
+  for (int64_t i = 0; i < N; ++i) order[static_cast<size_t>(i)] = i;
+  std::mt19937_64 split_rng(o.seed);
+  shuffle(order, split_rng);
+  int64_t n_val = o.val_split > 0 ? std::max<int64_t>(1, std::llround(o.val_split * N)) : 0;
+  if (N - n_val < 2)
+    throw InvalidInputError("train-vae: " + std::to_string(N) + " shapes leave fewer than 2 to "
+                            "train on after the validation split");
+  std::vector<int64_t> val_idx(order.begin(), order.begin() + n_val);
+  std::vector<int64_t> train_idx(order.begin() + n_val, order.end());
+  std::sort(val_idx.begin(), val_idx.end());
+  std::sort(train_idx.begin(), train_idx.end());
+  for (auto i : train_idx) res.train_names.push_back(data.names[static_cast<size_t>(i)]);
+  for (auto i : val_idx) res.val_names.push_back(data.names[static_cast<size_t>(i)]);
+
+  const torch::Tensor raw = to_torch(data.data);
+  channel_statistics(raw, train_idx, config);
+  config.mean_surface_area = config.mean_vertex_count = 0;
+  for (auto i : train_idx) {
+    config.mean_surface_area += data.surface_area[static_cast<size_t>(i)];
+    config.mean_vertex_count += data.vertex_count[static_cast<size_t>(i)];
+  }
+  config.mean_surface_area /= static_cast<double>(train_idx.size());
+  config.mean_vertex_count /= static_cast<double>(train_idx.size());
+  const torch::Tensor x_all = normalize(config, raw);
+
+  torch::manual_seed(o.seed);
+  VaeNet net(config);
+  for (const auto& p : net->parameters()) config.parameters += p.numel();
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.lr));
+  at::Generator noise = at::detail::createCPUGenerator(o.seed + 1);
+  std::mt19937_64 order_rng(o.seed + 2);
+
+  const nlohmann::json key = resumable(o, dataset_sha256);
+  Checkpoint ck;
+  if (o.resume && std::filesystem::exists(files.checkpoint())) {
+    ck = load_checkpoint(files.checkpoint(), net, opt, noise, order_rng, key);
+    res.resumed_from = ck.epoch;
+    Log::info("resuming " + files.checkpoint() + " after epoch " + std::to_string(ck.epoch));
+  } else if (o.resume) {
+    Log::info("no checkpoint in " + files.dir + ": starting afresh");
+  }
+  std::filesystem::create_directories(files.dir);
+
+  const int64_t n_train = static_cast<int64_t>(train_idx.size());
+  const int64_t n_batches = (n_train + o.batch - 1) / o.batch;
+  const auto t_start = std::chrono::steady_clock::now();
+  int64_t batches_done = 0;
+  const int64_t batches_total = n_batches * (o.epochs - ck.epoch);
+  for (int epoch = ck.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EpochRecord rec;
+    rec.epoch = epoch;
+    net->train();
+    std::vector<int64_t> perm = train_idx;
+    shuffle(perm, order_rng);
+    for (int64_t b = 0; b < n_batches; ++b) {
+      // Near-equal batches, so none has a single shape (batch norm needs two).
+      const int64_t lo = b * n_train / n_batches, hi = (b + 1) * n_train / n_batches;
+      const torch::Tensor idx = torch::tensor(std::vector<int64_t>(perm.begin() + lo, perm.begin() + hi));
+      const torch::Tensor x = x_all.index_select(0, idx);
+      auto [mu, logvar] = net->encode(x);
+      const torch::Tensor eps = torch::randn(mu.sizes(), noise, torch::kFloat32);
+      const torch::Tensor x_hat = net->decode(mu + torch::exp(0.5 * logvar) * eps);
+      const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight);
+      opt.zero_grad();
+      t.loss.backward();
+      opt.step();
+      const double w = static_cast<double>(hi - lo) / static_cast<double>(n_train);
+      const double loss = t.loss.item<double>();
+      if (!std::isfinite(loss))
+        throw SolverError("train-vae: the loss became non-finite at epoch " +
+                          std::to_string(epoch) + " (try a smaller --lr)");
+      rec.train_loss += w * loss;
+      rec.train_recon += w * t.recon.item<double>();
+      rec.train_kl += w * t.kl.item<double>();
+      ++batches_done;
+      if (!o.quiet) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        char line[160];
+        std::snprintf(line, sizeof(line), "epoch %d/%d batch %lld/%lld loss %.5f ETA %s", epoch,
+                      o.epochs, static_cast<long long>(b + 1), static_cast<long long>(n_batches),
+                      loss,
+                      duration(el / static_cast<double>(batches_done) *
+                               static_cast<double>(batches_total - batches_done))
+                          .c_str());
+        Log::info(line);
+      }
+    }
+    if (!val_idx.empty()) {
+      torch::NoGradGuard no_grad;
+      net->eval();
+      const int64_t n = static_cast<int64_t>(val_idx.size());
+      for (int64_t lo = 0; lo < n; lo += o.batch) {
+        const int64_t hi = std::min(n, lo + o.batch);
+        const torch::Tensor x = x_all.index_select(
+            0, torch::tensor(std::vector<int64_t>(val_idx.begin() + lo, val_idx.begin() + hi)));
+        auto [mu, logvar] = net->encode(x);
+        const LossTerms t = vae_loss(x, net->decode(mu), mu, logvar, o.kl_weight);
+        const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
+        rec.val_loss += w * t.loss.item<double>();
+        rec.val_recon += w * t.recon.item<double>();
+        rec.val_kl += w * t.kl.item<double>();
+      }
+    }
+    rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ck.history.push_back(rec);
+    ck.epoch = epoch;
+    save_checkpoint(files.checkpoint(), net, opt, noise, order_rng, ck, key);
+    char line[200];
+    std::snprintf(line, sizeof(line), "epoch %d/%d: train %.5f (recon %.5f, KL %.2f), val %.5f (recon %.5f) in %.1f s",
+                  epoch, o.epochs, rec.train_loss, rec.train_recon, rec.train_kl, rec.val_loss,
+                  rec.val_recon, rec.seconds);
+    Log::info(line);
+  }
+  res.history = ck.history;
+
+  net->eval();
+  torch::save(net, stage(files.weights()));
+  {
+    std::ofstream out(stage(files.config()));
+    out << nlohmann::json(config).dump(2) << "\n";
+    if (!out) throw IOError(file_message(files.config(), "cannot write"));
+  }
+  write_history_csv(stage(files.history()), res.history);
+  write_loss_plot(stage(files.loss_plot()), res.history, !val_idx.empty());
+  return res;
+}
+
+}  // namespace bonnet

@@ -1,0 +1,156 @@
+#pragma once
+// The generative model: a variational autoencoder over representation tensors (the paper's
+// appendix tables "architecture for spherical surfaces" and "for disk-like surfaces", turned
+// into a VAE as the paper does). This header is LibTorch-free so that stage mains compile
+// fast; the network lives in learn/network.h.
+//
+// Sphere (tensor [F, C, P, P], F = 20·4^L): every face's patch goes through the same 2D
+// convolutions with the faces folded into the batch ([B·F, C, P, P]): a 4×4 'same' conv to 4
+// channels, then log2(P) 4×4 stride-2 convs doubling the channels down to 1×1×4P. The 4
+// children of a face are merged by a reshape [B, N, D] → [B, N/4, 4D] (the hierarchical face
+// numbering) and a per-face fully connected layer to 2D, shared by all faces, L times; the
+// 20 remaining faces are flattened into the heads μ and log σ² (latent 200). The decoder
+// mirrors it (per-face FC to 4× width, split into the 4 children) down to [B·F, 2P, 2, 2],
+// then stride-2 up-convolutions to P×P×4 and a 4×4 'same' conv to C channels.
+// Disk (tensor [C, n, n]): four 4×4 stride-2 convs (4, 8, 16, 32 channels), FC heads (latent
+// 100); decoder FC, then four stride-2 up-convolutions to [C, n, n].
+// Every hidden layer is followed by batch normalization and LeakyReLU(0.2); outputs are
+// linear. The "Deconv2D 4×4 stride 2" of the tables is a 3×3 conv to 4× the channels followed
+// by a pixel shuffle (a sub-pixel convolution: the same function class as a 4×4 stride-2
+// transposed conv, and ~80× faster than LibTorch's CPU transposed conv).
+//
+// Loss per batch = recon + β·KL/n with recon the mean squared error per element of the
+// normalized tensor, KL the per-shape KL divergence of N(μ, σ²) from N(0, I) in nats, n the
+// elements per shape (so β = 1 is a Gaussian likelihood of variance ½ per element).
+// Channels are normalized by their mean and standard deviation over the training split.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/staged_outputs.h"
+#include "raster/representation.h"
+
+namespace bonnet {
+
+/// What rebuilds a trained network and its data convention (MODEL_DIR/config.json).
+struct VaeConfig {
+  std::string domain = "sphere";  ///< "sphere" | "disk"
+  int level = 2;                  ///< sphere: icosphere level L
+  int patch = 32;                 ///< sphere: P; disk: grid size n
+  double half_width = 0;          ///< sphere: patch half-width l of the grid
+  std::vector<std::string> channels = {"h", "log_density"};
+  int latent = 200;
+  std::vector<double> channel_mean, channel_std;  ///< normalization (training split)
+  double mean_surface_area = 1;                   ///< of the training split (random samples)
+  double mean_vertex_count = 0;
+  std::string dataset_sha256;
+  int64_t parameters = 0;
+
+  /// Shape of one tensor: [F, C, P, P] or [C, n, n].
+  std::vector<int64_t> item_shape() const;
+};
+void to_json(nlohmann::json& j, const VaeConfig& c);
+void from_json(const nlohmann::json& j, VaeConfig& c);
+
+/// The architecture of a dataset's grid: domain, L, P and channels from `grid`, `latent`
+/// (0: 200 on the sphere, 100 on the disk). Throws InvalidInputError for grids the network
+/// cannot take (P not a power of two, n not divisible by 16).
+VaeConfig vae_config_for(const Representation& grid, int latent);
+
+/// One line per layer: name, output shape (batch of one), parameters; then the total.
+std::string describe_vae(const VaeConfig& config);
+
+struct TrainOptions {
+  int epochs = 30;
+  int batch = 16;
+  int latent = 0;  ///< 0: the domain's default (200 sphere, 100 disk)
+  double lr = 1e-3;
+  double kl_weight = 1.0;  ///< β
+  double val_split = 0.1;  ///< share of the shapes held out (at least one when > 0)
+  uint64_t seed = 0;
+  int threads = 0;      ///< LibTorch intra-op threads (0: its default)
+  bool resume = false;  ///< continue from MODEL_DIR/checkpoint.pt when it exists
+  bool quiet = false;
+};
+void to_json(nlohmann::json& j, const TrainOptions& o);
+
+struct EpochRecord {
+  int epoch = 0;  ///< 1-based
+  double train_loss = 0, train_recon = 0, train_kl = 0;
+  double val_loss = 0, val_recon = 0, val_kl = 0;  ///< z = μ; 0 without a validation split
+  double seconds = 0;
+};
+void to_json(nlohmann::json& j, const EpochRecord& r);
+
+struct TrainResult {
+  VaeConfig config;
+  std::vector<EpochRecord> history;  ///< every epoch, resumed ones included
+  std::vector<std::string> train_names, val_names;
+  int resumed_from = 0;  ///< epochs taken from the checkpoint (0: fresh start)
+};
+void to_json(nlohmann::json& j, const TrainResult& r);
+
+/// The files of a model directory.
+struct ModelFiles {
+  std::string dir;
+  std::string weights() const { return dir + "/model.pt"; }
+  std::string config() const { return dir + "/config.json"; }
+  std::string history() const { return dir + "/history.csv"; }
+  std::string loss_plot() const { return dir + "/loss.png"; }
+  std::string checkpoint() const { return dir + "/checkpoint.pt"; }
+};
+
+/// Maps a final output path to the temporary to write it to (StagedOutputs::stage).
+using StageFile = std::function<std::string(const std::string&)>;
+
+/// Trains on a stack. Writes MODEL_DIR/checkpoint.pt atomically after every epoch; writes the
+/// weights, config, history CSV and loss plot through `stage`. Throws InvalidInputError (too
+/// few shapes, corrupt checkpoint, checkpoint of another dataset or options) or SolverError
+/// (non-finite loss).
+TrainResult train_vae(const RepresentationStack& data, const std::string& dataset_sha256,
+                      const ModelFiles& files, const TrainOptions& options, const StageFile& stage);
+
+enum class SampleMode { kRandom, kReconstruct, kInterpolate, kEncode };
+/// "random" / "reconstruct" / "interpolate" / "encode"; throws InvalidInputError otherwise.
+SampleMode parse_sample_mode(const std::string& name);
+
+struct SampleOptions {
+  SampleMode mode = SampleMode::kRandom;
+  int count = 8;                    ///< random: how many
+  std::vector<std::string> inputs;  ///< representation files or stacks
+  int steps = 5;                    ///< interpolate: samples per edge (endpoints included)
+  uint64_t seed = 0;
+  int threads = 0;
+};
+
+struct Sample {
+  std::string id;           ///< file stem, e.g. "random_003", "interp_0_2_3"
+  Representation rep;       ///< de-normalized tensor with vertex count, area, provenance
+  std::vector<double> z;    ///< the latent code decoded
+  std::vector<double> mix;  ///< interpolate: weights of the inputs
+};
+
+struct SampleResult {
+  std::vector<Sample> samples;            ///< random, reconstruct, interpolate
+  std::vector<std::string> names;         ///< encode: one per input item
+  std::vector<std::vector<double>> mu;    ///< encode: latent means
+  std::vector<std::array<double, 2>> pc;  ///< encode: 2D PCA projection of mu
+  std::vector<double> pc_variance;        ///< encode: variance share of the two components
+};
+
+/// Runs a trained model. Throws InvalidInputError (missing or corrupt model, inputs whose
+/// grid or channels differ from the model's, wrong input count for the mode).
+SampleResult sample_vae(const ModelFiles& files, const SampleOptions& options);
+
+/// Writes a SampleResult into `out_dir` through `outputs`: OUT_DIR/samples.json (the index,
+/// first, so the manifest is samples.json.manifest.json), one <id>.h5 per sample, or for
+/// encode latent.h5 (/mu [N, Z], /pc [N, 2], /names) and latent.csv. Returns the manifest's
+/// quality figures.
+nlohmann::json write_samples(const std::string& out_dir, const SampleResult& result,
+                             StagedOutputs& outputs);
+
+}  // namespace bonnet

@@ -1,0 +1,30 @@
+#pragma once
+// Line and scatter plots as PNG images (loss curves, latent scatter plots): axes with ticks
+// and numeric labels, a title, axis labels and a legend, drawn with the 5x7 font of render/.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "render/render.h"
+
+namespace bonnet {
+
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  Eigen::Vector3i rgb{31, 119, 180};
+  bool line = true;  ///< connect the points; false: markers only
+};
+
+struct PlotOptions {
+  int width = 800, height = 560;
+  std::string title, x_label, y_label;
+  bool log_y = false;  ///< logarithmic y axis (non-positive values are left out)
+};
+
+/// The plot of every series on shared axes (range = the data's, padded by 5 %).
+/// Throws InvalidInputError when no series has a finite point.
+Image plot(const std::vector<PlotSeries>& series, const PlotOptions& options);
+
+}  // namespace bonnet

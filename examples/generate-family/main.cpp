@@ -1,0 +1,133 @@
+// bonnet-generate-family -o OUT_DIR [--per-class N] [--classes a,b,...] [--level L] [--seed S]
+// A generated dataset of genus-0 shapes for training on a CPU in minutes: star-shaped bodies
+// r(u) = exp(Σ c_lm Y_lm(u)) on an icosphere (real orthonormal spherical harmonics), with
+// class-specific mean coefficients and per-shape noise on the low degrees:
+//   elongated   c_20 = +0.5 (prolate)          flattened  c_20 = -0.45 (oblate)
+//   four-lobed  c_44 = +0.6 (four equatorial lobes)
+//   folded      fixed random coefficients of degrees 8..12 (a bumpy, folded surface)
+// Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape. Deterministic given
+// the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not conformal and
+// is never used: the meshes go through the whole pipeline like any other input.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "mesh/primitives.h"
+
+namespace {
+
+// Real orthonormal spherical harmonic Y_lm at the unit vector u.
+double real_sh(int l, int m, const Eigen::Vector3d& u) {
+  const double ct = std::clamp(u.z(), -1.0, 1.0), st = std::sqrt(std::max(0.0, 1 - ct * ct));
+  const double phi = std::atan2(u.y(), u.x());
+  const int am = std::abs(m);
+  // Associated Legendre P_l^|m|(cos θ) by the standard recurrences (no Condon–Shortley sign).
+  double pmm = 1;
+  for (int i = 1; i <= am; ++i) pmm *= (2 * i - 1) * st;
+  double p = pmm;
+  if (l > am) {
+    double p1 = ct * (2 * am + 1) * pmm, p0 = pmm;
+    p = p1;
+    for (int k = am + 2; k <= l; ++k) {
+      p = ((2 * k - 1) * ct * p1 - (k + am - 1) * p0) / (k - am);
+      p0 = p1;
+      p1 = p;
+    }
+  }
+  double ratio = 1;  // (l − |m|)! / (l + |m|)!
+  for (int k = l - am + 1; k <= l + am; ++k) ratio /= k;
+  const double n = std::sqrt((2 * l + 1) / (4 * M_PI) * ratio);
+  if (m == 0) return n * p;
+  return std::sqrt(2.0) * n * p * (m > 0 ? std::cos(am * phi) : std::sin(am * phi));
+}
+
+struct Coefficient {
+  int l, m;
+  double c;
+};
+
+std::vector<Coefficient> class_mean(const std::string& name) {
+  if (name == "elongated") return {{2, 0, 0.5}};
+  if (name == "flattened") return {{2, 0, -0.45}};
+  if (name == "four-lobed") return {{4, 4, 0.6}};
+  if (name == "folded") {
+    std::mt19937_64 gen(20261215);  // the class's own fixed coefficients
+    std::normal_distribution<double> n(0, 0.06);
+    std::vector<Coefficient> c;
+    for (int l = 8; l <= 12; ++l)
+      for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
+    return c;
+  }
+  throw std::invalid_argument("unknown class '" + name +
+                              "' (elongated, flattened, four-lobed, folded)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Generate a dataset of star-shaped genus-0 meshes", "bonnet-generate-family");
+  std::string out, classes = "elongated,flattened,four-lobed,folded";
+  int per_class = 10, level = 4;
+  uint64_t seed = 0;
+  app.add_option("-o,--output", out, "output directory")->required();
+  app.add_option("--per-class", per_class, "shapes per class")->capture_default_str();
+  app.add_option("--classes", classes, "comma-separated classes")->capture_default_str();
+  app.add_option("--level", level, "icosphere level of the meshes (10·4^L + 2 vertices)")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "random seed")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (per_class < 1 || level < 1 || level > 7) {
+    std::fprintf(stderr, "bonnet-generate-family: error: --per-class >= 1 and 1 <= --level <= 7\n");
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(out);
+    const bonnet::Mesh base = bonnet::icosphere(level);
+    const Eigen::MatrixXd U = bonnet::vertex_matrix(base);
+    const Eigen::MatrixXi F = bonnet::face_matrix(base);
+    std::stringstream ss(classes);
+    int class_index = 0;
+    for (std::string name; std::getline(ss, name, ','); ++class_index) {
+      const std::vector<Coefficient> mean = class_mean(name);
+      for (int k = 0; k < per_class; ++k) {
+        std::mt19937_64 gen(seed * 1000003 + static_cast<uint64_t>(class_index) * 1009 + k);
+        std::vector<Coefficient> c = mean;
+        for (int l = 2; l <= 4; ++l) {
+          std::normal_distribution<double> n(0, 0.12 / l);
+          for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
+        }
+        std::ostringstream path;
+        char id[16];
+        std::snprintf(id, sizeof(id), "%03d", k);
+        path << out << "/" << name << "_" << id << ".off";
+        const std::string tmp = path.str() + ".tmp";
+        std::ofstream f(tmp);
+        f << "OFF\n" << U.rows() << " " << F.rows() << " 0\n";
+        f.precision(10);
+        for (Eigen::Index v = 0; v < U.rows(); ++v) {
+          const Eigen::Vector3d u = U.row(v).transpose();
+          double s = 0;
+          for (const auto& t : c) s += t.c * real_sh(t.l, t.m, u);
+          const Eigen::Vector3d p = std::exp(s) * u;
+          f << p.x() << " " << p.y() << " " << p.z() << "\n";
+        }
+        for (Eigen::Index i = 0; i < F.rows(); ++i)
+          f << "3 " << F(i, 0) << " " << F(i, 1) << " " << F(i, 2) << "\n";
+        f.close();
+        if (!f) throw std::runtime_error(tmp + ": cannot write");
+        std::filesystem::rename(tmp, path.str());
+      }
+    }
+    std::fprintf(stderr, "bonnet-generate-family: %d classes x %d shapes in %s\n", class_index,
+                 per_class, out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bonnet-generate-family: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
