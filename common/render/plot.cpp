@@ -100,12 +100,25 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     const std::string l = tick_label(std::abs(x) < 1e-12 * xs ? 0.0 : x);
     draw_text(im, X - static_cast<int>(l.size()) * 6 / 2, bottom + 10, l, 1, black);
   }
-  const double ys = o.log_y ? std::max(1.0, std::round(tick_step(y0, y1, 6))) : tick_step(y0, y1, 6);
-  for (double y = std::ceil(y0 / ys) * ys; y <= y1; y += ys) {
+  // Log axis: ticks at 1, 2, 5 × 10^k when the data span less than two decades.
+  std::vector<double> yticks;  // in axis units (log10 on a log axis)
+  if (o.log_y && y1 - y0 < 2) {
+    for (int k = static_cast<int>(std::floor(y0)); k <= static_cast<int>(std::ceil(y1)); ++k)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double t = k + std::log10(m);
+        if (t >= y0 && t <= y1) yticks.push_back(t);
+      }
+  } else {
+    const double ys =
+        o.log_y ? std::max(1.0, std::round(tick_step(y0, y1, 6))) : tick_step(y0, y1, 6);
+    for (double y = std::ceil(y0 / ys) * ys; y <= y1; y += ys)
+      yticks.push_back(std::abs(y) < 1e-12 * ys ? 0.0 : y);
+  }
+  for (double y : yticks) {
     const int Y = sy(y);
     for (int X = left; X <= right; ++X) set_pixel(im, X, Y, grey);
     for (int X = left - 6; X < left; ++X) set_pixel(im, X, Y, black);
-    const std::string l = tick_label(o.log_y ? std::pow(10.0, y) : (std::abs(y) < 1e-12 * ys ? 0.0 : y));
+    const std::string l = tick_label(o.log_y ? std::pow(10.0, y) : y);
     draw_text(im, left - 10 - static_cast<int>(l.size()) * 6, Y - 3, l, 1, black);
   }
   for (int X = left; X <= right; ++X) set_pixel(im, X, bottom, black), set_pixel(im, X, top, black);

@@ -8,6 +8,7 @@
 // Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape. Deterministic given
 // the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not conformal and
 // is never used: the meshes go through the whole pipeline like any other input.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

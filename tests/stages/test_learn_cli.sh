@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# End-to-end checks of bonnet-train-vae and bonnet-sample on a small generated family
+# (8 shapes, L = 1, P = 8): --describe at the paper's settings, training, resume reproducing
+# the uninterrupted curve, samples -> meshes, and the bad-input behaviour.
+# usage: test_learn_cli.sh BIN_DIR MESH_DIR
+set -u
+BIN=$1
+MESHES=$2
+. "$(dirname "$0")/lib.sh"
+export GLOG_minloglevel=2 PYTHONPATH="$(dirname "$0")"
+
+"$BIN/bonnet-generate-family" -o "$T/raw" --per-class 2 --level 3 --seed 1 2>/dev/null || bad "generate"
+for m in "$T"/raw/*.off; do
+  n=$(basename "$m" .off)
+  "$BIN/bonnet-remesh" "$m" -o "$T/$n.ply" --target-vertices 600 --quiet &&
+    "$BIN/bonnet-conformal-map" "$T/$n.ply" -o "$T/$n.c.ply" --quiet &&
+    "$BIN/bonnet-align" "$T/$n.c.ply" --surface "$T/$n.ply" -o "$T/$n.a.ply" --quiet &&
+    "$BIN/bonnet-rasterize-to-icosphere" "$T/$n.ply" "$T/$n.a.ply" -o "$T/$n.h5" --level 1 --patch 8 --quiet &&
+    "$BIN/bonnet-rasterize-to-icosphere" "$T/$n.ply" "$T/$n.a.ply" -o "$T/$n.xyz.h5" --level 1 --patch 8 --channels coords --quiet ||
+    bad "prepare $n"
+done
+names=$(ls "$T"/raw/*.off | xargs -n1 basename | sed 's/\.off$//')
+"$BIN/bonnet-stack" $(for n in $names; do echo "$T/$n.h5"; done) -o "$T/train.h5" --quiet && ok || bad "stack"
+"$BIN/bonnet-stack" $(for n in $names; do echo "$T/$n.xyz.h5"; done) -o "$T/train.xyz.h5" --quiet && ok || bad "stack coords"
+
+# --describe at the paper's sphere settings (L = 2, P = 32) and on a 256² disk.
+first=$(echo $names | cut -d' ' -f1)
+"$BIN/bonnet-rasterize-to-icosphere" "$T/$first.ply" "$T/$first.a.ply" -o "$T/paper.h5" --quiet || bad "raster L2 P32"
+"$BIN/bonnet-train-vae" "$T/paper.h5" --describe >"$T/describe.txt" && ok || bad "describe sphere"
+for shape in "320 x 32 x 32 x 4" "320 x 16 x 16 x 8" "320 x 8 x 8 x 16" "320 x 4 x 4 x 32" \
+  "320 x 2 x 2 x 64" "320 x 1 x 1 x 128" "80 x 512" "80 x 256" "20 x 1024" "20 x 512" \
+  "20480" "20 x 2048" "80 x 1024" "320 x 2 x 2 x 64" "320 x 32 x 32 x 2"; do
+  grep -q -- "  $shape " "$T/describe.txt" && ok || bad "describe sphere lacks '$shape'"
+done
+grep -q "FC -> mu  *200 " "$T/describe.txt" && ok || bad "sphere latent is not 200"
+"$BIN/bonnet-remesh" "$MESHES/mushroom.off" -o "$T/disk.ply" --target-vertices 800 --quiet &&
+  "$BIN/bonnet-conformal-map" "$T/disk.ply" -o "$T/disk.c.ply" --quiet &&
+  "$BIN/bonnet-align" "$T/disk.c.ply" --surface "$T/disk.ply" -o "$T/disk.a.ply" --quiet &&
+  "$BIN/bonnet-rasterize-to-icosphere" "$T/disk.ply" "$T/disk.a.ply" -o "$T/disk.h5" --quiet || bad "disk raster"
+"$BIN/bonnet-train-vae" "$T/disk.h5" --describe >"$T/describe_disk.txt" && ok || bad "describe disk"
+for shape in "128 x 128 x 4" "64 x 64 x 8" "32 x 32 x 16" "16 x 16 x 32" "8192" \
+  "32 x 32 x 16" "64 x 64 x 8" "128 x 128 x 4" "256 x 256 x 2"; do
+  grep -q -- "  $shape " "$T/describe_disk.txt" && ok || bad "describe disk lacks '$shape'"
+done
+grep -q "FC -> mu  *100 " "$T/describe_disk.txt" && ok || bad "disk latent is not 100"
+
+# Training; resume after 2 of 4 epochs reproduces the uninterrupted curve (one thread).
+train() { "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 --quiet "$@"; }
+train -o "$T/full" --epochs 4 && ok || bad "train"
+train -o "$T/part" --epochs 2 && train -o "$T/part" --epochs 4 --resume && ok || bad "train + resume"
+python3 - "$T" <<'PY' && ok || bad "resumed loss curve differs"
+import csv, json, sys
+t = sys.argv[1]
+a = list(csv.DictReader(open(t + "/full/history.csv")))
+b = list(csv.DictReader(open(t + "/part/history.csv")))
+assert len(a) == len(b) == 4, (len(a), len(b))
+for x, y in zip(a, b):
+    for k in ("train_loss", "train_recon", "train_kl", "val_loss", "val_recon"):
+        u, v = float(x[k]), float(y[k])
+        assert abs(u - v) <= 1e-5 * max(abs(u), 1e-12), (k, x["epoch"], u, v)
+m = json.load(open(t + "/part/model.pt.manifest.json"))["quality"]
+assert m["resumed_from_epoch"] == 2 and len(m["history"]) == 4, m
+assert m["history"][-1]["train_loss"] < m["history"][0]["train_loss"], m["history"]
+cfg = json.load(open(t + "/full/config.json"))
+assert cfg["domain"] == "sphere" and cfg["level"] == 1 and cfg["patch"] == 8, cfg
+assert len(cfg["channel_mean"]) == 2 and all(s > 0 for s in cfg["channel_std"]), cfg
+PY
+[ -s "$T/full/loss.png" ] && [ -s "$T/full/checkpoint.pt" ] && ok || bad "loss plot / checkpoint missing"
+
+# Samples of every mode; random ones become meshes (cvt -> dirac -> calibrate).
+"$BIN/bonnet-sample" "$T/full" -o "$T/rand" --mode random --count 3 --seed 5 --quiet && ok || bad "random"
+"$BIN/bonnet-sample" "$T/full" -o "$T/rand2" --mode random --count 3 --seed 5 --quiet
+cmp -s "$T/rand/random_001.h5" "$T/rand2/random_001.h5" && ok || bad "random samples not deterministic"
+set -- $names
+"$BIN/bonnet-sample" "$T/full" -o "$T/rec" --mode reconstruct --inputs "$T/$1.h5" "$T/$2.h5" --quiet &&
+  [ -s "$T/rec/$1.h5" ] && ok || bad "reconstruct"
+"$BIN/bonnet-sample" "$T/full" -o "$T/lin" --mode interpolate --inputs "$T/$1.h5" "$T/$2.h5" --steps 4 --quiet &&
+  [ -s "$T/lin/interp_003.h5" ] && ok || bad "interpolate linear"
+"$BIN/bonnet-sample" "$T/full" -o "$T/tri" --mode interpolate --inputs "$T/$1.h5" "$T/$2.h5" "$T/$3.h5" --steps 3 --quiet &&
+  [ "$(ls "$T"/tri/interp_*.h5 | wc -l)" -eq 6 ] && ok || bad "interpolate triangle (6 samples)"
+"$BIN/bonnet-sample" "$T/full" -o "$T/enc" --mode encode --inputs "$T/train.h5" --quiet &&
+  [ "$(wc -l <"$T/enc/latent.csv")" -eq 9 ] && ok || bad "encode (8 rows + header)"
+for i in 000 001 002; do
+  "$BIN/bonnet-cvt" "$T/rand/random_$i.h5" -o "$T/g$i.cvt.ply" --quiet &&
+    "$BIN/bonnet-dirac-reconstruct" "$T/g$i.cvt.ply" -o "$T/g$i.rec.ply" --quiet &&
+    "$BIN/bonnet-area-calibrate" "$T/g$i.rec.ply" --target-areas "$T/g$i.cvt.ply" -o "$T/g$i.ply" --quiet &&
+    ok || bad "random_$i to a mesh"
+done
+python3 - "$T" <<'PY' && ok || bad "generated meshes"
+import json, math, sys
+from plyutil import read_ply, flipped_domain_faces, signed_volume
+t = sys.argv[1]
+for i in ("000", "001", "002"):
+    V, F = read_ply(t + "/g%s.cvt.ply" % i)
+    assert flipped_domain_faces(V, F, True) == 0, i
+    V, F = read_ply(t + "/g%s.ply" % i)
+    assert all(math.isfinite(c) for v in V for c in v), i
+    assert len(V) - 3 * len(F) // 2 + len(F) == 2, "not genus 0"   # Euler characteristic
+    assert signed_volume(V, F) > 0, "inside out"
+PY
+
+# The coordinate baseline: samples are surfaces straight from cvt.
+"$BIN/bonnet-train-vae" "$T/train.xyz.h5" -o "$T/xyz" --epochs 2 --batch 3 --latent 16 --quiet &&
+  "$BIN/bonnet-sample" "$T/xyz" -o "$T/xyzs" --count 1 --quiet &&
+  "$BIN/bonnet-cvt" "$T/xyzs/random_000.h5" -o "$T/xyz.ply" --quiet &&
+  grep -q '"output": "surface (coordinate channels)"' "$T/xyz.ply.manifest.json" && ok || bad "coords baseline"
+
+# Bad input: one line, exit 3, nothing overwritten.
+expect_exit 3 "does not match the model" "$BIN/bonnet-sample" "$T/full" -o "$T/bad1" --mode reconstruct --inputs "$T/paper.h5"
+expect_exit 3 "does not match the model" "$BIN/bonnet-sample" "$T/full" -o "$T/bad2" --mode encode --inputs "$T/train.xyz.h5"
+: >"$T/empty.h5"
+expect_exit 3 "empty.h5" "$BIN/bonnet-train-vae" "$T/empty.h5" -o "$T/bad3"
+expect_exit 3 "fewer than 2" "$BIN/bonnet-train-vae" "$T/$1.h5" -o "$T/bad4"
+before=$(sha256sum <"$T/part/model.pt")
+head -c 2000 "$T/part/checkpoint.pt" >"$T/trunc" && mv "$T/trunc" "$T/part/checkpoint.pt"
+expect_exit 3 "corrupt or truncated checkpoint" train -o "$T/part" --epochs 6 --resume
+[ "$before" = "$(sha256sum <"$T/part/model.pt")" ] && [ ! -e "$T/part/model.pt.tmp."* ] && ok || bad "model overwritten"
+expect_exit 3 "another dataset" "$BIN/bonnet-train-vae" "$T/train.h5" -o "$T/full" --epochs 6 --resume --batch 4 --latent 16 --val-split 0.25
+cp "$T/full/model.pt" "$T/model.bak"; head -c 100 "$T/model.bak" >"$T/full/model.pt"
+expect_exit 3 "cannot load the weights" "$BIN/bonnet-sample" "$T/full" -o "$T/bad5"
+[ ! -e "$T/bad5/samples.json" ] && ok || bad "output written on error"
+report
