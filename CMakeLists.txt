@@ -10,6 +10,9 @@ endif()
 
 option(BONNET_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BONNET_BUILD_TESTS "Build the Catch2 test suite" ON)
+# The learning stages (train-vae, sample) need LibTorch. The sanitizer build of the CI turns
+# them off: LibTorch is not built with the sanitizers, and its three files cost ~1 min there.
+option(BONNET_WITH_LEARN "Build train-vae and sample (LibTorch)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -32,7 +35,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PNG REQUIRED)
-find_package(Torch REQUIRED)  # Debian's libtorch-dev (CPU)
+if(BONNET_WITH_LEARN)
+  find_package(Torch REQUIRED)  # Debian's libtorch-dev (CPU)
+endif()
 # SuiteSparse 5 on Debian ships no CMake package: find CHOLMOD directly.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
@@ -53,7 +58,8 @@ add_custom_target(bench
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_param.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_raster.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_recon.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
-  DEPENDS bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_vae.sh ${CMAKE_BINARY_DIR}/bin
+  DEPENDS bonnet-train-vae bonnet-stack bonnet-generate-family bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
   USES_TERMINAL)
 
 if(BONNET_BUILD_TESTS)

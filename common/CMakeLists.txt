@@ -53,6 +53,7 @@ target_link_libraries(bonnet_common PUBLIC
 
 # The learning code: the only place that includes <torch/torch.h> (each such file costs ~20 s
 # to compile). Its public header learn/vae.h is LibTorch-free.
+if(BONNET_WITH_LEARN)
 add_library(bonnet_learn STATIC
   learn/network.cpp
   learn/train.cpp
@@ -60,3 +61,4 @@ add_library(bonnet_learn STATIC
   learn/samples_io.cpp
 )
 target_link_libraries(bonnet_learn PUBLIC bonnet_common PRIVATE ${TORCH_LIBRARIES})
+endif()

@@ -9,7 +9,8 @@ scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
 if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
   # -O1 without -g: sanitizers keep their checks, the build is much quicker than RelWithDebInfo.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON >/dev/null
+  # Without the LibTorch stages (not built with the sanitizers).
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON -DBONNET_WITH_LEARN=OFF >/dev/null
   cmake --build build-asan -j"$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -L fast

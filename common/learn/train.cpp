@@ -275,7 +275,8 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
   std::filesystem::create_directories(files.dir);
 
   const int64_t n_train = static_cast<int64_t>(train_idx.size());
-  const int64_t n_batches = (n_train + o.batch - 1) / o.batch;
+  // Batches of batch..2·batch−1 shapes, so none has a single one (batch norm needs two).
+  const int64_t n_batches = std::max<int64_t>(1, n_train / o.batch);
   const auto t_start = std::chrono::steady_clock::now();
   int64_t batches_done = 0;
   const int64_t batches_total = n_batches * (o.epochs - ck.epoch);
@@ -287,7 +288,6 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     std::vector<int64_t> perm = train_idx;
     shuffle(perm, order_rng);
     for (int64_t b = 0; b < n_batches; ++b) {
-      // Near-equal batches, so none has a single shape (batch norm needs two).
       const int64_t lo = b * n_train / n_batches, hi = (b + 1) * n_train / n_batches;
       const torch::Tensor idx = torch::tensor(std::vector<int64_t>(perm.begin() + lo, perm.begin() + hi));
       const torch::Tensor x = x_all.index_select(0, idx);
