@@ -108,7 +108,8 @@ VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
     logvar_ = register_module("enc_logvar", torch::nn::Linear(20 * d, Z));
     // Decoder: widths twice the encoder's at every level.
     int64_t w = 2 * d;
-    dec_in_ = dense("dec_fc", Z, 20 * w, true);
+    dec_in_ = dense("dec_fc", Z, 20 * w, false);
+    dec_in_face_bn_ = register_module("dec_fc_bn", torch::nn::BatchNorm1d(w));
     for (int l = 0; l < config.level; ++l, w /= 2)
       dec_fc_.push_back(dense("dec_split" + std::to_string(l), w, 2 * w, true));
     // w = 8P per face = [2P, 2, 2]; k − 1 up-convs to [4, P, P].
@@ -128,7 +129,8 @@ VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
     const int64_t s = size_ / 16, flat = c * s * s;
     mu_ = register_module("enc_mu", torch::nn::Linear(flat, Z));
     logvar_ = register_module("enc_logvar", torch::nn::Linear(flat, Z));
-    dec_in_ = dense("dec_fc", Z, flat, true);
+    dec_in_ = dense("dec_fc", Z, flat, false);
+    dec_in_map_bn_ = register_module("dec_fc_bn", torch::nn::BatchNorm2d(c));
     dec_start_ = {c, s, s};
     for (int i = 0; i < 3; ++i, c /= 2)
       dec_conv_.push_back(conv("dec_upconv" + std::to_string(i), c, c / 2, 3, 1, true, true));
@@ -229,12 +231,16 @@ torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace
   auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params) {
     if (trace) trace->push_back({name, std::move(shape), params});
   };
-  torch::Tensor x = apply(dec_in_, z);
-  record("FC + BN + LReLU", {x.size(1)}, module_parameters(*dec_in_.fc, dec_in_.bn));
+  // The first FC is normalized after its reshape, per face (sphere) or per channel (disk):
+  // batch norm over a handful of shapes × 20480 features maps two shapes to ±1 in every
+  // feature, which erased z (training stalled at the mean shape; docs/stages/train-vae.md).
+  torch::Tensor x = dec_in_.fc->forward(z);
+  record("FC", {x.size(1)}, module_parameters(*dec_in_.fc));
   if (sphere_) {
     int64_t n = 20;
     x = x.reshape({B * n, -1});
-    record("Reshape", {n, x.size(1)}, 0);
+    x = torch::leaky_relu(dec_in_face_bn_->forward(x), kLeakySlope);
+    record("Reshape + BN per face + LReLU", {n, x.size(1)}, module_parameters(*dec_in_face_bn_));
     for (const Dense& fc : dec_fc_) {
       x = apply(fc, x);
       record("FC per face + BN + LReLU", {n, x.size(1)}, module_parameters(*fc.fc, fc.bn));
@@ -244,7 +250,9 @@ torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace
     }
   }
   x = x.reshape({B * faces_, dec_start_[0], dec_start_[1], dec_start_[2]});
-  record("Reshape", conv_shape(x, faces_, sphere_), 0);
+  if (!sphere_) x = torch::leaky_relu(dec_in_map_bn_->forward(x), kLeakySlope);
+  record(sphere_ ? "Reshape" : "Reshape + BN + LReLU", conv_shape(x, faces_, sphere_),
+         sphere_ ? 0 : module_parameters(*dec_in_map_bn_));
   for (size_t i = 0; i < dec_conv_.size(); ++i) {
     const Conv& c = dec_conv_[i];
     x = apply(c, x);

@@ -51,7 +51,9 @@ class VaeNetImpl : public torch::nn::Module {
   int64_t faces_ = 1, channels_ = 2, size_ = 32;
   std::vector<Conv> enc_conv_, dec_conv_;
   std::vector<Dense> enc_fc_, dec_fc_;  ///< sphere: per-face layers of the merges / splits
-  Dense dec_in_;
+  Dense dec_in_;  ///< without its own norm: normalized after the reshape (see decode())
+  torch::nn::BatchNorm1d dec_in_face_bn_{nullptr};  ///< sphere: per face of the 20
+  torch::nn::BatchNorm2d dec_in_map_bn_{nullptr};   ///< disk: per channel of the first map
   torch::nn::Linear mu_{nullptr}, logvar_{nullptr};
   std::vector<int64_t> dec_start_;  ///< shape the decoder's first layer reshapes to
 };

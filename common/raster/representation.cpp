@@ -298,11 +298,6 @@ Representation read_grid_attributes(const H5File& f, const std::string& path,
       throw InvalidInputError(file_message(path, "level/patch attributes out of range"));
     const int64_t F = 20 * (int64_t{1} << (2 * rep.level));
     *item_shape = {F, C, rep.patch, rep.patch};
-    rep.half_width = f.number_attribute(ds, "patch_half_width");
-    const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
-    if (std::abs(rep.half_width - expected) > 1e-9)
-      throw InvalidInputError(
-          file_message(path, "patch_half_width does not match the icosphere grid"));
   } else if (rep.domain == "disk") {
     rep.patch = static_cast<int>(f.number_attribute(ds, "size"));
     if (rep.patch < 3 || rep.patch > 2048)
@@ -313,6 +308,17 @@ Representation read_grid_attributes(const H5File& f, const std::string& path,
   }
   return rep;
 }
+
+// The sphere's patch half-width, checked against the grid (after the shape check, so that a
+// tensor of the wrong shape is reported as such).
+void read_half_width(const H5File& f, const std::string& path, Representation& rep) {
+  if (rep.domain != "sphere") return;
+  rep.half_width = f.number_attribute("representation", "patch_half_width");
+  const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
+  if (std::abs(rep.half_width - expected) > 1e-9)
+    throw InvalidInputError(
+        file_message(path, "patch_half_width does not match the icosphere grid"));
+}
 }  // namespace
 
 Representation read_representation(const std::string& path) {
@@ -320,6 +326,7 @@ Representation read_representation(const std::string& path) {
   std::vector<int64_t> shape;
   Representation rep = read_grid_attributes(f, path, &shape);
   rep.tensor = f.read_tensor("representation", shape);
+  read_half_width(f, path, rep);
   rep.vertex_count = static_cast<int64_t>(f.number_attribute("representation", "vertex_count"));
   rep.surface_area = f.number_attribute("representation", "surface_area");
   return rep;
@@ -342,6 +349,7 @@ RepresentationStack read_representation_stack(const std::string& path) {
   std::vector<int64_t> stacked = {-1};
   stacked.insert(stacked.end(), shape.begin(), shape.end());
   s.data = f.read_tensor("representation", stacked);
+  read_half_width(f, path, s.grid);
   s.names = f.read_strings("names");
   const int64_t n = s.data.shape[0];
   if (n == 0) throw InvalidInputError(file_message(path, "the stack has no items"));

@@ -7,13 +7,18 @@
 # `make <that shape's output>`, so the content stamps still decide what really runs; logs go
 # to WORK/logs/slurm/<stage>_<job>_<task>.out.
 #
-# usage: pipelines/slurm/submit.sh [make variables: DATASET=... WORK=... PARAMS=... FULL=1]
-#        [-- sbatch options for every job, e.g. -- --partition=cpu --cpus-per-task=2]
+# With --train, training (`make train`, one job) follows with --dependency=afterok on every
+# rasterize array (so a shape that failed before its tensor keeps the model from training on
+# an incomplete set), then `make generate` (samples -> meshes -> contact sheet) afterok on it.
+#
+# usage: pipelines/slurm/submit.sh [--train] [make variables: DATASET=... WORK=... PARAMS=...
+#        FULL=1 MODELS=...] [-- sbatch options for every job, e.g. -- --partition=cpu]
 # Prints the job ids; `squeue`, `sacct` and WORK/logs/slurm/ show progress.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
-vars=() sbatch_opts=()
+vars=() sbatch_opts=() train=0
 while [ $# -gt 0 ]; do
+  if [ "$1" = "--train" ]; then train=1; shift; continue; fi
   if [ "$1" = "--" ]; then shift; sbatch_opts=("$@"); break; fi
   vars+=("$1"); shift
 done
@@ -42,7 +47,7 @@ for shape in $(mk print-SHAPES); do
   [ $stale -eq 1 ] && echo "$shape" >>"$list"
 done
 n=$(wc -l <"$list")
-if [ "$n" -eq 0 ]; then
+if [ "$n" -eq 0 ] && [ "$train" -eq 0 ]; then
   echo "submit: everything is up to date"
   exit 0
 fi
@@ -51,7 +56,7 @@ max=${max:-1001}
 chunk=$((max - 1))
 echo "submit: $n shape(s) out of date: $(tr '\n' ' ' <"$list")(arrays of at most $chunk)"
 
-all_jobs=()
+all_jobs=() raster_jobs=()
 for ((offset = 0; offset < n; offset += chunk)); do
   size=$((n - offset < chunk ? n - offset : chunk))
   previous=""
@@ -66,10 +71,28 @@ for ((offset = 0; offset < n; offset += chunk)); do
     echo "submit: $name (shapes $offset..$((offset + size - 1))): job $id"
     previous=$id
     all_jobs+=("$id")
+    [ "$name" = rasterize ] && raster_jobs+=("$id")
   done
 done
+if [ ${#all_jobs[@]} -gt 0 ]; then
 deps=$(IFS=:; echo "${all_jobs[*]}")
 id=$(sbatch --parsable --job-name=bonnet-report --dependency=afterok:$deps --kill-on-invalid-dep=yes \
   --output="$work/logs/slurm/report_%j.out" "${sbatch_opts[@]}" \
   --wrap "cd '$repo' && make -f Makefile.pipeline ${vars[*]} report")
 echo "submit: report: job ${id%%;*}"
+else
+  echo "submit: every shape is up to date"
+fi
+if [ "$train" -eq 1 ]; then
+  rdeps=$(IFS=:; echo "${raster_jobs[*]}")
+  dep=()
+  [ -n "$rdeps" ] && dep=(--dependency=afterok:$rdeps --kill-on-invalid-dep=yes)
+  id=$(sbatch --parsable --job-name=bonnet-train "${dep[@]}" \
+    --output="$work/logs/slurm/train_%j.out" "${sbatch_opts[@]}" \
+    --wrap "cd '$repo' && make -f Makefile.pipeline ${vars[*]} train")
+  echo "submit: train: job ${id%%;*} (afterok: ${rdeps:-none})"
+  id=$(sbatch --parsable --job-name=bonnet-generate --dependency=afterok:${id%%;*} --kill-on-invalid-dep=yes \
+    --output="$work/logs/slurm/generate_%j.out" "${sbatch_opts[@]}" \
+    --wrap "cd '$repo' && make -f Makefile.pipeline ${vars[*]} generate")
+  echo "submit: generate: job ${id%%;*}"
+fi

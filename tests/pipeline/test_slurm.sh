@@ -19,6 +19,8 @@ for m in hand bunny00 nefertiti elephant; do cp "$MESHES/$m.off" "$T/raw/"; done
 cp "$ROOT"/pipelines/params/*.json "$T/params/"
 echo '{"target_vertices": 800}' >"$T/params/remesh.json"
 echo '{"color": "h", "size": "200x200"}' >"$T/params/render.json"
+echo '{"epochs": 1, "batch": 2, "val_split": 0}' >"$T/params/train-vae.json"
+echo '{"mode": "random", "count": 2}' >"$T/params/sample.json"
 vars=(DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN")
 
 wait_idle() {  # until the queue is empty (at most $1 seconds)
@@ -29,7 +31,8 @@ wait_idle() {  # until the queue is empty (at most $1 seconds)
   return 1
 }
 
-bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit.out" 2>&1 && ok || bad "submit: $(cat "$T/submit.out")"
+bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit.out" 2>&1 && ok || bad "submit: $(cat "$T/submit.out")"
+grep -q "train: job .* (afterok: [0-9]" "$T/submit.out" && ok || bad "no train job after the raster arrays: $(cat "$T/submit.out")"
 grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
 wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"
 for m in hand bunny00 nefertiti; do
@@ -41,6 +44,8 @@ ls "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "no per
 grep -l "genus 3" "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "failure message not in the task log"
 # The report waits (afterok) on every array, so the failure keeps it from running.
 [ -e "$T/work/report/index.md" ] && bad "report ran despite a failed shape" || ok
+# So does training (elephant has no tensor).
+[ -e "$T/work/model/curvature/model.pt" ] && bad "train ran despite a failed shape" || ok
 
 # Resubmitting: only the failed shape is stale.
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit2.out" 2>&1
@@ -50,4 +55,10 @@ wait_idle 300 || bad "second round did not finish"
 rm "$T/raw/elephant.off"
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit3.out" 2>&1
 grep -q "everything is up to date" "$T/submit3.out" && ok || bad "third submit: $(cat "$T/submit3.out")"
+# With --train, the model (on the two sphere shapes) and the generated meshes follow as jobs.
+bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit4.out" 2>&1
+grep -q "train: job .* (afterok: none)" "$T/submit4.out" && ok || bad "fourth submit: $(cat "$T/submit4.out")"
+wait_idle 300 || bad "training jobs did not finish"
+[ -f "$T/work/model/curvature/model.pt" ] && [ -f "$T/work/report/samples-curvature.png" ] && ok ||
+  bad "train/generate jobs: $(cat "$T"/work/logs/slurm/train_*.out "$T"/work/logs/slurm/generate_*.out 2>&1 | tail -5)"
 report
