@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "core/errors.h"
+#include "io/hdf5.h"
 #include "io/sha256.h"
 #include "learn/network.h"
 #include "recon/cvt.h"
@@ -19,6 +20,12 @@ SampleMode parse_sample_mode(const std::string& name) {
   if (name == "encode") return SampleMode::kEncode;
   throw InvalidInputError("unknown mode '" + name +
                           "' (random, reconstruct, interpolate or encode)");
+}
+
+SamplePrior parse_sample_prior(const std::string& name) {
+  if (name == "standard") return SamplePrior::kStandard;
+  if (name == "fitted") return SamplePrior::kFitted;
+  throw InvalidInputError("unknown prior '" + name + "' (standard or fitted)");
 }
 
 namespace {
@@ -139,7 +146,19 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
   if (o.mode == SampleMode::kRandom) {
     if (o.count < 1 || o.count > 100000) throw InvalidInputError("sample: --count must be in [1, 100000]");
     at::Generator gen = at::detail::createCPUGenerator(o.seed);
-    z = torch::randn({o.count, config.latent}, gen, torch::kFloat32);
+    if (o.prior == SamplePrior::kStandard) {
+      z = torch::randn({o.count, config.latent}, gen, torch::kFloat32);
+    } else {
+      // z = m + Cᵀε/√(n−1) with C the centred training means: exactly N(m, S), S their
+      // covariance (of rank < n), without factorizing S.
+      const H5File f = H5File::open(files.latent());
+      const torch::Tensor mu = to_torch(f.read_tensor("mu", {-1, config.latent}));
+      const int64_t n = mu.size(0);
+      if (n < 2) throw InvalidInputError(file_message(files.latent(), "fewer than 2 latent means"));
+      const torch::Tensor m = mu.mean(0, true), C = mu - m;
+      const torch::Tensor eps = torch::randn({o.count, n}, gen, torch::kFloat32);
+      z = m + torch::matmul(eps, C) / std::sqrt(static_cast<double>(n - 1));
+    }
     for (int i = 0; i < o.count; ++i) ids.push_back(index_id("random", i));
   } else {
     const Inputs in = read_inputs(o.inputs, config);
@@ -206,7 +225,8 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
                                                           : o.mode == SampleMode::kReconstruct
                                                               ? "reconstruct"
                                                               : "interpolate"},
-                    {"seed", o.seed}, {"z", s.z}, {"mix", s.mix}, {"inputs", o.inputs}};
+                    {"seed", o.seed}, {"prior", o.prior == SamplePrior::kFitted ? "fitted" : "standard"},
+                    {"z", s.z}, {"mix", s.mix}, {"inputs", o.inputs}};
     res.samples.push_back(std::move(s));
   }
   return res;

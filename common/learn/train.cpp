@@ -13,6 +13,7 @@
 
 #include "cli/progress.h"
 #include "core/errors.h"
+#include "io/hdf5.h"
 #include "io/staged_outputs.h"
 #include "learn/network.h"
 #include "render/plot.h"
@@ -349,6 +350,19 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
 
   net->eval();
   torch::save(net, stage(files.weights()));
+  {  // The training shapes' latent means, for the fitted prior of bonnet-sample.
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> mus;
+    for (size_t lo = 0; lo < train_idx.size(); lo += static_cast<size_t>(o.batch)) {
+      const size_t hi = std::min(train_idx.size(), lo + static_cast<size_t>(o.batch));
+      mus.push_back(net->encode(x_all.index_select(0, torch::tensor(std::vector<int64_t>(
+                                                          train_idx.begin() + lo, train_idx.begin() + hi))))
+                        .first);
+    }
+    H5File f = H5File::create(stage(files.latent()));
+    f.write_tensor("mu", from_torch(torch::cat(mus, 0)), false);
+    f.write_strings("names", res.train_names);
+  }
   {
     std::ofstream out(stage(files.config()));
     out << nlohmann::json(config).dump(2) << "\n";

@@ -102,6 +102,8 @@ struct ModelFiles {
   std::string history() const { return dir + "/history.csv"; }
   std::string loss_plot() const { return dir + "/loss.png"; }
   std::string checkpoint() const { return dir + "/checkpoint.pt"; }
+  /// The training shapes' latent means (/mu [N, Z], /names): the fitted prior of sample.
+  std::string latent() const { return dir + "/latent.h5"; }
 };
 
 /// Maps a final output path to the temporary to write it to (StagedOutputs::stage).
@@ -118,8 +120,17 @@ enum class SampleMode { kRandom, kReconstruct, kInterpolate, kEncode };
 /// "random" / "reconstruct" / "interpolate" / "encode"; throws InvalidInputError otherwise.
 SampleMode parse_sample_mode(const std::string& name);
 
+/// Where random codes come from: N(0, I), the VAE prior; or N(m, S), the mean and covariance
+/// of the training shapes' latent means (MODEL_DIR/latent.h5; "ex-post" density estimation).
+/// On small datasets the posteriors fill a low-dimensional part of the latent space far from
+/// the origin, and N(0, I) decodes to shapes near the mean; see docs/stages/sample.md.
+enum class SamplePrior { kStandard, kFitted };
+/// "standard" / "fitted"; throws InvalidInputError otherwise.
+SamplePrior parse_sample_prior(const std::string& name);
+
 struct SampleOptions {
   SampleMode mode = SampleMode::kRandom;
+  SamplePrior prior = SamplePrior::kStandard;  ///< random mode
   int count = 8;                    ///< random: how many
   std::vector<std::string> inputs;  ///< representation files or stacks
   int steps = 5;                    ///< interpolate: samples per edge (endpoints included)

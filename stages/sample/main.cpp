@@ -1,5 +1,5 @@
 // bonnet-sample MODEL_DIR -o OUT_DIR --mode random|reconstruct|interpolate|encode
-//   [--count N] [--inputs a.h5 b.h5 [c.h5]] [--steps K] [--seed S]
+//   [--count N] [--prior standard|fitted] [--inputs a.h5 b.h5 [c.h5]] [--steps K] [--seed S]
 // Runs a trained VAE (common/learn/vae.h). Samples are de-normalized tensors in the format of
 // raster/*.h5 (OUT_DIR/<id>.h5), so cvt -> dirac-reconstruct -> area-calibrate turn them into
 // meshes; encode writes OUT_DIR/latent.h5 and latent.csv. OUT_DIR/samples.json lists them.
@@ -9,21 +9,26 @@
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("sample", "Generate, reconstruct, interpolate or encode with a trained VAE");
-  std::string model_dir, mode = "random";
+  std::string model_dir, mode = "random", prior = "standard";
   SampleOptions opt;
   app.input("model", model_dir, "model directory of bonnet-train-vae");
   app.param("--mode", mode, "random, reconstruct, interpolate or encode");
   app.param("--count", opt.count, "random: number of samples");
+  app.param("--prior", prior,
+            "random: standard (N(0, I)) or fitted (Gaussian of the training codes)");
   app.param("--steps", opt.steps, "interpolate: samples per edge, endpoints included");
   app.cli().add_option("--inputs", opt.inputs, "representation files or stacks");
 
   return app.run(argc, argv, [&](StageRun& run) {
     opt.mode = parse_sample_mode(mode);
+    opt.prior = parse_sample_prior(prior);
     opt.seed = run.seed;
     opt.threads = run.threads;
     const ModelFiles files{model_dir};
     run.add_input(files.weights());
     run.add_input(files.config());
+    if (opt.mode == SampleMode::kRandom && opt.prior == SamplePrior::kFitted)
+      run.add_input(files.latent());
     for (const auto& in : opt.inputs) run.add_input(in);
     const SampleResult r = sample_vae(files, opt);
     run.manifest.quality = write_samples(run.output, r, run.outputs);

@@ -65,12 +65,22 @@ cfg = json.load(open(t + "/full/config.json"))
 assert cfg["domain"] == "sphere" and cfg["level"] == 1 and cfg["patch"] == 8, cfg
 assert len(cfg["channel_mean"]) == 2 and all(s > 0 for s in cfg["channel_std"]), cfg
 PY
-[ -s "$T/full/loss.png" ] && [ -s "$T/full/checkpoint.pt" ] && ok || bad "loss plot / checkpoint missing"
+[ -s "$T/full/loss.png" ] && [ -s "$T/full/checkpoint.pt" ] && [ -s "$T/full/latent.h5" ] && ok ||
+  bad "loss plot / checkpoint / latent means missing"
 
 # Samples of every mode; random ones become meshes (cvt -> dirac -> calibrate).
 "$BIN/bonnet-sample" "$T/full" -o "$T/rand" --mode random --count 3 --seed 5 --quiet && ok || bad "random"
 "$BIN/bonnet-sample" "$T/full" -o "$T/rand2" --mode random --count 3 --seed 5 --quiet
 cmp -s "$T/rand/random_001.h5" "$T/rand2/random_001.h5" && ok || bad "random samples not deterministic"
+"$BIN/bonnet-sample" "$T/full" -o "$T/fit" --mode random --count 3 --prior fitted --quiet && ok || bad "fitted prior"
+python3 - "$T" <<'PY' && ok || bad "fitted prior codes"
+import json, sys
+t = sys.argv[1]
+s = json.load(open(t + "/fit/samples.json"))["samples"]
+assert len(s) == 3 and all(len(x["z"]) == 16 for x in s), s
+m = json.load(open(t + "/fit/samples.json.manifest.json"))
+assert any(i["path"].endswith("latent.h5") for i in m["inputs"]), m["inputs"]
+PY
 set -- $names
 "$BIN/bonnet-sample" "$T/full" -o "$T/rec" --mode reconstruct --inputs "$T/$1.h5" "$T/$2.h5" --quiet &&
   [ -s "$T/rec/$1.h5" ] && ok || bad "reconstruct"
