@@ -79,9 +79,10 @@ VaeConfig vae_config_for(const Representation& grid, int latent) {
   if (latent < 0) throw InvalidInputError("train-vae: latent size must be positive");
   c.latent = latent > 0 ? latent : (c.domain == "disk" ? 100 : 200);
   if (c.domain == "sphere" && (!is_power_of_two(c.patch) || c.patch < 2))
-    throw InvalidInputError("train-vae: the sphere network needs a patch size P that is a "
-                            "power of two, not " +
-                            std::to_string(c.patch));
+    throw InvalidInputError(
+        "train-vae: the sphere network needs a patch size P that is a "
+        "power of two, not " +
+        std::to_string(c.patch));
   if (c.domain == "disk" && (c.patch % 16 != 0 || c.patch < 16))
     throw InvalidInputError("train-vae: the disk network needs a grid size divisible by 16, not " +
                             std::to_string(c.patch));
@@ -203,8 +204,7 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
   for (size_t i = 0; i < enc_conv_.size(); ++i) {
     x = apply(enc_conv_[i], x);
     record("Conv2D 4x4" + std::string(i == 0 && sphere_ ? " same" : " stride 2") + " + BN + LReLU",
-           conv_shape(x, faces_, sphere_),
-           module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn));
+           conv_shape(x, faces_, sphere_), module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn));
   }
   if (sphere_) {
     int64_t n = faces_, d = x.size(1);
@@ -350,8 +350,8 @@ VaeNet load_model(const ModelFiles& files, VaeConfig* config) {
     in >> j;
     *config = j.get<VaeConfig>();
   } catch (const std::exception& e) {
-    throw InvalidInputError(file_message(files.config(), "not a model config (" +
-                                                             std::string(e.what()) + ")"));
+    throw InvalidInputError(
+        file_message(files.config(), "not a model config (" + std::string(e.what()) + ")"));
   }
   VaeNet net(*config);
   try {

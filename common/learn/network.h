@@ -40,8 +40,8 @@ class VaeNetImpl : public torch::nn::Module {
     torch::nn::Linear fc{nullptr};
     torch::nn::BatchNorm1d bn{nullptr};
   };
-  Conv conv(const std::string& name, int64_t in, int64_t out, int kernel, int stride,
-            bool upsample, bool norm);
+  Conv conv(const std::string& name, int64_t in, int64_t out, int kernel, int stride, bool upsample,
+            bool norm);
   Dense dense(const std::string& name, int64_t in, int64_t out, bool norm);
   static torch::Tensor apply(Conv c, torch::Tensor x);
   static torch::Tensor apply(Dense d, torch::Tensor x);

@@ -54,10 +54,10 @@ Inputs read_inputs(const std::vector<std::string>& paths, const VaeConfig& confi
     const std::vector<int64_t> item(s.data.shape.begin() + 1, s.data.shape.end());
     if (s.grid.domain != config.domain || item != config.item_shape() ||
         s.grid.channels != config.channels)
-      throw InvalidInputError(file_message(
-          p, "tensor " + describe(s.grid.domain, item, s.grid.channels) +
-                 " does not match the model's " +
-                 describe(config.domain, config.item_shape(), config.channels)));
+      throw InvalidInputError(
+          file_message(p, "tensor " + describe(s.grid.domain, item, s.grid.channels) +
+                              " does not match the model's " +
+                              describe(config.domain, config.item_shape(), config.channels)));
     in.names.insert(in.names.end(), s.names.begin(), s.names.end());
     in.area.insert(in.area.end(), s.surface_area.begin(), s.surface_area.end());
     in.count.insert(in.count.end(), s.vertex_count.begin(), s.vertex_count.end());
@@ -144,7 +144,8 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
   std::vector<std::vector<double>> mixes;
   std::vector<double> areas, counts;
   if (o.mode == SampleMode::kRandom) {
-    if (o.count < 1 || o.count > 100000) throw InvalidInputError("sample: --count must be in [1, 100000]");
+    if (o.count < 1 || o.count > 100000)
+      throw InvalidInputError("sample: --count must be in [1, 100000]");
     at::Generator gen = at::detail::createCPUGenerator(o.seed);
     if (o.prior == SamplePrior::kStandard) {
       z = torch::randn({o.count, config.latent}, gen, torch::kFloat32);
@@ -171,16 +172,17 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
       counts = in.count;
     } else {
       if (N != 2 && N != 3)
-        throw InvalidInputError("sample: interpolate takes 2 (linear) or 3 (triangle) shapes, got " +
-                                std::to_string(N));
+        throw InvalidInputError(
+            "sample: interpolate takes 2 (linear) or 3 (triangle) shapes, got " +
+            std::to_string(N));
       if (o.steps < 2) throw InvalidInputError("sample: --steps must be at least 2");
       const int K = o.steps - 1;
       std::vector<torch::Tensor> zs;
       for (int i = 0; i <= K; ++i)
         for (int j = 0; j <= (N == 3 ? K - i : 0); ++j) {
-          std::vector<double> w = N == 2 ? std::vector<double>{1.0 - double(i) / K, double(i) / K}
-                                         : std::vector<double>{double(K - i - j) / K,
-                                                               double(i) / K, double(j) / K};
+          std::vector<double> w =
+              N == 2 ? std::vector<double>{1.0 - double(i) / K, double(i) / K}
+                     : std::vector<double>{double(K - i - j) / K, double(i) / K, double(j) / K};
           torch::Tensor zi = torch::zeros({config.latent});
           double a = 0, c = 0;
           for (int64_t k = 0; k < N; ++k) {
@@ -221,12 +223,15 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
     r.vertex_count = is_coords(r) ? std::llround(counts.empty() ? config.mean_vertex_count
                                                                 : counts[static_cast<size_t>(i)])
                                   : std::llround(expected_point_count(r));
-    r.provenance = {{"model_sha256", model_sha}, {"mode", o.mode == SampleMode::kRandom ? "random"
-                                                          : o.mode == SampleMode::kReconstruct
-                                                              ? "reconstruct"
-                                                              : "interpolate"},
-                    {"seed", o.seed}, {"prior", o.prior == SamplePrior::kFitted ? "fitted" : "standard"},
-                    {"z", s.z}, {"mix", s.mix}, {"inputs", o.inputs}};
+    r.provenance = {{"model_sha256", model_sha},
+                    {"mode", o.mode == SampleMode::kRandom        ? "random"
+                             : o.mode == SampleMode::kReconstruct ? "reconstruct"
+                                                                  : "interpolate"},
+                    {"seed", o.seed},
+                    {"prior", o.prior == SamplePrior::kFitted ? "fitted" : "standard"},
+                    {"z", s.z},
+                    {"mix", s.mix},
+                    {"inputs", o.inputs}};
     res.samples.push_back(std::move(s));
   }
   return res;

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -21,15 +21,15 @@
 namespace bonnet {
 
 void to_json(nlohmann::json& j, const TrainOptions& o) {
-  j = {{"epochs", o.epochs},       {"batch", o.batch},         {"latent", o.latent},
-       {"lr", o.lr},               {"kl_weight", o.kl_weight}, {"val_split", o.val_split},
-       {"seed", o.seed},           {"threads", o.threads}};
+  j = {{"epochs", o.epochs}, {"batch", o.batch},         {"latent", o.latent},
+       {"lr", o.lr},         {"kl_weight", o.kl_weight}, {"val_split", o.val_split},
+       {"seed", o.seed},     {"threads", o.threads}};
 }
 
 void to_json(nlohmann::json& j, const EpochRecord& r) {
-  j = {{"epoch", r.epoch},         {"train_loss", r.train_loss}, {"train_recon", r.train_recon},
-       {"train_kl", r.train_kl},   {"val_loss", r.val_loss},     {"val_recon", r.val_recon},
-       {"val_kl", r.val_kl},       {"seconds", r.seconds}};
+  j = {{"epoch", r.epoch},       {"train_loss", r.train_loss}, {"train_recon", r.train_recon},
+       {"train_kl", r.train_kl}, {"val_loss", r.val_loss},     {"val_recon", r.val_recon},
+       {"val_kl", r.val_kl},     {"seconds", r.seconds}};
 }
 
 void to_json(nlohmann::json& j, const TrainResult& r) {
@@ -79,8 +79,8 @@ struct Checkpoint {
 };
 
 void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
-                     const at::Generator& noise, const std::mt19937_64& order,
-                     const Checkpoint& ck, const nlohmann::json& key) {
+                     const at::Generator& noise, const std::mt19937_64& order, const Checkpoint& ck,
+                     const nlohmann::json& key) {
   torch::serialize::OutputArchive ar, model_ar, opt_ar;
   net->save(model_ar);
   opt.save(opt_ar);
@@ -138,7 +138,8 @@ Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::A
     std::istringstream rng(tensor_bytes(t));
     rng >> order;
     ar.read("history", t);
-    for (const auto& e : nlohmann::json::parse(tensor_bytes(t))) ck.history.push_back(epoch_from_json(e));
+    for (const auto& e : nlohmann::json::parse(tensor_bytes(t)))
+      ck.history.push_back(epoch_from_json(e));
   } catch (const InvalidInputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -237,7 +238,8 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
   shuffle(order, split_rng);
   int64_t n_val = o.val_split > 0 ? std::max<int64_t>(1, std::llround(o.val_split * N)) : 0;
   if (N - n_val < 2)
-    throw InvalidInputError("train-vae: " + std::to_string(N) + " shapes leave fewer than 2 to "
+    throw InvalidInputError("train-vae: " + std::to_string(N) +
+                            " shapes leave fewer than 2 to "
                             "train on after the validation split");
   std::vector<int64_t> val_idx(order.begin(), order.begin() + n_val);
   std::vector<int64_t> train_idx(order.begin() + n_val, order.end());
@@ -290,7 +292,8 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     shuffle(perm, order_rng);
     for (int64_t b = 0; b < n_batches; ++b) {
       const int64_t lo = b * n_train / n_batches, hi = (b + 1) * n_train / n_batches;
-      const torch::Tensor idx = torch::tensor(std::vector<int64_t>(perm.begin() + lo, perm.begin() + hi));
+      const torch::Tensor idx =
+          torch::tensor(std::vector<int64_t>(perm.begin() + lo, perm.begin() + hi));
       const torch::Tensor x = x_all.index_select(0, idx);
       auto [mu, logvar] = net->encode(x);
       const torch::Tensor eps = torch::randn(mu.sizes(), noise, torch::kFloat32);
@@ -309,7 +312,8 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
       rec.train_kl += w * t.kl.item<double>();
       ++batches_done;
       if (!o.quiet) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
         char line[160];
         std::snprintf(line, sizeof(line), "epoch %d/%d batch %lld/%lld loss %.5f ETA %s", epoch,
                       o.epochs, static_cast<long long>(b + 1), static_cast<long long>(n_batches),
@@ -341,7 +345,8 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     ck.epoch = epoch;
     save_checkpoint(files.checkpoint(), net, opt, noise, order_rng, ck, key);
     char line[200];
-    std::snprintf(line, sizeof(line), "epoch %d/%d: train %.5f (recon %.5f, KL %.2f), val %.5f (recon %.5f) in %.1f s",
+    std::snprintf(line, sizeof(line),
+                  "epoch %d/%d: train %.5f (recon %.5f, KL %.2f), val %.5f (recon %.5f) in %.1f s",
                   epoch, o.epochs, rec.train_loss, rec.train_recon, rec.train_kl, rec.val_loss,
                   rec.val_recon, rec.seconds);
     Log::info(line);
@@ -355,9 +360,10 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     std::vector<torch::Tensor> mus;
     for (size_t lo = 0; lo < train_idx.size(); lo += static_cast<size_t>(o.batch)) {
       const size_t hi = std::min(train_idx.size(), lo + static_cast<size_t>(o.batch));
-      mus.push_back(net->encode(x_all.index_select(0, torch::tensor(std::vector<int64_t>(
-                                                          train_idx.begin() + lo, train_idx.begin() + hi))))
-                        .first);
+      mus.push_back(
+          net->encode(x_all.index_select(0, torch::tensor(std::vector<int64_t>(
+                                                train_idx.begin() + lo, train_idx.begin() + hi))))
+              .first);
     }
     H5File f = H5File::create(stage(files.latent()));
     f.write_tensor("mu", from_torch(torch::cat(mus, 0)), false);

@@ -131,9 +131,9 @@ SamplePrior parse_sample_prior(const std::string& name);
 struct SampleOptions {
   SampleMode mode = SampleMode::kRandom;
   SamplePrior prior = SamplePrior::kStandard;  ///< random mode
-  int count = 8;                    ///< random: how many
-  std::vector<std::string> inputs;  ///< representation files or stacks
-  int steps = 5;                    ///< interpolate: samples per edge (endpoints included)
+  int count = 8;                               ///< random: how many
+  std::vector<std::string> inputs;             ///< representation files or stacks
+  int steps = 5;  ///< interpolate: samples per edge (endpoints included)
   uint64_t seed = 0;
   int threads = 0;
 };

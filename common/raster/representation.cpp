@@ -212,10 +212,10 @@ Tensor rasterize_values(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen:
   const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
   const Points vert_pts = S;
   const int64_t F = grid.n_faces(), P = o.patch;
-  Tensor t = assemble({idw(face_points(mesh, S, true), face_h, grid.grid_points(), o.knn,
-                           o.idw_power),
-                       idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
-                      F, P * P);
+  Tensor t =
+      assemble({idw(face_points(mesh, S, true), face_h, grid.grid_points(), o.knn, o.idw_power),
+                idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
+               F, P * P);
   t.shape = {F, 2, P, P};
   return t;
 }
@@ -287,8 +287,8 @@ Representation read_grid_attributes(const H5File& f, const std::string& path,
     std::stringstream ss(f.string_attribute(ds, "channels"));
     for (std::string c; std::getline(ss, c, ',');) rep.channels.push_back(c);
     if (rep.channels != channel_names(RasterChannels::kCurvature) && !is_coords(rep))
-      throw InvalidInputError(file_message(path, "unknown channels '" +
-                                                     f.string_attribute(ds, "channels") + "'"));
+      throw InvalidInputError(
+          file_message(path, "unknown channels '" + f.string_attribute(ds, "channels") + "'"));
   }
   const int64_t C = static_cast<int64_t>(rep.channels.size());
   if (rep.domain == "sphere") {

@@ -41,11 +41,11 @@ struct RasterOptions {
 
 struct Representation {
   std::string domain = "sphere";
-  int level = 2;                                         ///< sphere
-  int patch = 32;                                        ///< sphere: P; disk: grid size n
-  double half_width = 0;                                 ///< patch half-width l
-  int64_t vertex_count = 0;                              ///< of the remeshed surface
-  double surface_area = 0;                               ///< of the remeshed surface
+  int level = 2;                                             ///< sphere
+  int patch = 32;                                            ///< sphere: P; disk: grid size n
+  double half_width = 0;                                     ///< patch half-width l
+  int64_t vertex_count = 0;                                  ///< of the remeshed surface
+  double surface_area = 0;                                   ///< of the remeshed surface
   std::vector<std::string> channels = {"h", "log_density"};  ///< or x, y, z
   Tensor tensor;  ///< sphere [F, C, P, P]; disk [C, n, n] (C = channels.size())
   nlohmann::json provenance = nlohmann::json::object();  ///< tool version, params, inputs

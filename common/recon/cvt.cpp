@@ -77,8 +77,8 @@ Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
 // CVT is uniform, with the vertex count of the tensor's attributes.
 Eigen::VectorXd log_density_at(const Representation& rep, const Eigen::MatrixXd& P) {
   if (is_coords(rep))
-    return Eigen::VectorXd::Constant(
-        P.rows(), std::log(static_cast<double>(rep.vertex_count) / (is_sphere(rep) ? 4 : 1) / M_PI));
+    return Eigen::VectorXd::Constant(P.rows(), std::log(static_cast<double>(rep.vertex_count) /
+                                                        (is_sphere(rep) ? 4 : 1) / M_PI));
   return values_at(rep, P).col(1);
 }
 

@@ -88,8 +88,12 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   im.rgb.assign(3 * static_cast<size_t>(im.width) * im.height, 255);
   const Eigen::Vector3i black(0, 0, 0), grey(220, 220, 220);
   const int left = 90, right = o.width - 20, top = 50, bottom = o.height - 60;
-  auto sx = [&](double x) { return left + static_cast<int>((x - x0) / (x1 - x0) * (right - left)); };
-  auto sy = [&](double y) { return bottom - static_cast<int>((y - y0) / (y1 - y0) * (bottom - top)); };
+  auto sx = [&](double x) {
+    return left + static_cast<int>((x - x0) / (x1 - x0) * (right - left));
+  };
+  auto sy = [&](double y) {
+    return bottom - static_cast<int>((y - y0) / (y1 - y0) * (bottom - top));
+  };
 
   // Grid, ticks and labels.
   const double xs = tick_step(x0, x1, 8);
@@ -142,13 +146,14 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
 
   // Title, axis labels, legend (top right, inside the axes).
   draw_text(im, (o.width - static_cast<int>(o.title.size()) * 12) / 2, 15, o.title, 2, black);
-  draw_text(im, (left + right - static_cast<int>(o.x_label.size()) * 6) / 2, bottom + 30,
-            o.x_label, 1, black);
+  draw_text(im, (left + right - static_cast<int>(o.x_label.size()) * 6) / 2, bottom + 30, o.x_label,
+            1, black);
   draw_text(im, 8, top - 16, o.y_label, 1, black);
   int ly = top + 10;
   for (const auto& s : series) {
     const int lx = right - 10 - static_cast<int>(s.label.size()) * 6 - 24;
-    for (int k = 0; k < 16; ++k) set_pixel(im, lx + k, ly + 3, s.rgb), set_pixel(im, lx + k, ly + 4, s.rgb);
+    for (int k = 0; k < 16; ++k)
+      set_pixel(im, lx + k, ly + 3, s.rgb), set_pixel(im, lx + k, ly + 4, s.rgb);
     draw_marker(im, lx + 8, ly + 3, s.rgb);
     draw_text(im, lx + 22, ly, s.label, 1, black);
     ly += 14;

@@ -35,18 +35,18 @@ int main(int argc, char** argv) {
       fields.set_face("target_area", r.target_area);
     }
     write_ply(run.outputs.stage(run.output), out, fields);
-    run.manifest.quality = {{"domain", rep.domain},
-                            {"output", is_coords(rep) ? "surface (coordinate channels)"
-                                                      : "domain mesh with target h"},
-                            {"expected_points", r.expected_points},
-                            {"vertices", r.mesh.n_vertices()},
-                            {"faces", r.mesh.n_faces()},
-                            {"iterations", r.iterations},
-                            {"last_move", r.last_move},
-                            {"last_move_note", "mean site move / mean spacing, last iteration"},
-                            {"converged", r.converged},
-                            {"min_angle_deg", r.min_angle_deg},
-                            {"fraction_min_angle_ge_25", r.fraction_min_angle_ge_25},
-                            {"surface_area", r.target_area.sum()}};
+    run.manifest.quality = {
+        {"domain", rep.domain},
+        {"output", is_coords(rep) ? "surface (coordinate channels)" : "domain mesh with target h"},
+        {"expected_points", r.expected_points},
+        {"vertices", r.mesh.n_vertices()},
+        {"faces", r.mesh.n_faces()},
+        {"iterations", r.iterations},
+        {"last_move", r.last_move},
+        {"last_move_note", "mean site move / mean spacing, last iteration"},
+        {"converged", r.converged},
+        {"min_angle_deg", r.min_angle_deg},
+        {"fraction_min_angle_ge_25", r.fraction_min_angle_ge_25},
+        {"surface_area", r.target_area.sum()}};
   });
 }
