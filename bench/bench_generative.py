@@ -101,7 +101,8 @@ def main():
         out.append("teeth: %s not found, skipped" % teeth)
     else:
         tw = os.path.join(w, "teeth")
-        raw = os.path.join(tw, "raw")
+        # Not WORK/raw: Makefile.pipeline fills that with the bundled CGAL set.
+        raw = os.environ.get("BONNET_TEETH_RAW", os.path.join(w, "teeth-raw"))
         os.makedirs(raw, exist_ok=True)
         for sub in ("pnas", "hdm"):
             for f in sorted(os.listdir(os.path.join(teeth, sub))):

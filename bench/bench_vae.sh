@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Training speed and memory of bonnet-train-vae: seconds per epoch and peak RSS for
-#   sphere, 200 shapes at P = 16 and P = 32 (the generated family, replicated to 200),
-#   disk, the teeth of ../shared/data/teeth (if present; rasterized by Makefile.pipeline).
+#   sphere, 200 shapes at P = 16 and P = 32 (the generated family, replicated to 200).
+# The disk figure (the teeth) comes from bench/bench_generative.py.
 # usage: bench_vae.sh BIN_DIR [EPOCHS]
 set -euo pipefail
 BIN=$(realpath "$1")
@@ -38,13 +38,4 @@ for P in 16 32; do
   "$BIN/bonnet-stack" "${all[@]:0:200}" -o "$W/sphere-p$P.h5" --quiet
   epoch "$W/sphere-p$P.h5" "sphere L=2 P=$P"
 done
-TEETH="$ROOT/../shared/data/teeth"
-if [ -d "$TEETH" ]; then
-  mkdir -p "$W/teeth/raw"
-  for f in "$TEETH"/pnas/*.off "$TEETH"/hdm/*.off; do ln -sf "$f" "$W/teeth/raw/"; done
-  make -s -k -f Makefile.pipeline -j"$(nproc)" WORK="$W/teeth" DATASET="$W/teeth/raw" rasterize QUIET=--quiet >/dev/null || true
-  "$BIN/bonnet-stack" "$W"/teeth/raster/*.h5 -o "$W/teeth.h5" --domain disk --quiet
-  epoch "$W/teeth.h5" "disk 256x256 (teeth)"
-else
-  echo "teeth: $TEETH not found, skipped"
-fi
+echo "disk (teeth): bench/bench_generative.py prints the seconds per epoch of the teeth model"

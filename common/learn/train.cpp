@@ -110,6 +110,7 @@ EpochRecord epoch_from_json(const nlohmann::json& j) {
   r.val_recon = j.at("val_recon");
   r.val_kl = j.at("val_kl");
   r.seconds = j.at("seconds");
+  r.val_recon_channels = j.value("val_recon_channels", std::vector<double>{});
   return r;
 }
 
@@ -174,15 +175,24 @@ std::string duration(double s) {
   return b;
 }
 
-void write_history_csv(const std::string& path, const std::vector<EpochRecord>& h) {
+void write_history_csv(const std::string& path, const std::vector<EpochRecord>& h,
+                       const std::vector<std::string>& channels) {
   std::ofstream out(path);
-  out << "epoch,train_loss,train_recon,train_kl,val_loss,val_recon,val_kl,seconds\n";
+  out << "epoch,train_loss,train_recon,train_kl,val_loss,val_recon,val_kl,seconds";
+  for (const auto& c : channels) out << ",val_recon_" << c;
+  out << "\n";
   char line[256];
   for (const auto& r : h) {
-    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n", r.epoch,
+    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f", r.epoch,
                   r.train_loss, r.train_recon, r.train_kl, r.val_loss, r.val_recon, r.val_kl,
                   r.seconds);
     out << line;
+    for (size_t c = 0; c < channels.size(); ++c) {
+      std::snprintf(line, sizeof(line), ",%.9g",
+                    c < r.val_recon_channels.size() ? r.val_recon_channels[c] : 0.0);
+      out << line;
+    }
+    out << "\n";
   }
   if (!out) throw IOError(file_message(path, "cannot write"));
 }
@@ -333,8 +343,14 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
         const torch::Tensor x = x_all.index_select(
             0, torch::tensor(std::vector<int64_t>(val_idx.begin() + lo, val_idx.begin() + hi)));
         auto [mu, logvar] = net->encode(x);
-        const LossTerms t = vae_loss(x, net->decode(mu), mu, logvar, o.kl_weight);
+        const torch::Tensor x_hat = net->decode(mu);
+        const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight);
         const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
+        const int64_t cdim = config.domain == "disk" ? 1 : 2;
+        const torch::Tensor per = (x_hat - x).pow(2).transpose(0, cdim).reshape({x.size(cdim), -1}).mean(1);
+        rec.val_recon_channels.resize(static_cast<size_t>(per.size(0)), 0.0);
+        for (int64_t c = 0; c < per.size(0); ++c)
+          rec.val_recon_channels[static_cast<size_t>(c)] += w * per[c].item<double>();
         rec.val_loss += w * t.loss.item<double>();
         rec.val_recon += w * t.recon.item<double>();
         rec.val_kl += w * t.kl.item<double>();
@@ -374,7 +390,7 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     out << nlohmann::json(config).dump(2) << "\n";
     if (!out) throw IOError(file_message(files.config(), "cannot write"));
   }
-  write_history_csv(stage(files.history()), res.history);
+  write_history_csv(stage(files.history()), res.history, config.channels);
   write_loss_plot(stage(files.loss_plot()), res.history, !val_idx.empty());
   return res;
 }
