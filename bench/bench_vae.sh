@@ -11,7 +11,10 @@ W=${BONNET_BENCH_WORK:-/tmp/bonnet-bench-vae}
 mkdir -p "$W"
 export GLOG_minloglevel=2
 cd "$ROOT"
-make -s -f Makefile.pipeline -j"$(nproc)" WORK="$W/family" DATASET=generated rasterize QUIET=--quiet >/dev/null
+# BONNET_FAMILY_WORK: an existing work directory of DATASET=generated (remesh/ and aligned/).
+FAMILY=${BONNET_FAMILY_WORK:-$W/family}
+[ -n "${BONNET_FAMILY_WORK:-}" ] ||
+  make -s -f Makefile.pipeline -j"$(nproc)" WORK="$W/family" DATASET=generated align QUIET=--quiet >/dev/null
 epoch() {  # stack, label
   "$BIN/bonnet-train-vae" "$1" -o "$W/model-$2" --epochs "$EPOCHS" --batch 8 --quiet
   python3 - "$W/model-$2/model.pt.manifest.json" "$2" <<'PY'
@@ -26,11 +29,11 @@ PY
 }
 for P in 16 32; do
   files=()
-  for n in "$W"/family/remesh/*.ply; do
+  for n in "$FAMILY"/remesh/*.ply; do
     s=$(basename "$n" .ply)
     h5="$W/p$P/$s.h5"
     mkdir -p "$W/p$P"
-    [ -s "$h5" ] || "$BIN/bonnet-rasterize-to-icosphere" "$n" "$W/family/aligned/$s.ply" -o "$h5" --patch "$P" --quiet
+    [ -s "$h5" ] || "$BIN/bonnet-rasterize-to-icosphere" "$n" "$FAMILY/aligned/$s.ply" -o "$h5" --patch "$P" --quiet
     files+=("$h5")
   done
   all=()
