@@ -325,6 +325,20 @@ torch::Tensor denormalize(const VaeConfig& c, const torch::Tensor& x) {
   return x * channel_view(c, c.channel_std) + channel_view(c, c.channel_mean);
 }
 
+torch::Tensor channels_first(const VaeConfig& c, const torch::Tensor& x) {
+  const int64_t cdim = c.domain == "disk" ? 1 : 2;  // channel axis in [B, ...item]
+  return x.transpose(0, cdim).reshape({x.size(cdim), -1});
+}
+
+torch::Tensor encode_means(VaeNet& net, const torch::Tensor& x, int64_t chunk) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<torch::Tensor> out;
+  for (int64_t lo = 0; lo < x.size(0); lo += chunk)
+    out.push_back(net->encode(x.slice(0, lo, std::min(x.size(0), lo + chunk))).first);
+  return torch::cat(out, 0);
+}
+
 torch::Tensor to_torch(const Tensor& t) {
   return torch::from_blob(const_cast<float*>(t.data.data()), t.shape, torch::kFloat32).clone();
 }

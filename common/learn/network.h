@@ -70,6 +70,13 @@ LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const tor
 torch::Tensor normalize(const VaeConfig& config, const torch::Tensor& x);
 torch::Tensor denormalize(const VaeConfig& config, const torch::Tensor& x);
 
+/// [C, everything else] of a batch [B, ...item]: the channel axis first (per-channel figures).
+torch::Tensor channels_first(const VaeConfig& config, const torch::Tensor& x);
+
+/// μ of every row of x [N, ...item] (normalized), in chunks of `chunk`, eval mode, no
+/// gradients: [N, Z].
+torch::Tensor encode_means(VaeNet& net, const torch::Tensor& x, int64_t chunk);
+
 /// A float32 tensor from a Bonnet Tensor (copied), and back.
 torch::Tensor to_torch(const Tensor& t);
 Tensor from_torch(const torch::Tensor& t);

@@ -38,9 +38,7 @@ struct Inputs {
 
 std::string describe(const std::string& domain, const std::vector<int64_t>& shape,
                      const std::vector<std::string>& channels) {
-  std::string s = domain + " [";
-  for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
-  s += "] (";
+  std::string s = domain + " " + Tensor{shape, {}}.shape_string() + " (";
   for (size_t i = 0; i < channels.size(); ++i) s += (i ? "," : "") + channels[i];
   return s + ")";
 }
@@ -77,15 +75,6 @@ torch::Tensor decode_all(VaeNet& net, const VaeConfig& config, const torch::Tens
   return torch::cat(out, 0);
 }
 
-torch::Tensor encode_all(VaeNet& net, const VaeConfig& config, const torch::Tensor& x) {
-  torch::NoGradGuard no_grad;
-  std::vector<torch::Tensor> out;
-  for (int64_t lo = 0; lo < x.size(0); lo += 16)
-    out.push_back(
-        net->encode(normalize(config, x.slice(0, lo, std::min(x.size(0), lo + 16)))).first);
-  return torch::cat(out, 0);
-}
-
 std::vector<double> row(const torch::Tensor& z, int64_t i) {
   const torch::Tensor r = z[i].contiguous().to(torch::kFloat64);
   return std::vector<double>(r.data_ptr<double>(), r.data_ptr<double>() + r.numel());
@@ -109,7 +98,7 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
 
   if (o.mode == SampleMode::kEncode) {
     const Inputs in = read_inputs(o.inputs, config);
-    const torch::Tensor mu = encode_all(net, config, in.x).to(torch::kFloat64);
+    const torch::Tensor mu = encode_means(net, normalize(config, in.x), 16).to(torch::kFloat64);
     const int64_t N = mu.size(0), Z = mu.size(1);
     Eigen::MatrixXd M(N, Z);
     for (int64_t i = 0; i < N; ++i) {
@@ -124,18 +113,16 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
     const double total = sv.squaredNorm();
     for (int k = 0; k < 2; ++k)
       res.pc_variance.push_back(k < sv.size() && total > 0 ? sv[k] * sv[k] / total : 0.0);
-    for (int64_t i = 0; i < N; ++i) {
-      std::array<double, 2> p{0, 0};
-      for (int k = 0; k < 2 && k < svd.matrixV().cols(); ++k) {
-        // Sign convention: the largest |loading| of each component is positive.
-        Eigen::VectorXd v = svd.matrixV().col(k);
-        Eigen::Index arg;
-        v.cwiseAbs().maxCoeff(&arg);
-        if (v[arg] < 0) v = -v;
-        p[static_cast<size_t>(k)] = C.row(i).dot(v);
-      }
-      res.pc.push_back(p);
+    // The two components; sign convention: the largest |loading| of each is positive.
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(Z, 2);
+    for (int k = 0; k < 2 && k < svd.matrixV().cols(); ++k) {
+      V.col(k) = svd.matrixV().col(k);
+      Eigen::Index arg;
+      V.col(k).cwiseAbs().maxCoeff(&arg);
+      if (V(arg, k) < 0) V.col(k) *= -1;
     }
+    const Eigen::MatrixXd P = C * V;
+    for (int64_t i = 0; i < N; ++i) res.pc.push_back({P(i, 0), P(i, 1)});
     return res;
   }
 
@@ -163,7 +150,7 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
     for (int i = 0; i < o.count; ++i) ids.push_back(index_id("random", i));
   } else {
     const Inputs in = read_inputs(o.inputs, config);
-    const torch::Tensor mu = encode_all(net, config, in.x);
+    const torch::Tensor mu = encode_means(net, normalize(config, in.x), 16);
     const int64_t N = mu.size(0);
     if (o.mode == SampleMode::kReconstruct) {
       z = mu;

@@ -26,12 +26,6 @@ void to_json(nlohmann::json& j, const TrainOptions& o) {
        {"seed", o.seed},     {"threads", o.threads}};
 }
 
-void to_json(nlohmann::json& j, const EpochRecord& r) {
-  j = {{"epoch", r.epoch},       {"train_loss", r.train_loss}, {"train_recon", r.train_recon},
-       {"train_kl", r.train_kl}, {"val_loss", r.val_loss},     {"val_recon", r.val_recon},
-       {"val_kl", r.val_kl},     {"seconds", r.seconds}};
-}
-
 void to_json(nlohmann::json& j, const TrainResult& r) {
   j = {{"config", r.config},
        {"history", r.history},
@@ -100,20 +94,6 @@ void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& o
   if (ec) throw IOError(file_message(path, "cannot write the checkpoint: " + ec.message()));
 }
 
-EpochRecord epoch_from_json(const nlohmann::json& j) {
-  EpochRecord r;
-  r.epoch = j.at("epoch");
-  r.train_loss = j.at("train_loss");
-  r.train_recon = j.at("train_recon");
-  r.train_kl = j.at("train_kl");
-  r.val_loss = j.at("val_loss");
-  r.val_recon = j.at("val_recon");
-  r.val_kl = j.at("val_kl");
-  r.seconds = j.at("seconds");
-  r.val_recon_channels = j.value("val_recon_channels", std::vector<double>{});
-  return r;
-}
-
 Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
                            at::Generator& noise, std::mt19937_64& order,
                            const nlohmann::json& key) {
@@ -140,7 +120,7 @@ Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::A
     rng >> order;
     ar.read("history", t);
     for (const auto& e : nlohmann::json::parse(tensor_bytes(t)))
-      ck.history.push_back(epoch_from_json(e));
+      ck.history.push_back(e.get<EpochRecord>());
   } catch (const InvalidInputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -154,9 +134,8 @@ Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::A
 // Channel mean and standard deviation over the items `idx` of `data` [N, ...].
 void channel_statistics(const torch::Tensor& data, const std::vector<int64_t>& idx,
                         VaeConfig& config) {
-  const int64_t cdim = config.domain == "disk" ? 1 : 2;  // channel axis in [N, ...]
-  torch::Tensor x = data.index_select(0, torch::tensor(idx)).to(torch::kFloat64);
-  x = x.transpose(0, cdim).reshape({x.size(cdim), -1});
+  const torch::Tensor x =
+      channels_first(config, data.index_select(0, torch::tensor(idx)).to(torch::kFloat64));
   const torch::Tensor mean = x.mean(1), sd = x.std(1, /*unbiased=*/false);
   config.channel_mean.clear();
   config.channel_std.clear();
@@ -346,8 +325,7 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
         const torch::Tensor x_hat = net->decode(mu);
         const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight);
         const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
-        const int64_t cdim = config.domain == "disk" ? 1 : 2;
-        const torch::Tensor per = (x_hat - x).pow(2).transpose(0, cdim).reshape({x.size(cdim), -1}).mean(1);
+        const torch::Tensor per = channels_first(config, (x_hat - x).pow(2)).mean(1);
         rec.val_recon_channels.resize(static_cast<size_t>(per.size(0)), 0.0);
         for (int64_t c = 0; c < per.size(0); ++c)
           rec.val_recon_channels[static_cast<size_t>(c)] += w * per[c].item<double>();
@@ -372,17 +350,10 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
   net->eval();
   torch::save(net, stage(files.weights()));
   {  // The training shapes' latent means, for the fitted prior of bonnet-sample.
-    torch::NoGradGuard no_grad;
-    std::vector<torch::Tensor> mus;
-    for (size_t lo = 0; lo < train_idx.size(); lo += static_cast<size_t>(o.batch)) {
-      const size_t hi = std::min(train_idx.size(), lo + static_cast<size_t>(o.batch));
-      mus.push_back(
-          net->encode(x_all.index_select(0, torch::tensor(std::vector<int64_t>(
-                                                train_idx.begin() + lo, train_idx.begin() + hi))))
-              .first);
-    }
+    const torch::Tensor mu =
+        encode_means(net, x_all.index_select(0, torch::tensor(train_idx)), o.batch);
     H5File f = H5File::create(stage(files.latent()));
-    f.write_tensor("mu", from_torch(torch::cat(mus, 0)), false);
+    f.write_tensor("mu", from_torch(mu), false);
     f.write_strings("names", res.train_names);
   }
   {

@@ -82,10 +82,11 @@ struct EpochRecord {
   int epoch = 0;  ///< 1-based
   double train_loss = 0, train_recon = 0, train_kl = 0;
   double val_loss = 0, val_recon = 0, val_kl = 0;  ///< z = μ; 0 without a validation split
-  std::vector<double> val_recon_channels;          ///< val_recon per channel (h, log 𝔡 / x, y, z)
+  std::vector<double> val_recon_channels;  ///< val_recon per channel (h, log 𝔡 / x, y, z)
   double seconds = 0;
 };
-void to_json(nlohmann::json& j, const EpochRecord& r);
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EpochRecord, epoch, train_loss, train_recon, train_kl, val_loss,
+                                   val_recon, val_kl, val_recon_channels, seconds)
 
 struct TrainResult {
   VaeConfig config;

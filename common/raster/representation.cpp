@@ -319,10 +319,9 @@ void read_half_width(const H5File& f, const std::string& path, Representation& r
     throw InvalidInputError(
         file_message(path, "patch_half_width does not match the icosphere grid"));
 }
-}  // namespace
 
-Representation read_representation(const std::string& path) {
-  const H5File f = H5File::open(path);
+// One representation from an open file.
+Representation read_representation(const H5File& f, const std::string& path) {
   std::vector<int64_t> shape;
   Representation rep = read_grid_attributes(f, path, &shape);
   rep.tensor = f.read_tensor("representation", shape);
@@ -331,14 +330,18 @@ Representation read_representation(const std::string& path) {
   rep.surface_area = f.number_attribute("representation", "surface_area");
   return rep;
 }
+}  // namespace
+
+Representation read_representation(const std::string& path) {
+  return read_representation(H5File::open(path), path);
+}
 
 RepresentationStack read_representation_stack(const std::string& path) {
   const H5File f = H5File::open(path);
   std::vector<int64_t> shape;
   RepresentationStack s;
-  s.grid = read_grid_attributes(f, path, &shape);
   if (!f.has("names")) {  // a single representation: a stack of one
-    s.grid = read_representation(path);
+    s.grid = read_representation(f, path);
     s.data = s.grid.tensor;
     s.data.shape.insert(s.data.shape.begin(), 1);
     s.names = {std::filesystem::path(path).stem().string()};
@@ -346,6 +349,7 @@ RepresentationStack read_representation_stack(const std::string& path) {
     s.vertex_count = {static_cast<double>(s.grid.vertex_count)};
     return s;
   }
+  s.grid = read_grid_attributes(f, path, &shape);
   std::vector<int64_t> stacked = {-1};
   stacked.insert(stacked.end(), shape.begin(), shape.end());
   s.data = f.read_tensor("representation", stacked);

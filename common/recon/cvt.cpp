@@ -362,12 +362,12 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
     min_angle = std::min(min_angle, worst);
     good += worst >= 25 * M_PI / 180 ? 1 : 0;
   }
+  res.min_angle_deg = min_angle * 180 / M_PI;
+  res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
   if (is_coords(rep)) {  // the surface itself: the coordinate channels at the sites
     res.positions = values_at(rep, P);
     res.target_h = Eigen::VectorXd::Zero(F);
     res.target_area = fa * (rep.surface_area / fa.sum());
-    res.min_angle_deg = min_angle * 180 / M_PI;
-    res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
     return res;
   }
   const Eigen::MatrixXd vals = values_at(rep, fc);
@@ -376,8 +376,6 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   res.target_h = vals.col(0) * h_scale;
   const Eigen::VectorXd w = vals.col(1).array().exp().matrix().cwiseProduct(fa);
   res.target_area = w * (rep.surface_area / w.sum());
-  res.min_angle_deg = min_angle * 180 / M_PI;
-  res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
   return res;
 }
 

@@ -55,7 +55,7 @@ a = list(csv.DictReader(open(t + "/full/history.csv")))
 b = list(csv.DictReader(open(t + "/part/history.csv")))
 assert len(a) == len(b) == 4, (len(a), len(b))
 for x, y in zip(a, b):
-    for k in ("train_loss", "train_recon", "train_kl", "val_loss", "val_recon"):
+    for k in ("train_loss", "train_recon", "train_kl", "val_loss", "val_recon", "val_recon_h", "val_recon_log_density"):
         u, v = float(x[k]), float(y[k])
         assert abs(u - v) <= 1e-5 * max(abs(u), 1e-12), (k, x["epoch"], u, v)
 m = json.load(open(t + "/part/model.pt.manifest.json"))["quality"]
