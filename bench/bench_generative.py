@@ -33,10 +33,10 @@ def run(cmd, check=True):
     return r.returncode == 0
 
 
-def make(work, dataset, params, *targets, models="curvature"):
+def make(work, dataset, params, *targets, models="curvature", domain="sphere"):
     nproc = str(os.cpu_count() or 2)
     return run(["make", "-s", "-k", "-f", "Makefile.pipeline", "-j" + nproc, "WORK=" + work,
-                "DATASET=" + dataset, "PARAMS=" + params, "MODELS=" + models, "QUIET=--quiet"]
+                "DATASET=" + dataset, "PARAMS=" + params, "MODELS=" + models, "TRAIN_DOMAIN=" + domain, "QUIET=--quiet"]
                + list(targets), check=False)
 
 
@@ -77,10 +77,10 @@ def mesh_ok(domain_mesh, final_mesh, sphere):
 
 
 def random_meshes(work, model):
-    ids = [s["id"] for s in json.load(open(os.path.join(work, "samples", model, "samples.json")))["samples"]]
-    return ids, sum(mesh_ok(os.path.join(work, "gen-cvt-" + model, i + ".ply"),
-                            os.path.join(work, "gen-final-" + model, i + ".ply"),
-                            json.load(open(os.path.join(work, "model", model, "config.json")))["domain"] == "sphere")
+    ids = [s["id"] for s in json.load(open(os.path.join(work, "sample", model, "samples.json")))["samples"]]
+    return ids, sum(mesh_ok(os.path.join(work, "cvt", "samples-" + model, i + ".ply"),
+                            os.path.join(work, "area-calibrate", "samples-" + model, i + ".ply"),
+                            json.load(open(os.path.join(work, "train-vae", model, "config.json")))["domain"] == "sphere")
                     for i in ids)
 
 
@@ -109,31 +109,31 @@ def main():
                 dst = os.path.join(raw, f)
                 if not os.path.exists(dst):
                     os.symlink(os.path.abspath(os.path.join(teeth, sub, f)), dst)
-        p = params_dir(os.path.join(tw, "params"), stack={"domain": "disk"},
+        p = params_dir(os.path.join(tw, "params"),
                        train_vae={"epochs": a.epochs, "batch": 16, "val_split": 0.1},
                        sample={"count": a.random})
         make(tw, raw, p, "rasterize", "rasterize-coords")
-        make(tw, raw, p, "train", "generate", models="curvature coords")
-        q = json.load(open(os.path.join(tw, "model", "curvature", "model.pt.manifest.json")))["quality"]
+        make(tw, raw, p, "train", "generate", models="curvature coords", domain="disk")
+        q = json.load(open(os.path.join(tw, "train-vae", "curvature", "model.pt.manifest.json")))["quality"]
         h = q["history"]
         val = q["val_names"]
         # Network and baseline reconstructions of the validation teeth, and their own round trip.
-        inputs = [os.path.join(tw, "raster", n + ".h5") for n in val]
-        run([b + "/bonnet-sample", tw + "/model/curvature", "-o", tw + "/val-net", "--mode", "reconstruct",
+        inputs = [os.path.join(tw, "rasterize-to-icosphere", n + ".h5") for n in val]
+        run([b + "/bonnet-sample", tw + "/train-vae/curvature", "-o", tw + "/val-net", "--mode", "reconstruct",
              "--quiet", "--inputs"] + inputs)
-        run([b + "/bonnet-sample", tw + "/model/coords", "-o", tw + "/val-xyz", "--mode", "reconstruct",
-             "--quiet", "--inputs"] + [os.path.join(tw, "raster-coords", n + ".h5") for n in val])
-        make(tw, raw, p, *[os.path.join(tw, "eval", n + ".json") for n in val])
+        run([b + "/bonnet-sample", tw + "/train-vae/coords", "-o", tw + "/val-xyz", "--mode", "reconstruct",
+             "--quiet", "--inputs"] + [os.path.join(tw, "rasterize-to-icosphere-coords", n + ".h5") for n in val])
+        make(tw, raw, p, *[os.path.join(tw, "evaluate", n + ".json") for n in val])
         net, own, xyz = [], [], []
         for n in val:
             d = os.path.join(tw, "val-net", n)
             ok = (run([b + "/bonnet-cvt", d + ".h5", "-o", d + ".cvt.ply", "--quiet"], False) and
                   run([b + "/bonnet-dirac-reconstruct", d + ".cvt.ply", "-o", d + ".rec.ply", "--quiet"], False) and
-                  run([b + "/bonnet-area-calibrate", d + ".rec.ply", "--target-areas", d + ".cvt.ply",
+                  run([b + "/bonnet-area-calibrate", d + ".rec.ply",
                        "-o", d + ".ply", "--quiet"], False))
             ref = os.path.join(tw, "remesh", n + ".ply")
             net.append(cd_l1(b, ref, d + ".ply") if ok else None)
-            e = os.path.join(tw, "eval", n + ".json")
+            e = os.path.join(tw, "evaluate", n + ".json")
             own.append(json.load(open(e))["chamfer_l1"] if os.path.exists(e) else None)
             x = os.path.join(tw, "val-xyz", n)
             xyz.append(cd_l1(b, ref, x + ".ply") if run([b + "/bonnet-cvt", x + ".h5", "-o", x + ".ply", "--quiet"], False) else None)
@@ -148,13 +148,13 @@ def main():
         out.append("  median CD-L1 / diagonal over the validation teeth: network %.2f %%, own round trip %.2f %% "
                    "(ratio %.2f), coordinate baseline %.2f %%" % (
                        100 * med(net), 100 * med(own), med(net) / med(own), 100 * med(xyz)))
-        qx = json.load(open(os.path.join(tw, "model", "coords", "model.pt.manifest.json")))["quality"]["history"]
+        qx = json.load(open(os.path.join(tw, "train-vae", "coords", "model.pt.manifest.json")))["quality"]["history"]
         out.append("  coordinate baseline validation recon: epoch 1 %.4f -> %.4f" % (qx[0]["val_recon"], qx[-1]["val_recon"]))
         for n, x, y, z in zip(val, net, own, xyz):
             out.append("    %-28s network %s  own %s  coords %s" % (n, *["%.2f %%" % (100 * v) if v is not None else "failed" for v in (x, y, z)]))
         ids, good = random_meshes(tw, "curvature")
         out.append("  random teeth: %d of %d become valid meshes (sheet %s)" % (
-            good, len(ids), os.path.join(tw, "report", "samples-curvature.png")))
+            good, len(ids), os.path.join(tw, "render", "samples-curvature.png")))
 
     # ---- sphere: the generated family ----------------------------------------------------
     fw = os.path.join(w, "family")
@@ -162,7 +162,7 @@ def main():
     make(fw, "generated", p, "generate")
     ids, good = random_meshes(fw, "curvature")
     out.append("sphere (generated family): %d of %d random samples become valid meshes (sheet %s)" % (
-        good, len(ids), os.path.join(fw, "report", "samples-curvature.png")))
+        good, len(ids), os.path.join(fw, "render", "samples-curvature.png")))
     print("\n".join(out))
 
 

@@ -16,7 +16,7 @@ n=10000
 "$bin/bonnet-rasterize-to-icosphere" "$out/s.ply" "$out/a.ply" -o "$out/r.h5" --quiet
 "$bin/bonnet-cvt" "$out/r.h5" -o "$out/cvt.ply" --quiet
 for op in face vertex; do
-  "$bin/bonnet-dirac-reconstruct" "$out/a.ply" --target-h "$out/s.ply" --operator $op -o "$out/$op.ply" --quiet
+  "$bin/bonnet-dirac-reconstruct" "$out/a.ply" --target-surface "$out/s.ply" --operator $op -o "$out/$op.ply" --quiet
   "$bin/bonnet-area-calibrate" "$out/$op.ply" -o "$out/$op.cal.ply" --quiet
 done
 python3 - "$out" $n <<'PY'

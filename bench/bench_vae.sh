@@ -11,7 +11,7 @@ W=${BONNET_BENCH_WORK:-/tmp/bonnet-bench-vae}
 mkdir -p "$W"
 export GLOG_minloglevel=2
 cd "$ROOT"
-# BONNET_FAMILY_WORK: an existing work directory of DATASET=generated (remesh/ and aligned/).
+# BONNET_FAMILY_WORK: an existing work directory of DATASET=generated (remesh/ and align/).
 FAMILY=${BONNET_FAMILY_WORK:-$W/family}
 [ -n "${BONNET_FAMILY_WORK:-}" ] ||
   make -s -f Makefile.pipeline -j"$(nproc)" WORK="$W/family" DATASET=generated align QUIET=--quiet >/dev/null
@@ -33,7 +33,7 @@ for P in 16 32; do
     s=$(basename "$n" .ply)
     h5="$W/p$P/$s.h5"
     mkdir -p "$W/p$P"
-    [ -s "$h5" ] || "$BIN/bonnet-rasterize-to-icosphere" "$n" "$FAMILY/aligned/$s.ply" -o "$h5" --patch "$P" --quiet
+    [ -s "$h5" ] || "$BIN/bonnet-rasterize-to-icosphere" "$n" "$FAMILY/align/$s.ply" -o "$h5" --patch "$P" --quiet
     files+=("$h5")
   done
   all=()

@@ -25,11 +25,13 @@ add_library(bonnet_common STATIC
   raster/icosphere_grid.cpp
   raster/disk_grid.cpp
   recon/dirac.cpp
+  recon/stage_io.cpp
   recon/cvt.cpp
   recon/area_calibration.cpp
   eval/metrics.cpp
   render/font.cpp
   render/render.cpp
+  render/sheet.cpp
   render/plot.cpp
   raster/representation.cpp
 )

@@ -47,21 +47,21 @@ def main():
                 q["output"]["boundary_loops"], fmt(q["min_angle_deg"], ".1f"),
                 fmt(100 * q["fraction_min_angle_ge_20"], ".2f"), fmt(q["area_log_std"], ".3f"),
                 fmt(100 * q["hausdorff_relative"], ".2f"), fmt(m["wall_time_s"], ".2f")))
-        m = manifest("conformal", s)
+        m = manifest("conformal-map", s)
         if m:
             q = m["quality"]
             conformal_rows.append("| {} | {} | {} | {} | {} | {} | {} | {} |".format(
                 s, q["domain"], fmt(q["mean_angle_error_deg"], ".2f"), fmt(q["p99_angle_error_deg"], ".1f"),
                 q["flipped_triangles"], fmt(q["mean_dilatation"], ".3f"),
                 q["solver"]["untangled_vertices"], fmt(m["wall_time_s"], ".2f")))
-        m = manifest("aligned", s)
+        m = manifest("align", s)
         if m:
             q = m["quality"]
             mu = q.get("centering", {}).get("final_mu")
             align_rows.append("| {} | {} | {} | {} | {} |".format(
                 s, q["mode"], fmt(mu, ".1e"), q["flipped_after"], fmt(m["wall_time_s"], ".2f")))
 
-        m = load(os.path.join(a.work, "raster", s + ".h5.manifest.json"))
+        m = load(os.path.join(a.work, "rasterize-to-icosphere", s + ".h5.manifest.json"))
         if m is None:
             failed.add(s)
         else:
@@ -69,8 +69,8 @@ def main():
             raster_rows.append("| {} | {} | {} | {} |".format(
                 s, "×".join(str(d) for d in q["shape"]), q["vertex_count"], fmt(m["wall_time_s"], ".2f")))
 
-        cvt, rec, fin = manifest("cvt", s), manifest("recon", s), manifest("final", s)
-        ev = load(os.path.join(a.work, "eval", s + ".json"))
+        cvt, rec, fin = manifest("cvt", s), manifest("dirac-reconstruct", s), manifest("area-calibrate", s)
+        ev = load(os.path.join(a.work, "evaluate", s + ".json"))
         if ev is None:
             failed.add(s)
         if cvt and rec and fin and ev:
@@ -127,10 +127,10 @@ def main():
         "| Hausdorff (%) | time (s) |",
         "|---|---|---|---|---|---|---|---|---|",
     ] + trip_rows
-    pictures = [s for s in a.shapes if os.path.exists(os.path.join(a.work, "report", s + ".png"))]
+    pictures = [s for s in a.shapes if os.path.exists(os.path.join(a.work, "render", s + ".png"))]
     if pictures:
         lines += ["", "## pictures (input / round trip / vertex baseline; colour = h, one range per row)", ""]
-        lines += ["![{0}]({0}.png)".format(s) for s in pictures]
+        lines += ["![{0}](../render/{0}.png)".format(s) for s in pictures]
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"

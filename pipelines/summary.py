@@ -2,15 +2,18 @@
 """Status of every shape and stage in a work directory: ok / FAILED (message) / not run.
 
 usage: summary.py --work WORK SHAPE...   (exit status 1 if any stage failed)
+       summary.py --run RUN_LOG          (what one make run did: Makefile.pipeline's summary)
 """
 import argparse
 import os
 import sys
 
-STAGES = [("remesh", "remesh", ".ply"), ("conformal-map", "conformal", ".ply"),
-          ("align", "aligned", ".ply"), ("rasterize", "raster", ".h5"), ("cvt", "cvt", ".ply"),
-          ("dirac", "recon", ".ply"), ("calibrate", "final", ".ply"), ("evaluate", "eval", ".json"),
-          ("baseline", "baseline", ".ply"), ("render", "report", ".png")]
+# (column, output folder = stage, extension)
+STAGES = [("remesh", "remesh", ".ply"), ("conformal-map", "conformal-map", ".ply"),
+          ("align", "align", ".ply"), ("rasterize", "rasterize-to-icosphere", ".h5"),
+          ("cvt", "cvt", ".ply"), ("dirac", "dirac-reconstruct", ".ply"),
+          ("calibrate", "area-calibrate", ".ply"), ("evaluate", "evaluate", ".json"),
+          ("baseline", "dirac-reconstruct-vertex", ".ply"), ("render", "render", ".png")]
 
 
 def status(work, folder, shape, ext):
@@ -26,11 +29,38 @@ def status(work, folder, shape, ext):
     return "-", None
 
 
+def run_summary(path):
+    """Lines "ok [stage] item 0.4 s" / "failed [stage] item FAILED ..., log: PATH"."""
+    ran, failed = {}, []
+    for line in open(path, errors="replace"):
+        status, _, rest = line.strip().partition(" ")
+        if status == "ok":
+            stage = rest.split("]")[0].lstrip("[")
+            ran[stage] = ran.get(stage, 0) + 1
+        elif status == "failed":
+            failed.append(rest)
+    total = sum(ran.values())
+    if total == 0 and not failed:
+        print("summary: nothing to do, everything was up to date")
+        return 0
+    counts = ", ".join("%s %d" % kv for kv in ran.items())
+    print("summary: %d ran (%s), %d failed; everything else was up to date" %
+          (total, counts or "none", len(failed)))
+    for f in failed:
+        print("  " + f)
+    return 1 if failed else 0
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--work", required=True)
-    ap.add_argument("shapes", nargs="+")
+    ap.add_argument("--work")
+    ap.add_argument("--run")
+    ap.add_argument("shapes", nargs="*")
     a = ap.parse_args()
+    if a.run:
+        return run_summary(a.run)
+    if not a.work or not a.shapes:
+        ap.error("--work WORK SHAPE... or --run RUN_LOG")
     failures = []
     width = max(len(s) for s in a.shapes)
     print("shape".ljust(width), *(name.ljust(13) for name, _, _ in STAGES))

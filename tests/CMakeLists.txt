@@ -53,6 +53,10 @@ set_tests_properties(stage_raster PROPERTIES LABELS fast)
 add_test(NAME stage_recon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_recon_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_recon PROPERTIES LABELS fast)
+# --help, pipelines/params and manifests agree for every stage (learning stages when built).
+add_test(NAME stage_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_params.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_options PROPERTIES LABELS fast)
 if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})

@@ -21,7 +21,12 @@ StageApp::StageApp(std::string stage, std::string description)
     : stage_(std::move(stage)), app_(std::move(description), "bonnet-" + stage_) {
   app_.set_version_flag("--version", std::string("bonnet-") + stage_ + " " + kVersion);
   app_.add_option("-o,--output", run_.output, "output file")->required();
-  app_.add_option("--params", params_file_, "JSON file with parameters (flags override it)");
+  app_.add_option("--params", params_files_,
+                  "JSON file of parameters; repeatable, later files win, flags win over all")
+      ->allow_extra_args(false)
+      ->take_all();
+  app_.add_flag("--print-params", print_params_,
+                "print the parameters (defaults, --params, flags) as JSON and exit");
   param("--seed", run_.seed, "random seed (runs are deterministic given the seed)");
   app_.add_option("--threads", run_.threads, "worker threads (0 = library default)");
   app_.add_flag("--quiet", run_.quiet, "no progress or log lines on stderr");
@@ -38,53 +43,75 @@ CLI::Option* StageApp::input(const std::string& name, std::string& path, const s
   return app_.add_option(name, path, help)->required();
 }
 
-int StageApp::resolve_params() {
-  if (params_file_.empty()) return kExitOk;
-  const std::string prog = "bonnet-" + stage_;
-  std::ifstream in(params_file_);
+namespace {
+
+/// The parameters of one --params file; returns false (after a one-line message) on error.
+bool read_params_file(const std::string& prog, const std::string& path, Json& j) {
+  std::ifstream in(path);
   if (!in) {
-    std::fprintf(stderr, "%s: error: %s: cannot open params file\n", prog.c_str(),
-                 params_file_.c_str());
-    return kExitUsage;
+    std::fprintf(stderr, "%s: error: %s: cannot open params file\n", prog.c_str(), path.c_str());
+    return false;
   }
-  Json j;
   try {
     in >> j;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s: not valid JSON\n", prog.c_str(), params_file_.c_str());
-    return kExitUsage;
+  } catch (const std::exception&) {
+    std::fprintf(stderr, "%s: error: %s: not valid JSON\n", prog.c_str(), path.c_str());
+    return false;
   }
   if (!j.is_object()) {
-    std::fprintf(stderr, "%s: error: %s: expected a JSON object\n", prog.c_str(),
-                 params_file_.c_str());
-    return kExitUsage;
+    std::fprintf(stderr, "%s: error: %s: expected a JSON object\n", prog.c_str(), path.c_str());
+    return false;
   }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    std::string key = it.key();
-    for (auto& c : key)
-      if (c == '-') c = '_';
-    const Binding* b = nullptr;
-    for (const auto& p : params_)
-      if (p.key == key) b = &p;
-    if (!b) {
-      std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(),
-                   params_file_.c_str(), it.key().c_str());
-      return kExitUsage;
-    }
-    if (b->option->count() > 0) continue;  // the flag wins
-    try {
-      b->from_json(it.value());
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "%s: error: %s: parameter '%s' has the wrong type\n", prog.c_str(),
-                   params_file_.c_str(), it.key().c_str());
-      return kExitUsage;
+  return true;
+}
+
+}  // namespace
+
+int StageApp::resolve_params() {
+  const std::string prog = "bonnet-" + stage_;
+  for (const auto& path : params_files_) {
+    Json j;
+    if (!read_params_file(prog, path, j)) return kExitUsage;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      std::string key = it.key();
+      for (auto& c : key)
+        if (c == '-') c = '_';
+      const Binding* b = nullptr;
+      for (const auto& p : params_)
+        if (p.key == key) b = &p;
+      if (!b) {
+        std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(),
+                     path.c_str(), it.key().c_str());
+        return kExitUsage;
+      }
+      if (b->option->count() > 0) continue;  // the flag wins
+      try {
+        b->from_json(it.value());
+      } catch (const InvalidInputError& e) {
+        std::fprintf(stderr, "%s: error: %s: %s\n", prog.c_str(), path.c_str(), e.what());
+        return kExitUsage;
+      } catch (const std::exception&) {
+        std::fprintf(stderr, "%s: error: %s: parameter '%s' has the wrong type\n", prog.c_str(),
+                     path.c_str(), it.key().c_str());
+        return kExitUsage;
+      }
     }
   }
   return kExitOk;
 }
 
+Json StageApp::params_json() const {
+  Json j = Json::object();
+  for (const auto& p : params_) j[p.key] = p.to_json();
+  return j;
+}
+
 int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& body) {
   const std::string prog = "bonnet-" + stage_;
+  // --print-params needs no inputs: nothing is required then.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--print-params")
+      for (CLI::Option* o : app_.get_options()) o->required(false);
   try {
     app_.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,7 +127,6 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   m.stage = stage_;
   m.version = kVersion;
   for (int i = 0; i < argc; ++i) m.command_line.emplace_back(argv[i]);
-  for (const auto& p : params_) m.params[p.key] = p.to_json();
 
   auto error = [&](int code, const std::string& what) {
     // One line: library exceptions (LibTorch's) may append a backtrace after a newline.
@@ -109,6 +135,13 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
     return code;
   };
   try {
+    for (const auto& p : params_)
+      if (p.finish) p.finish();
+    m.params = params_json();
+    if (print_params_) {
+      std::printf("%s\n", m.params.dump(2).c_str());
+      return kExitOk;
+    }
     body(run_);
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     m.peak_rss_mib = peak_rss_mib();

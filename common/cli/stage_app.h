@@ -1,15 +1,22 @@
 #pragma once
 // The command-line convention shared by every stage binary:
-//   --help, --version, -o/--output, --params FILE.json (any parameter; flags override),
-//   --seed, --threads, --quiet.
+//   --help, --version, -o/--output, --params FILE.json (any parameter; may be given several
+//   times, later files win; flags override them all), --print-params, --seed, --threads,
+//   --quiet.
+// A stage binds its Options struct with options(opt): the struct's for_each_option() (beside
+// the struct in common/) is the one place each option's flag, default and help are written,
+// and --help, --params, --print-params and the manifest's "params" all come from it.
 // Exit codes: 0 ok, 1 file-system or internal error, 2 usage, 3 invalid input,
 // 4 numerical failure. Errors are one line on stderr naming the file and the problem.
 #include <functional>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "core/enum_names.h"
 #include "io/manifest.h"
 #include "io/staged_outputs.h"
 
@@ -43,13 +50,33 @@ class StageApp {
   CLI::App& cli() { return app_; }
 
   /// A parameter: a CLI option whose value may also come from the --params JSON file (key =
-  /// flag name without leading dashes, '-' -> '_') and is recorded in the manifest.
+  /// flag name without leading dashes, '-' -> '_') and is recorded in the manifest. Enums
+  /// take their names from their NLOHMANN_JSON_SERIALIZE_ENUM table; an unknown name is an
+  /// invalid input (exit 3), like any other bad value.
   template <class T>
   CLI::Option* param(const std::string& flag, T& value, const std::string& help) {
-    CLI::Option* opt = app_.add_option(flag, value, help)->capture_default_str();
-    params_.push_back({key_of(opt), opt, [&value](const Json& j) { value = j.get<T>(); },
-                       [&value]() { return Json(value); }});
-    return opt;
+    if constexpr (std::is_enum_v<T>) {
+      auto name = std::make_shared<std::string>(enum_name(value));
+      CLI::Option* opt = app_.add_option(flag, *name, help)->capture_default_str();
+      const std::string key = key_of(opt);
+      params_.push_back({key, opt, [name](const Json& j) { *name = j.get<std::string>(); },
+                         [&value]() { return Json(value); },
+                         [name, &value, flag]() { value = parse_enum<T>(*name, flag); }});
+      return opt;
+    } else {
+      CLI::Option* opt = app_.add_option(flag, value, help)->capture_default_str();
+      params_.push_back({key_of(opt), opt, [&value](const Json& j) { value = j.get<T>(); },
+                         [&value]() { return Json(value); }, nullptr});
+      return opt;
+    }
+  }
+
+  /// Binds every option of an Options struct (its for_each_option(), found by ADL).
+  template <class Options>
+  void options(Options& o) {
+    for_each_option(o, [this](const char* name, auto& value, const char* help) {
+      param(std::string("--") + name, value, help);
+    });
   }
 
   /// A required positional input file.
@@ -65,14 +92,17 @@ class StageApp {
     CLI::Option* option;
     std::function<void(const Json&)> from_json;
     std::function<Json()> to_json;
+    std::function<void()> finish;  ///< converts what was given (enum names); may throw
   };
   static std::string key_of(const CLI::Option* opt);
   int resolve_params();
+  Json params_json() const;
 
   std::string stage_;
   CLI::App app_;
   std::vector<Binding> params_;
-  std::string params_file_;
+  std::vector<std::string> params_files_;
+  bool print_params_ = false;
   StageRun run_;
 };
 

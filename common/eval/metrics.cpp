@@ -144,7 +144,7 @@ ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& o)
   if (al.same) {
     const Eigen::VectorXd ha = mean_curvature_half_density(a), hb = mean_curvature_half_density(b);
     m.willmore_difference = (ha - hb).squaredNorm();
-    m.relative_willmore = m.willmore_difference / ha.squaredNorm();
+    m.relative_willmore = relative_willmore(hb, ha);
   }
   m.area_log_std_a = log_area_std(face_areas(a));
   m.area_log_std_b = log_area_std(face_areas(b));

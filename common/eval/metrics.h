@@ -12,9 +12,16 @@
 namespace bonnet {
 
 struct EvalOptions {
-  int samples = 20000;  ///< about this many surface samples per mesh
+  int samples = 20000;
   int icp_iterations = 30;
 };
+
+/// The flags of EvalOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(EvalOptions& o, F&& f) {
+  f("samples", o.samples, "about this many surface samples per mesh");
+  f("icp-iterations", o.icp_iterations, "ICP iterations after the rotation search");
+}
 
 struct ShapeMetrics {
   bool same_connectivity = false;

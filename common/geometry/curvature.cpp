@@ -1,5 +1,7 @@
 #include "geometry/curvature.h"
 
+#include "core/errors.h"
+
 #include <cmath>
 
 namespace bonnet {
@@ -26,6 +28,17 @@ Eigen::VectorXd vertex_areas(const Mesh& mesh) {
   for (auto f : mesh.faces())
     for (auto v : mesh.fv_range(f)) a[v.idx()] += A[f.idx()] / 3.0;
   return a;
+}
+
+Eigen::VectorXd log_vertex_density(const Mesh& mesh) {
+  const Eigen::VectorXd a = vertex_areas(mesh);
+  Eigen::VectorXd log_density(a.size());
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (!(a[i] > 0))
+      throw InvalidInputError("zero vertex area at vertex " + std::to_string(i));
+    log_density[i] = -std::log(a[i]);
+  }
+  return log_density;
 }
 
 Eigen::RowVector3d area_weighted_centroid(const Mesh& mesh) {

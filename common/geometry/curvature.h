@@ -45,4 +45,14 @@ inline double willmore_energy(const Eigen::VectorXd& h) {
   return h.squaredNorm();
 }
 
+/// r.W / W = Σ (h_i − h*_i)² / Σ h*_i², the curvature error relative to the target's energy
+/// (the figure every reconstruction reports).
+inline double relative_willmore(const Eigen::VectorXd& h, const Eigen::VectorXd& target_h) {
+  return (h - target_h).squaredNorm() / target_h.squaredNorm();
+}
+
+/// log 𝔡_v = −log(vertex area), #V: the vertex density of the representation (𝔡 integrates
+/// to the vertex count). Throws InvalidInputError at a vertex of zero area.
+Eigen::VectorXd log_vertex_density(const Mesh& mesh);
+
 }  // namespace bonnet

@@ -15,6 +15,17 @@ double log_area_std(const Eigen::VectorXd& areas) {
   return std::sqrt((l - l.mean()).square().mean());
 }
 
+double min_corner_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
+  const Eigen::Vector3d p[3] = {a, b, c};
+  double worst = M_PI;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+    worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)));
+  }
+  return worst;
+}
+
 TriangleQuality triangle_quality(const Mesh& mesh) {
   TriangleQuality q;
   std::vector<double> mins;
@@ -24,12 +35,7 @@ TriangleQuality triangle_quality(const Mesh& mesh) {
     Eigen::Vector3d p[3];
     int k = 0;
     for (auto v : mesh.fv_range(f)) p[k++] = to_eigen(mesh.point(v));
-    double m = 180;
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d u = p[(i + 1) % 3] - p[i], w = p[(i + 2) % 3] - p[i];
-      const double ang = std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI;
-      m = std::min(m, ang);
-    }
+    const double m = min_corner_angle(p[0], p[1], p[2]) * 180.0 / M_PI;
     mins.push_back(m);
     q.min_angle_deg = std::min(q.min_angle_deg, m);
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Mesh quality figures reported in manifests (DESIGN.md §11).
+// Mesh quality figures reported in manifests (docs/design.md#metrics).
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,6 +18,16 @@ struct TriangleQuality {
 };
 
 TriangleQuality triangle_quality(const Mesh& mesh);
+
+/// Area of the triangle (a, b, c).
+inline double triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+/// Smallest corner angle of the triangle (a, b, c), in radians (atan2: exact near 0 and π).
+double min_corner_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c);
 
 /// Std of log(A_i / Ā) for areas A (the area-distortion measure used throughout).
 double log_area_std(const Eigen::VectorXd& areas);

@@ -13,21 +13,6 @@
 
 namespace bonnet {
 
-SampleMode parse_sample_mode(const std::string& name) {
-  if (name == "random") return SampleMode::kRandom;
-  if (name == "reconstruct") return SampleMode::kReconstruct;
-  if (name == "interpolate") return SampleMode::kInterpolate;
-  if (name == "encode") return SampleMode::kEncode;
-  throw InvalidInputError("unknown mode '" + name +
-                          "' (random, reconstruct, interpolate or encode)");
-}
-
-SamplePrior parse_sample_prior(const std::string& name) {
-  if (name == "standard") return SamplePrior::kStandard;
-  if (name == "fitted") return SamplePrior::kFitted;
-  throw InvalidInputError("unknown prior '" + name + "' (standard or fitted)");
-}
-
 namespace {
 
 struct Inputs {

@@ -65,18 +65,29 @@ VaeConfig vae_config_for(const Representation& grid, int latent);
 std::string describe_vae(const VaeConfig& config);
 
 struct TrainOptions {
-  int epochs = 30;
-  int batch = 16;
-  int latent = 0;  ///< 0: the domain's default (200 sphere, 100 disk)
+  int epochs = 40;
+  int batch = 4;
+  int latent = 0;
   double lr = 1e-3;
-  double kl_weight = 1.0;  ///< β
-  double val_split = 0.1;  ///< share of the shapes held out (at least one when > 0)
-  uint64_t seed = 0;
-  int threads = 0;      ///< LibTorch intra-op threads (0: its default)
+  double kl_weight = 1.0;
+  double val_split = 0.1;
+  uint64_t seed = 0;    ///< the stage's --seed
+  int threads = 0;      ///< LibTorch intra-op threads (0: its default; the stage's --threads)
   bool resume = false;  ///< continue from MODEL_DIR/checkpoint.pt when it exists
   bool quiet = false;
 };
 void to_json(nlohmann::json& j, const TrainOptions& o);
+
+/// The flags of TrainOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(TrainOptions& o, F&& f) {
+  f("epochs", o.epochs, "training epochs");
+  f("batch", o.batch, "shapes per batch (>= 2)");
+  f("latent", o.latent, "latent size (0: 200 on the sphere, 100 on the disk)");
+  f("lr", o.lr, "Adam learning rate");
+  f("kl-weight", o.kl_weight, "beta, the weight of the KL term");
+  f("val-split", o.val_split, "share of the shapes held out for validation (>= 1 when > 0)");
+}
 
 struct EpochRecord {
   int epoch = 0;  ///< 1-based
@@ -119,26 +130,37 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
                       const ModelFiles& files, const TrainOptions& options, const StageFile& stage);
 
 enum class SampleMode { kRandom, kReconstruct, kInterpolate, kEncode };
-/// "random" / "reconstruct" / "interpolate" / "encode"; throws InvalidInputError otherwise.
-SampleMode parse_sample_mode(const std::string& name);
+NLOHMANN_JSON_SERIALIZE_ENUM(SampleMode, {{SampleMode::kRandom, "random"},
+                                          {SampleMode::kReconstruct, "reconstruct"},
+                                          {SampleMode::kInterpolate, "interpolate"},
+                                          {SampleMode::kEncode, "encode"}})
 
 /// Where random codes come from: N(0, I), the VAE prior; or N(m, S), the mean and covariance
 /// of the training shapes' latent means (MODEL_DIR/latent.h5; "ex-post" density estimation).
 /// On small datasets the posteriors fill a low-dimensional part of the latent space far from
 /// the origin, and N(0, I) decodes to shapes near the mean; see docs/stages/sample.md.
 enum class SamplePrior { kStandard, kFitted };
-/// "standard" / "fitted"; throws InvalidInputError otherwise.
-SamplePrior parse_sample_prior(const std::string& name);
+NLOHMANN_JSON_SERIALIZE_ENUM(SamplePrior,
+                             {{SamplePrior::kStandard, "standard"}, {SamplePrior::kFitted, "fitted"}})
 
 struct SampleOptions {
   SampleMode mode = SampleMode::kRandom;
-  SamplePrior prior = SamplePrior::kStandard;  ///< random mode
-  int count = 8;                               ///< random: how many
-  std::vector<std::string> inputs;             ///< representation files or stacks
-  int steps = 5;  ///< interpolate: samples per edge (endpoints included)
-  uint64_t seed = 0;
-  int threads = 0;
+  SamplePrior prior = SamplePrior::kFitted;
+  int count = 8;
+  std::vector<std::string> inputs;  ///< representation files or stacks
+  int steps = 5;
+  uint64_t seed = 0;  ///< the stage's --seed
+  int threads = 0;    ///< the stage's --threads
 };
+
+/// The flags of SampleOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(SampleOptions& o, F&& f) {
+  f("mode", o.mode, "random | reconstruct | interpolate | encode");
+  f("count", o.count, "random: number of samples");
+  f("prior", o.prior, "random: fitted (Gaussian of the training codes) | standard (N(0, I))");
+  f("steps", o.steps, "interpolate: samples per edge, endpoints included");
+}
 
 struct Sample {
   std::string id;           ///< file stem, e.g. "random_003", "interp_0_2_3"

@@ -15,14 +15,29 @@
 namespace bonnet {
 
 struct ParameterizeOptions {
-  std::string domain = "auto";    ///< auto | sphere | disk
-  std::string method = "flash";   ///< sphere: flash | cmcf; disk: bff
-  std::string fallback = "cmcf";  ///< sphere: when flash fails (SolverError), try this (or "none")
+  std::string domain = "auto";
+  std::string method = "flash";
+  std::string fallback = "cmcf";
   SphereMapOptions sphere;
   DiskMapOptions disk;
-  int cmcf_steps = 40;     ///< cmcf: implicit steps
-  double cmcf_step = 0.1;  ///< cmcf: time step (surface normalized to area 4π)
+  int cmcf_steps = 40;
+  double cmcf_step = 0.1;
 };
+
+/// The flags of ParameterizeOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(ParameterizeOptions& o, F&& f) {
+  f("domain", o.domain, "auto | sphere | disk (auto: from the topology)");
+  f("method", o.method, "sphere: flash | cmcf; disk: bff");
+  f("fallback", o.fallback, "sphere: the method tried when flash fails (cmcf | none)");
+  f("correction-passes", o.sphere.correction_passes,
+    "flash: hemisphere re-solves after the punctured solve (alternating)");
+  f("overlap", o.sphere.overlap,
+    "flash: each re-solved cap is {s z > -overlap}, so the alternating corrections converge");
+  f("disk-iterations", o.disk.max_iterations, "bff: boundary-curvature fixed-point iterations");
+  f("cmcf-steps", o.cmcf_steps, "cmcf: implicit flow steps");
+  f("cmcf-step", o.cmcf_step, "cmcf: time step (surface normalized to area 4 pi)");
+}
 
 struct Parameterization {
   Domain domain = Domain::kSphere;
@@ -49,11 +64,21 @@ nlohmann::json to_json(const ConformalQuality& q);
 // ---- align ----------------------------------------------------------------------------
 
 struct AlignOptions {
-  std::string mode = "canonical";  ///< canonical | landmarks | none
-  std::string landmarks;           ///< landmarks JSON (mode landmarks)
-  std::string reference;           ///< aligned reference PLY with a face field "h" (optional)
+  std::string mode = "canonical";
+  std::string landmarks;
+  std::string reference;
   CenteringOptions centering;
 };
+
+/// The flags of AlignOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(AlignOptions& o, F&& f) {
+  f("mode", o.mode, "canonical | landmarks | none");
+  f("landmarks", o.landmarks, "landmarks: JSON file (schemas/landmarks.schema.json)");
+  f("reference", o.reference,
+    "canonical: aligned reference PLY (face field h) to register the rotation to");
+  f("tolerance", o.centering.tolerance, "canonical: stop centering when |mu| is below this");
+}
 
 /// Landmarks from JSON: {"vertices": [i, j, k]} or {"points": [[x, y, z], ...]} (points on
 /// the surface, snapped to the nearest surface vertex). See schemas/landmarks.schema.json.

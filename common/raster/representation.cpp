@@ -48,19 +48,15 @@ Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
   return out;
 }
 
-// log 𝔡 per vertex, 𝔡_v = 1 / (barycentric vertex area of the parameterization).
-Eigen::VectorXd log_vertex_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
+// log 𝔡 per vertex of the parameterization uv.
+Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
   Mesh domain = surface;
   set_vertex_matrix(domain, uv);
-  const Eigen::VectorXd a = vertex_areas(domain);
-  Eigen::VectorXd log_density(uv.rows());
-  for (Eigen::Index i = 0; i < uv.rows(); ++i) {
-    if (!(a[i] > 0))
-      throw InvalidInputError("rasterize: zero vertex area in the domain at vertex " +
-                              std::to_string(i));
-    log_density[i] = -std::log(a[i]);
+  try {
+    return log_vertex_density(domain);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(std::string("rasterize: the domain has a ") + e.what());
   }
-  return log_density;
 }
 
 // Normalized (sphere) or plain (disk) face barycentres of a parameterization.
@@ -102,7 +98,7 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
   }
   return {idw(face_points(surface, uv, sphere), mean_curvature_half_density(surface), grid_points,
               o.knn, o.idw_power),
-          idw(vert_pts, log_vertex_density(surface, uv), grid_points, o.knn, o.idw_power)};
+          idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
 }
 
 // Bilinear value of channel c of a [.., P, P] image at fractional grid position (x, y).
@@ -117,12 +113,6 @@ double bilinear(const float* img, int P, double x, double y) {
 }
 
 }  // namespace
-
-RasterChannels parse_raster_channels(const std::string& name) {
-  if (name == "curvature") return RasterChannels::kCurvature;
-  if (name == "coords") return RasterChannels::kCoords;
-  throw InvalidInputError("unknown channel set '" + name + "' (curvature or coords)");
-}
 
 std::vector<std::string> channel_names(RasterChannels channels) {
   if (channels == RasterChannels::kCoords) return {"x", "y", "z"};

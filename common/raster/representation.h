@@ -24,20 +24,34 @@ enum class RasterChannels {
   kCoords      ///< x, y, z of the surface (the paper's coordinate baseline; not invariant)
 };
 
-/// "curvature" / "coords"; throws InvalidInputError otherwise.
-RasterChannels parse_raster_channels(const std::string& name);
+NLOHMANN_JSON_SERIALIZE_ENUM(RasterChannels, {{RasterChannels::kCurvature, "curvature"},
+                                             {RasterChannels::kCoords, "coords"}})
+
 /// The channel names written to the `channels` attribute.
 std::vector<std::string> channel_names(RasterChannels channels);
 
 struct RasterOptions {
   RasterChannels channels = RasterChannels::kCurvature;
-  int level = 2;           ///< sphere: icosphere subdivision level L
-  int disk_size = 256;     ///< disk: grid size n ([2, n, n])
-  int patch = 32;          ///< sphere: patch resolution P
-  int knn = 8;             ///< samples per inverse-distance-weighted grid value
-  double idw_power = 6.0;  ///< weight = 1 / distance^power (6: close to the nearest sample,
-                           ///< which keeps the face-to-face variation of h; 2 halves W)
+  int level = 2;
+  int disk_size = 256;
+  int patch = 32;
+  int knn = 8;
+  // 6 stays close to the nearest sample, which keeps the face-to-face variation of h; 2
+  // halves W.
+  double idw_power = 6.0;
 };
+
+/// The flags of RasterOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(RasterOptions& o, F&& f) {
+  f("level", o.level, "sphere: icosphere subdivision level L");
+  f("patch", o.patch, "sphere: patch resolution P");
+  f("disk-size", o.disk_size, "disk: grid size n of the [C, n, n] tensor");
+  f("knn", o.knn, "nearest samples per inverse-distance-weighted grid value");
+  f("idw-power", o.idw_power, "inverse-distance weight = 1 / distance^power");
+  f("channels", o.channels,
+    "curvature (h, log density) | coords (x, y, z: the coordinate baseline)");
+}
 
 struct Representation {
   std::string domain = "sphere";
@@ -107,6 +121,18 @@ RepresentationStack read_representation_stack(const std::string& path);
 /// `/names` string dataset. Throws InvalidInputError if they disagree.
 /// Inputs of another domain than `domain` ("sphere", "disk"; empty = all must agree) are
 /// skipped and listed in `skipped`.
+struct StackOptions {
+  std::string names;
+  std::string domain;
+};
+
+/// The flags of StackOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(StackOptions& o, F&& f) {
+  f("names", o.names, "comma-separated names (empty: the file names without extension)");
+  f("domain", o.domain, "keep only the inputs of this domain: sphere | disk (empty: all, which must agree)");
+}
+
 void stack_representations(const std::vector<std::string>& inputs,
                            const std::vector<std::string>& names, const std::string& output,
                            const std::string& domain = "",

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
 #include "geometry/quaternion.h"
@@ -25,12 +26,6 @@ double log_ratio_std(const Eigen::VectorXd& A, const Eigen::VectorXd& target) {
 }
 
 }  // namespace
-
-CalibrationMode parse_calibration_mode(const std::string& name) {
-  if (name == "paper") return CalibrationMode::Paper;
-  if (name == "prescribed") return CalibrationMode::Prescribed;
-  throw InvalidInputError("unknown calibration mode '" + name + "' (paper | prescribed)");
-}
 
 SpMat calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u) {
   std::vector<Eigen::Triplet<double>> trips;
@@ -120,7 +115,7 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
     Eigen::VectorXd start = Eigen::VectorXd::Zero(4 * V), m(4 * V);
     Eigen::VectorXd phi;
     EigenPair s;
-    if (o.mode == CalibrationMode::Paper) {
+    if (o.mode == CalibrationMode::kPaper) {
       for (int i = 0; i < V; ++i) {
         start[4 * i] = 1;
         m.segment<4>(4 * i).setConstant(a[i]);
@@ -155,6 +150,17 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
   res.area_log_std_after = log_ratio_std(face_areas(mesh), target);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+nlohmann::json to_json(const AreaCalibrationResult& r, const AreaCalibrationOptions& options) {
+  return {{"mode", enum_name(options.mode)},
+          {"area_log_std_before", r.area_log_std_before},
+          {"area_log_std_after", r.area_log_std_after},
+          {"area_note", "std of log(A_i / A*_i), areas normalized to unit sum"},
+          {"eigenvalue", r.eigenvalue},
+          {"eigen_residual", r.eigen_residual},
+          {"inverse_iterations", r.inverse_iterations},
+          {"seconds", r.seconds}};
 }
 
 }  // namespace bonnet

@@ -1,5 +1,5 @@
 #pragma once
-// Area calibration (DESIGN.md §5; the paper's E_u after Chern et al. 2015): a vertex-based spin
+// Area calibration (docs/design.md#area-calibration; the paper's E_u after Chern et al. 2015): a vertex-based spin
 // transformation of the current surface f whose length scale |φ|² = e^u brings the vertex
 // areas to their targets, with u_v = ½ log(a*_v / a_v) (mean removed), a_v = ⅓ of the adjacent
 // face areas and a*_v = (faces at v)·Ā_F/3 for the equal-area target (or the given per-face
@@ -17,21 +17,31 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
+#include <nlohmann/json.hpp>
+
+#include "mesh/io.h"
 #include "mesh/mesh.h"
 
 namespace bonnet {
 
-enum class CalibrationMode { Paper, Prescribed };
-
-/// "paper" / "prescribed"; throws InvalidInputError otherwise.
-CalibrationMode parse_calibration_mode(const std::string& name);
+enum class CalibrationMode { kPaper, kPrescribed };
+NLOHMANN_JSON_SERIALIZE_ENUM(CalibrationMode, {{CalibrationMode::kPaper, "paper"},
+                                               {CalibrationMode::kPrescribed, "prescribed"}})
 
 struct AreaCalibrationOptions {
-  CalibrationMode mode = CalibrationMode::Prescribed;
-  int rounds = 1;  ///< calibrations applied one after the other
+  CalibrationMode mode = CalibrationMode::kPrescribed;
+  int rounds = 1;
   int max_inverse_iterations = 50;
   Eigen::VectorXd target_face_areas;  ///< #F (any scale) or empty for equal areas
 };
+
+/// The flags of AreaCalibrationOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(AreaCalibrationOptions& o, F&& f) {
+  f("mode", o.mode, "prescribed (scale imposed) | paper (smallest eigenvector of E_u)");
+  f("rounds", o.rounds, "calibrations applied one after the other");
+  f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per round");
+}
 
 struct AreaCalibrationResult {
   Eigen::MatrixXd vertices;                                ///< #V x 3
@@ -41,10 +51,32 @@ struct AreaCalibrationResult {
   double seconds = 0;
 };
 
+/// Where the target areas come from when not from the surface's own face field.
+struct CalibrationTargetFiles {
+  std::string target_areas;
+};
+
+/// The flags of CalibrationTargetFiles with their help: the one place they are described.
+template <class F>
+void for_each_option(CalibrationTargetFiles& o, F&& f) {
+  f("target-areas", o.target_areas,
+    "mesh whose face field target_area overrides the input's own (default: the input's "
+    "target_area, forwarded from cvt, else equal areas)");
+}
+
+/// The target face areas of `input` (face `fields`, `face_count` faces): the mesh
+/// `target_areas`' face field target_area when given, else the input's own, else empty
+/// (equal areas). Throws InvalidInputError naming the file.
+Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string& input,
+                                     size_t face_count, const std::string& target_areas);
+
 /// The E_u matrix K (4V x 4V) for log scale factors u (#V).
 Eigen::SparseMatrix<double> calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u);
 
 /// Throws InvalidInputError (sizes, non-positive targets), SolverError (eigen solve).
 AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibrationOptions& options);
+
+/// The manifest's figures.
+nlohmann::json to_json(const AreaCalibrationResult& r, const AreaCalibrationOptions& options);
 
 }  // namespace bonnet

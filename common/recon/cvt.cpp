@@ -10,6 +10,7 @@ extern "C" {
 }
 
 #include "core/errors.h"
+#include "geometry/quality.h"
 #include "mesh/primitives.h"
 
 namespace bonnet {
@@ -97,7 +98,7 @@ IntegrationGrid integration_grid(const Representation& rep, double m) {
   Eigen::VectorXd area(GF.rows());
   for (Eigen::Index f = 0; f < GF.rows(); ++f) {
     const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
-    area[f] = 0.5 * (b - a).cross(c - a).norm();
+    area[f] = triangle_area(a, b, c);
     Vec3 g = (a + b + c) / 3.0;
     centres.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
   }
@@ -224,13 +225,8 @@ Eigen::MatrixXi drop_boundary_slivers(const Eigen::MatrixXd& P, Eigen::MatrixXi 
         }
       }
       if (boundary_edges != 1 || on_boundary[apex] || touched[apex]) continue;
-      double worst = M_PI;
-      for (int k = 0; k < 3; ++k) {
-        const Vec3 p = P.row(T(f, k)), u = Vec3(P.row(T(f, (k + 1) % 3))) - p,
-                   w = Vec3(P.row(T(f, (k + 2) % 3))) - p;
-        worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)));
-      }
-      if (worst >= 15 * M_PI / 180) continue;
+      if (min_corner_angle(P.row(T(f, 0)), P.row(T(f, 1)), P.row(T(f, 2))) >= 15 * M_PI / 180)
+        continue;
       drop[f] = 1;
       touched[apex] = 1;  // one removal per new boundary vertex and round
       ++dropped;
@@ -352,13 +348,8 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
     const Vec3 a = P.row(T(f, 0)), b = P.row(T(f, 1)), c = P.row(T(f, 2));
     const Vec3 g = (a + b + c) / 3.0;
     fc.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
-    fa[f] = 0.5 * (b - a).cross(c - a).norm();
-    const Vec3 p[3] = {a, b, c};
-    double worst = M_PI;
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
-      worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)));
-    }
+    fa[f] = triangle_area(a, b, c);
+    const double worst = min_corner_angle(a, b, c);
     min_angle = std::min(min_angle, worst);
     good += worst >= 25 * M_PI / 180 ? 1 : 0;
   }

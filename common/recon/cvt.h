@@ -25,13 +25,23 @@
 namespace bonnet {
 
 struct CvtOptions {
-  int iterations = 10;           ///< Lloyd iteration cap
-  double tolerance = 1e-4;       ///< stop when the mean site move / mean spacing is below this
-  double density_scale = 1.0;    ///< m: multiplies the density, divides h by √m
-  uint64_t seed = 0;             ///< sampling seed
-  int64_t min_points = 100;      ///< fewer expected points -> InvalidInputError
-  int64_t max_points = 1000000;  ///< more expected points -> InvalidInputError
+  int iterations = 10;
+  double tolerance = 1e-4;
+  double density_scale = 1.0;
+  uint64_t seed = 0;  ///< sampling seed (the stage's --seed)
+  int64_t min_points = 100;
+  int64_t max_points = 1000000;
 };
+
+/// The flags of CvtOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(CvtOptions& o, F&& f) {
+  f("iterations", o.iterations, "Lloyd iteration cap");
+  f("tolerance", o.tolerance, "stop when the mean site move / mean spacing is below this");
+  f("density-scale", o.density_scale, "m: multiplies the density, divides h by sqrt(m)");
+  f("min-points", o.min_points, "fewer expected points is an invalid input");
+  f("max-points", o.max_points, "more expected points is an invalid input");
+}
 
 struct CvtResult {
   Mesh mesh;                    ///< on the unit sphere or in the unit disk (z = 0)

@@ -173,7 +173,7 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
   const Eigen::VectorXd A = face_areas(mesh);
   const Eigen::VectorXd h = mean_curvature_half_density(mesh);
   Eigen::MatrixXd edges;
-  if (o.op == SpinOperator::Face) {
+  if (o.op == SpinOperator::kFace) {
     const int F = static_cast<int>(mesh.n_faces());
     Eigen::VectorXd rho = t * (target_h - h).cwiseProduct(A.cwiseSqrt());
     rho -= (rho.sum() / A.sum()) * A;
@@ -226,12 +226,6 @@ Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi) 
   return target;
 }
 
-SpinOperator parse_spin_operator(const std::string& name) {
-  if (name == "face") return SpinOperator::Face;
-  if (name == "vertex") return SpinOperator::Vertex;
-  throw InvalidInputError("unknown operator '" + name + "' (face | vertex)");
-}
-
 Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& target) {
   const int n = static_cast<int>(mesh.n_vertices());
   const Eigen::VectorXd w = cotan_weights(mesh);
@@ -261,7 +255,7 @@ Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& 
 }
 
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
-  return (mean_curvature_half_density(mesh) - target_h).squaredNorm() / target_h.squaredNorm();
+  return relative_willmore(mean_curvature_half_density(mesh), target_h);
 }
 
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,

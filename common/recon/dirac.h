@@ -1,6 +1,6 @@
 #pragma once
 // Surface reconstruction by spin transformations that move a mesh's mean curvature
-// half-density h toward a target h*, in a few steps (DESIGN.md §4).
+// half-density h toward a target h*, in a few steps (docs/design.md#spin-flow).
 //
 // Face operator (default; Ye et al. 2018, regularized as in the paper): one quaternion φ_i per
 // face. For the half-edge e_ij of face i shared with face j, E_ij = 2H_ij + e_ij, and
@@ -24,27 +24,70 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
+#include "mesh/io.h"
 #include "mesh/mesh.h"
 
 namespace bonnet {
 
-enum class SpinOperator { Face, Vertex };
-
-/// "face" / "vertex"; throws InvalidInputError otherwise.
-SpinOperator parse_spin_operator(const std::string& name);
+enum class SpinOperator { kFace, kVertex };
+NLOHMANN_JSON_SERIALIZE_ENUM(SpinOperator,
+                             {{SpinOperator::kFace, "face"}, {SpinOperator::kVertex, "vertex"}})
 
 struct DiracOptions {
-  SpinOperator op = SpinOperator::Face;
-  int steps = 5;                    ///< at most this many accepted flow steps
-  double step_length = 0.5;         ///< t, the fraction of (h* − h) one step prescribes
-  int max_halvings = 2;             ///< retries with t/2 when a step raises r.W
-  double regularization = 0.25e-3;  ///< c / max|e| (paper's D_f convention; 1e-3 in Ye's 2·D_f)
-  int max_inverse_iterations = 50;  ///< per step
-  double eigen_tolerance = 1e-10;   ///< relative eigen-residual that ends the inverse iteration
-  double target_area = 0;           ///< rescale to this total area; 0 keeps the domain's area
-  bool undo_worse_steps = true;     ///< false: keep every step even if r.W rises (experiments)
+  SpinOperator op = SpinOperator::kFace;
+  int steps = 5;
+  double step_length = 0.5;
+  int max_halvings = 2;
+  double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
+  int max_inverse_iterations = 50;
+  double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration
+  double target_area = 0;          ///< rescale to this total area; 0 keeps the domain's area
+  bool undo_worse_steps = true;    ///< false: keep every step even if r.W rises (experiments)
 };
+
+/// The flags of DiracOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(DiracOptions& o, F&& f) {
+  f("operator", o.op, "face (the paper's, regularized) | vertex (Crane et al. 2011 baseline)");
+  f("steps", o.steps, "at most this many accepted flow steps");
+  f("step-length", o.step_length, "t, the fraction of (h* - h) one step prescribes");
+  f("max-halvings", o.max_halvings, "retries with t/2 when a step raises r.W");
+  f("regularization", o.regularization, "face operator: c / max|e|");
+  f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per step");
+  f("surface-area", o.target_area,
+    "total area of the result (0: the domain's face field target_area summed, else the "
+    "target surface's area, else the domain's)");
+}
+
+/// Where the target h comes from, besides the domain's own face field "h".
+struct DiracTargetFiles {
+  std::string target_h;
+  std::string target_surface;
+};
+
+/// The flags of DiracTargetFiles with their help: the one place they are described.
+template <class F>
+void for_each_option(DiracTargetFiles& o, F&& f) {
+  f("target-h", o.target_h, "PLY with the target as face field h (default: the domain's own)");
+  f("target-surface", o.target_surface,
+    "a surface with the domain's connectivity: its h (and its area) are the target");
+}
+
+/// The target of one reconstruction, resolved from the domain's fields and the files.
+struct DiracTarget {
+  Eigen::VectorXd h;            ///< #F
+  Eigen::VectorXd target_area;  ///< #F, the domain's face field target_area (cvt), or empty
+  double total_area = 0;        ///< its sum, else the target surface's area, else 0
+  std::vector<std::string> files;  ///< the files read besides the domain
+};
+
+/// Reads the target for `domain` (read from `domain_path` with its face `fields`). Throws
+/// InvalidInputError naming the file: face counts or connectivity differ, no h anywhere,
+/// non-finite values.
+DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
+                                 const std::string& domain_path, const DiracTargetFiles& files);
 
 struct DiracStepReport {
   double step_length = 0;        ///< t used
@@ -82,6 +125,13 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
 
 /// r.W / W between a mesh's half-density and a target.
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h);
+
+/// One progress line for a step.
+std::string describe(const DiracStepReport& step);
+
+/// The manifest's figures: the result, its steps, and `out` (the surface written).
+nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
+                       const Eigen::VectorXd& target_h, const Mesh& out);
 
 /// Positions from per-edge vectors (#E x 3, along halfedge 0 of each edge): the least-squares
 /// fit Σ w_e |x_b − x_a − ẽ_e|² with the mesh's cotan weights (clamped to a small positive

@@ -13,6 +13,7 @@
 #include "geometry/curvature.h"
 #include "geometry/quality.h"
 #include "geometry/triangle_tree.h"
+#include "mesh/topology.h"
 
 namespace bonnet {
 
@@ -664,7 +665,8 @@ class Remesher {
 
 }  // namespace
 
-Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgress& progress) {
+Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgress& progress,
+            const std::string& path) {
   if (options.target_vertices < 4)
     throw InvalidInputError("remesh: target vertex count must be at least 4");
   if (options.iterations < 0 || options.equalize_iterations < 0)
@@ -672,7 +674,15 @@ Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgres
   if (!(options.equalize_step > 0 && options.equalize_step <= 1))
     throw InvalidInputError("remesh: equalize_step must be in (0, 1]");
   Remesher r(input, options);
-  return r.run(progress);
+  Mesh out = r.run(progress);
+  // Every operation is meant to keep the topology; checked because a silent change would
+  // send a wrong-genus mesh down the pipeline.
+  const TopologyInfo before = topology(input), after = topology(out);
+  if (after.genus != before.genus || after.boundary_loops != before.boundary_loops)
+    throw SolverError(file_message(path, "remeshing changed the topology (" +
+                                             describe_topology(before) + " -> " +
+                                             describe_topology(after) + ")"));
+  return out;
 }
 
 }  // namespace bonnet

@@ -7,7 +7,7 @@
 // boundary). The target edge length adapts so the vertex count reaches the target, and a
 // final pass of single splits/collapses makes it exact. An area-equalization pass then moves
 // vertices tangentially so that triangle areas become nearly equal, which the area
-// calibration of the reconstruction assumes (DESIGN.md §5). Topology is preserved.
+// calibration of the reconstruction assumes (docs/design.md#area-calibration). Topology is preserved.
 #include <functional>
 #include <string>
 
@@ -16,25 +16,40 @@
 namespace bonnet {
 
 struct RemeshOptions {
-  int target_vertices = 5000;          ///< N, the vertex count to reach (exactly, when possible)
-  int iterations = 10;                 ///< split/collapse/flip/smooth rounds
-  int equalize_iterations = 40;        ///< area-equalization rounds after the isotropic rounds
-  double equalize_step = 0.5;          ///< relaxation of each equalization move, (0, 1]
-  bool project = true;                 ///< project vertices back onto the input surface
-  double hausdorff_tolerance = 0.004;  ///< input points farther than this (relative to the
-                                       ///< bounding-box diagonal) get a pinned vertex
-  int refine_rounds = 2;               ///< rounds of that pinning (0 disables)
-  double max_bend_degrees = 55;        ///< no operation creates a sharper bend between
-                                       ///< neighbouring faces, unless the input is as sharp
-                                       ///< there or the bend was already sharper
+  int target_vertices = 5000;
+  int iterations = 10;
+  int equalize_iterations = 40;
+  double equalize_step = 0.5;
+  bool project = true;  ///< project vertices back onto the input surface (not a flag)
+  double hausdorff_tolerance = 0.004;
+  int refine_rounds = 2;
+  double max_bend_degrees = 55;
 };
+
+/// The flags of RemeshOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(RemeshOptions& o, F&& f) {
+  f("target-vertices", o.target_vertices, "N, the vertex count to reach (exactly, when possible)");
+  f("iterations", o.iterations, "split/collapse/flip/smooth rounds");
+  f("equalize-iterations", o.equalize_iterations, "area-equalization rounds after those");
+  f("equalize-step", o.equalize_step, "relaxation of each equalization move, (0, 1]");
+  f("hausdorff-tolerance", o.hausdorff_tolerance,
+    "input points farther than this from the output (relative to the bounding-box diagonal) "
+    "get a pinned vertex");
+  f("refine-rounds", o.refine_rounds, "rounds of that pinning (0 disables)");
+  f("max-bend-degrees", o.max_bend_degrees,
+    "no operation creates a sharper bend between neighbouring faces, unless the input is as "
+    "sharp there or the bend was already sharper");
+}
 
 /// Progress callback: (round, total rounds).
 using RemeshProgress = std::function<void(int, int)>;
 
-/// Remeshes `input` (a validated manifold triangle mesh; boundaries allowed).
-/// Throws InvalidInputError if target_vertices < 4 or the options are out of range.
-Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgress& progress = {});
+/// Remeshes `input` (a validated manifold triangle mesh; boundaries allowed); the result has
+/// the input's genus and boundary count. Throws InvalidInputError if target_vertices < 4 or
+/// the options are out of range, SolverError (naming `path`) if the topology changed.
+Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgress& progress = {},
+            const std::string& path = "");
 
 }  // namespace bonnet
 

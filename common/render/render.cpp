@@ -55,21 +55,14 @@ Eigen::Vector3i Image::pixel(int x, int y) const {
   return {p[0], p[1], p[2]};
 }
 
-ColorBy parse_color_by(const std::string& name) {
-  if (name == "h") return ColorBy::H;
-  if (name == "density") return ColorBy::Density;
-  if (name == "none") return ColorBy::None;
-  throw InvalidInputError("unknown colouring '" + name + "' (h | density | none)");
-}
-
 Eigen::VectorXd face_colors(const Mesh& mesh, ColorBy color) {
-  if (color == ColorBy::H) return mean_curvature_half_density(mesh);
-  if (color == ColorBy::None) return {};
-  const Eigen::VectorXd a = vertex_areas(mesh);
+  if (color == ColorBy::kH) return mean_curvature_half_density(mesh);
+  if (color == ColorBy::kNone) return {};
+  const Eigen::VectorXd d = log_vertex_density(mesh);
   Eigen::VectorXd v(mesh.n_faces());
   for (auto f : mesh.faces()) {
     double s = 0;
-    for (auto w : mesh.fv_range(f)) s += -std::log(std::max(a[w.idx()], 1e-300));
+    for (auto w : mesh.fv_range(f)) s += d[w.idx()];
     v[f.idx()] = s / 3;
   }
   return v;
@@ -78,7 +71,7 @@ Eigen::VectorXd face_colors(const Mesh& mesh, ColorBy color) {
 double automatic_range(const Eigen::VectorXd& values, ColorBy color) {
   if (values.size() == 0) return 1;
   std::vector<double> x(values.data(), values.data() + values.size());
-  if (color == ColorBy::H)
+  if (color == ColorBy::kH)
     for (double& y : x) y = std::abs(y);
   std::sort(x.begin(), x.end());
   const double r = x[static_cast<size_t>(0.98 * (x.size() - 1))];
@@ -93,7 +86,7 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
   im.width = o.width;
   im.height = o.height;
   im.rgb.assign(3 * static_cast<size_t>(o.width) * o.height, 255);
-  const bool colored = o.color != ColorBy::None && values.size() == F.rows();
+  const bool colored = o.color != ColorBy::kNone && values.size() == F.rows();
   int bar = colored && o.color_bar ? std::max(70, o.width / 7) : 0;
   int text = o.caption.empty() ? 0 : std::max(16, o.height / 25);
   if (2 * bar > o.width) bar = 0;  // too small a picture for a colour bar or a caption
@@ -118,7 +111,7 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
   }
   const double range = colored ? (o.range > 0 ? o.range : automatic_range(values, o.color)) : 1;
   double vmin = 0, vmax = 1;
-  if (colored && o.color == ColorBy::Density) {
+  if (colored && o.color == ColorBy::kDensity) {
     std::vector<double> x(values.data(), values.data() + values.size());
     std::sort(x.begin(), x.end());
     vmin = x[static_cast<size_t>(0.02 * (x.size() - 1))];
@@ -136,7 +129,7 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
     Vec3 base(200, 200, 200);
     if (colored) {
       const double v = values[f];
-      base = o.color == ColorBy::H ? diverging(v / range) : sequential((v - vmin) / (vmax - vmin));
+      base = o.color == ColorBy::kH ? diverging(v / range) : sequential((v - vmin) / (vmax - vmin));
     }
     const Vec3 col = base * shade;
     const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
@@ -164,17 +157,17 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
     const int bx = W + bar / 6, bw = std::max(8, bar / 5), by0 = H / 5, by1 = H - H / 5;
     for (int y = by0; y <= by1; ++y) {
       const double t = 1 - static_cast<double>(y - by0) / (by1 - by0);  // 1 at the top
-      const Vec3 c = o.color == ColorBy::H ? diverging(2 * t - 1) : sequential(t);
+      const Vec3 c = o.color == ColorBy::kH ? diverging(2 * t - 1) : sequential(t);
       for (int x = bx; x < bx + bw; ++x) put(im, x, y, c);
     }
     const int ts = std::max(1, o.height / 400);
     const Eigen::Vector3i black(0, 0, 0);
-    const double top = o.color == ColorBy::H ? range : vmax;
-    const double bottom = o.color == ColorBy::H ? -range : vmin;
+    const double top = o.color == ColorBy::kH ? range : vmax;
+    const double bottom = o.color == ColorBy::kH ? -range : vmin;
     draw_text(im, bx + bw + 4, by0 - 3 * ts, label(top), ts, black);
     draw_text(im, bx + bw + 4, (by0 + by1) / 2 - 3 * ts, label(0.5 * (top + bottom)), ts, black);
     draw_text(im, bx + bw + 4, by1 - 3 * ts, label(bottom), ts, black);
-    draw_text(im, bx, by0 - 14 * ts, o.color == ColorBy::H ? "H" : "LOG D", ts, black);
+    draw_text(im, bx, by0 - 14 * ts, o.color == ColorBy::kH ? "H" : "LOG D", ts, black);
   }
   if (text > 0)
     draw_text(im, 8, H + (text - 7 * (text / 10)) / 2, o.caption, std::max(1, text / 10),

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "mesh/mesh.h"
 
@@ -20,20 +21,29 @@ struct Image {
   Eigen::Vector3i pixel(int x, int y) const;
 };
 
-enum class ColorBy { H, Density, None };
-
-/// "h" / "density" / "none"; throws InvalidInputError otherwise.
-ColorBy parse_color_by(const std::string& name);
+enum class ColorBy { kH, kDensity, kNone };
+NLOHMANN_JSON_SERIALIZE_ENUM(ColorBy, {{ColorBy::kH, "h"},
+                                       {ColorBy::kDensity, "density"},
+                                       {ColorBy::kNone, "none"}})
 
 struct RenderOptions {
   int width = 800, height = 800;
-  ColorBy color = ColorBy::H;
-  double range = 0;         ///< h: colours span [−range, range]; 0 = the 98th percentile of |h|
-  double azimuth_deg = 30;  ///< view direction about the y axis
+  ColorBy color = ColorBy::kH;
+  double range = 0;  ///< h: colours span [−range, range]; 0 = the 98th percentile of |h|
+  double azimuth_deg = 30;
   double elevation_deg = 20;
   bool color_bar = true;
   std::string caption;
 };
+
+/// The flags of RenderOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(RenderOptions& o, F&& f) {
+  f("color", o.color, "h | density | none");
+  f("azimuth", o.azimuth_deg, "view direction about the y axis (degrees)");
+  f("elevation", o.elevation_deg, "view elevation (degrees)");
+  f("range", o.range, "h colour range [-r, r] (0: the 98th percentile of |h|, shared by all)");
+}
 
 /// Per-face values the colouring uses: h (the mesh's own) or log(1 / vertex area) averaged
 /// per face. Empty for ColorBy::None.

@@ -28,9 +28,10 @@ case $work in /*) ;; *) work=$repo/$work ;; esac
 vars+=("WORK=$work")
 
 # The stages in DAG order: name and output pattern (relative to WORK).
-stages=(remesh:remesh/%.ply conformal-map:conformal/%.ply align:aligned/%.ply
-  rasterize:raster/%.h5 cvt:cvt/%.ply dirac-reconstruct:recon/%.ply
-  area-calibrate:final/%.ply evaluate:eval/%.json baseline:baseline/%.ply render:report/%.png)
+stages=(remesh:remesh/%.ply conformal-map:conformal-map/%.ply align:align/%.ply
+  rasterize:rasterize-to-icosphere/%.h5 cvt:cvt/%.ply dirac-reconstruct:dirac-reconstruct/%.ply
+  area-calibrate:area-calibrate/%.ply evaluate:evaluate/%.json
+  baseline:dirac-reconstruct-vertex/%.ply render:render/%.png)
 
 # Shared stamps (parameters, binaries) are refreshed here once, so concurrent tasks only ever
 # write their own shape's stamps.

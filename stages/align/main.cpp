@@ -16,11 +16,7 @@ int main(int argc, char** argv) {
   app.cli()
       .add_option("--surface", surface_path, "the remeshed surface it parameterizes")
       ->required();
-  app.param("--mode", opt.mode, "canonical | landmarks | none");
-  app.param("--landmarks", opt.landmarks, "landmarks JSON (schemas/landmarks.schema.json)");
-  app.param("--reference", opt.reference,
-            "canonical: aligned reference to register the rotation to");
-  app.param("--tolerance", opt.centering.tolerance, "canonical: stop when |mu| is below this");
+  app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {
     MeshChecks checks;

@@ -13,14 +13,7 @@ int main(int argc, char** argv) {
   std::string input;
   ParameterizeOptions opt;
   app.input("input", input, "remeshed surface (.ply .off .obj .stl)");
-  app.param("--domain", opt.domain, "auto | sphere | disk");
-  app.param("--method", opt.method, "sphere: flash | cmcf; disk: bff");
-  app.param("--fallback", opt.fallback, "sphere: method to try when flash fails (cmcf | none)");
-  app.param("--correction-passes", opt.sphere.correction_passes, "flash: hemisphere re-solves");
-  app.param("--overlap", opt.sphere.overlap, "flash: cap overlap of the re-solves");
-  app.param("--disk-iterations", opt.disk.max_iterations, "bff: boundary fixed-point iterations");
-  app.param("--cmcf-steps", opt.cmcf_steps, "cmcf: flow steps");
-  app.param("--cmcf-step", opt.cmcf_step, "cmcf: time step");
+  app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {
     const Mesh mesh = read_mesh(input);

@@ -14,12 +14,7 @@ int main(int argc, char** argv) {
   std::string input;
   CvtOptions opt;
   app.input("input", input, "representation (.h5) from rasterize-to-icosphere or sample");
-  app.param("--iterations", opt.iterations, "Lloyd iteration cap");
-  app.param("--tolerance", opt.tolerance, "stop when mean site move / spacing is below this");
-  app.param("--density-scale", opt.density_scale,
-            "m: multiplies the density, divides h by sqrt(m)");
-  app.param("--min-points", opt.min_points, "fewer expected points is an error");
-  app.param("--max-points", opt.max_points, "more expected points is an error");
+  app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {
     const Representation rep = read_representation(input);

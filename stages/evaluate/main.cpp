@@ -20,8 +20,7 @@ int main(int argc, char** argv) {
   app.input("reference", a_path, "reference mesh A (e.g. the remeshed input)");
   app.input("result", b_path, "reconstruction B");
   app.cli().add_flag("--json", json_only, "print the JSON to stdout even with -o");
-  app.param("--samples", opt.samples, "surface samples per mesh");
-  app.param("--icp-iterations", opt.icp_iterations, "ICP iterations after the rotation search");
+  app.options(opt);
   app.cli().get_option("--output")->required(false);
 
   return app.run(argc, argv, [&](StageRun& run) {

@@ -13,19 +13,11 @@ int main(int argc, char** argv) {
                "Rasterize h and log density onto the icosphere (or disk) grid");
   std::string surface_path, aligned_path;
   RasterOptions opt;
-  std::string channels = "curvature";
   app.input("surface", surface_path, "remeshed surface");
   app.input("aligned", aligned_path, "its aligned parameterization (same vertex order)");
-  app.param("--level", opt.level, "icosphere subdivision level L");
-  app.param("--patch", opt.patch, "patch resolution P");
-  app.param("--disk-size", opt.disk_size, "disk: grid size n of the [2, n, n] tensor");
-  app.param("--knn", opt.knn, "nearest samples per grid value");
-  app.param("--idw-power", opt.idw_power, "inverse-distance weight exponent");
-  app.param("--channels", channels,
-            "curvature (h, log density) or coords (x, y, z: the coordinate baseline)");
+  app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {
-    opt.channels = parse_raster_channels(channels);
     const Mesh surface = read_mesh(surface_path);
     MeshChecks loose;
     loose.reject_degenerate = false;  // parameterizations shrink protrusions to tiny triangles

@@ -1,27 +1,22 @@
 // bonnet-sample MODEL_DIR -o OUT_DIR --mode random|reconstruct|interpolate|encode
-//   [--count N] [--prior standard|fitted] [--inputs a.h5 b.h5 [c.h5]] [--steps K] [--seed S]
+//   [--count N] [--prior fitted|standard] [--inputs a.h5 b.h5 [c.h5]] [--steps K] [--seed S]
 // Runs a trained VAE (common/learn/vae.h). Samples are de-normalized tensors in the format of
-// raster/*.h5 (OUT_DIR/<id>.h5), so cvt -> dirac-reconstruct -> area-calibrate turn them into
-// meshes; encode writes OUT_DIR/latent.h5 and latent.csv. OUT_DIR/samples.json lists them.
+// rasterize-to-icosphere (OUT_DIR/<id>.h5), so cvt -> dirac-reconstruct -> area-calibrate turn
+// them into meshes; encode writes OUT_DIR/latent.h5 and latent.csv. OUT_DIR/samples.json lists
+// them.
 #include "cli/stage_app.h"
 #include "learn/vae.h"
 
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("sample", "Generate, reconstruct, interpolate or encode with a trained VAE");
-  std::string model_dir, mode = "random", prior = "standard";
+  std::string model_dir;
   SampleOptions opt;
   app.input("model", model_dir, "model directory of bonnet-train-vae");
-  app.param("--mode", mode, "random, reconstruct, interpolate or encode");
-  app.param("--count", opt.count, "random: number of samples");
-  app.param("--prior", prior,
-            "random: standard (N(0, I)) or fitted (Gaussian of the training codes)");
-  app.param("--steps", opt.steps, "interpolate: samples per edge, endpoints included");
+  app.options(opt);
   app.cli().add_option("--inputs", opt.inputs, "representation files or stacks");
 
   return app.run(argc, argv, [&](StageRun& run) {
-    opt.mode = parse_sample_mode(mode);
-    opt.prior = parse_sample_prior(prior);
     opt.seed = run.seed;
     opt.threads = run.threads;
     const ModelFiles files{model_dir};

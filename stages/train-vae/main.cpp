@@ -15,12 +15,7 @@ int main(int argc, char** argv) {
   TrainOptions opt;
   bool describe = false;
   app.input("input", input, "stacked tensors (.h5) from bonnet-stack");
-  app.param("--epochs", opt.epochs, "training epochs");
-  app.param("--batch", opt.batch, "shapes per batch (>= 2)");
-  app.param("--latent", opt.latent, "latent size (0: 200 sphere, 100 disk)");
-  app.param("--lr", opt.lr, "Adam learning rate");
-  app.param("--kl-weight", opt.kl_weight, "beta: weight of the KL term");
-  app.param("--val-split", opt.val_split, "share of shapes held out for validation");
+  app.options(opt);
   app.cli().add_flag("--resume", opt.resume, "continue from MODEL_DIR/checkpoint.pt");
   app.cli().add_flag("--describe", describe, "print the layers and their shapes, then exit");
   app.cli().get_option("--output")->required(false);  // checked below: --describe needs none

@@ -11,17 +11,17 @@ cp "$MESHES/hand.off" "$MESHES/mushroom.off" "$T/raw/"
 cp "$ROOT"/pipelines/params/*.json "$T/params/"
 echo '{"target_vertices": 800}' >"$T/params/remesh.json"
 run() { make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN" "$@" align 2>&1; }
-stages_run() { grep -E '^\[(remesh|conformal|aligned)\]' | sort | tr '\n' ' '; }
+stages_run() { grep -E '^\[(remesh|conformal-map|align)\]' | sed 's/ [0-9.]* s$//' | sort | tr '\n' ' '; }
 
 out=$(run -j2) || bad "first make failed: $out"
-[ -s "$T/work/aligned/hand.ply" ] && [ -s "$T/work/aligned/mushroom.ply" ] && ok || bad "outputs missing"
+[ -s "$T/work/align/hand.ply" ] && [ -s "$T/work/align/mushroom.ply" ] && ok || bad "outputs missing"
 
 [ -z "$(run | stages_run)" ] && ok || bad "second make not a no-op"
 
 # A deleted output is rebuilt; it comes back byte-identical, so nothing after it reruns.
-rm -f "$T/work/conformal/hand.ply" "$T/work/conformal/hand.ply.manifest.json"
+rm -f "$T/work/conformal-map/hand.ply" "$T/work/conformal-map/hand.ply.manifest.json"
 got=$(run | stages_run)
-[ "$got" = "[conformal] hand.ply " ] && ok || bad "deleted output: reran '$got'"
+[ "$got" = "[conformal-map] hand " ] && ok || bad "deleted output: reran '$got'"
 
 touch "$T/raw/hand.off"
 cp "$T/raw/mushroom.off" "$T/m.off" && cp "$T/m.off" "$T/raw/mushroom.off"
@@ -32,16 +32,16 @@ got=$(run | stages_run)
 # byte-identical (correction passes only concern the sphere) stops the rerun there.
 echo '{"domain": "auto", "method": "flash", "correction_passes": 3}' >"$T/params/conformal-map.json"
 got=$(run | stages_run)
-[ "$got" = "[aligned] hand.ply [conformal] hand.ply [conformal] mushroom.ply " ] && ok \
+[ "$got" = "[align] hand [conformal-map] hand [conformal-map] mushroom " ] && ok \
   || bad "conformal-map params change reran: '$got'"
 echo '{"mode": "none"}' >"$T/params/align.json"
 got=$(run | stages_run)
-[ "$got" = "[aligned] hand.ply [aligned] mushroom.ply " ] && ok || bad "align params change reran: '$got'"
+[ "$got" = "[align] hand [align] mushroom " ] && ok || bad "align params change reran: '$got'"
 
 # Same mesh, different bytes: remesh reruns, writes identical output, nothing downstream.
 echo "# a comment" >>"$T/raw/hand.off"
 got=$(run | stages_run)
-[ "$got" = "[remesh] hand.ply " ] && ok || bad "comment edit reran: '$got'"
+[ "$got" = "[remesh] hand " ] && ok || bad "comment edit reran: '$got'"
 
 # A real edit of one shape reruns only its chain.
 python3 - "$T/raw/hand.off" <<'PY'
@@ -52,7 +52,7 @@ x = lines[i].split(); x[0] = str(float(x[0]) + 1e-3); lines[i] = " ".join(x)
 open(p, "w").write("\n".join(lines))
 PY
 got=$(run | stages_run)
-[ "$got" = "[aligned] hand.ply [conformal] hand.ply [remesh] hand.ply " ] && ok || bad "edit reran: '$got'"
+[ "$got" = "[align] hand [conformal-map] hand [remesh] hand " ] && ok || bad "edit reran: '$got'"
 
 # SIGKILL in the middle of a stage: nothing half-written is taken as up to date, and the
 # next make finishes the job (and clears the stale temporary a kill during the write leaves).
@@ -68,7 +68,7 @@ wait $mk
 [ ! -e "$T/work/remesh/mushroom.ply" ] && ok || bad "killed stage left an output"
 echo "partial" >"$T/work/remesh/mushroom.ply.tmp.99999"
 run >/dev/null || bad "rerun after kill failed"
-[ -s "$T/work/remesh/mushroom.ply" ] && [ -s "$T/work/aligned/mushroom.ply" ] && ok || bad "not recovered"
+[ -s "$T/work/remesh/mushroom.ply" ] && [ -s "$T/work/align/mushroom.ply" ] && ok || bad "not recovered"
 ls "$T/work/remesh/"*.tmp.* >/dev/null 2>&1 && bad "stale temporary kept" || ok
 python3 - "$T/work/remesh/mushroom.ply" <<'PY' && ok || bad "manifest does not match output"
 import hashlib, json, sys
@@ -81,7 +81,7 @@ cp "$MESHES/elephant.off" "$T/raw/"
 run -k >"$T/log"; rc=$?
 [ "$rc" -ne 0 ] && ok || bad "failing shape did not fail make"
 grep -q "genus 3" "$T/log" && ok || bad "stage message not shown: $(tail -3 "$T/log")"
-[ ! -e "$T/work/conformal/elephant.ply" ] && [ -s "$T/work/remesh/elephant.ply" ] && ok || bad "elephant outputs"
+[ ! -e "$T/work/conformal-map/elephant.ply" ] && [ -s "$T/work/remesh/elephant.ply" ] && ok || bad "elephant outputs"
 make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" summary >"$T/summary" 2>&1
 [ $? -ne 0 ] && grep -q "elephant conformal-map: .*genus 3" "$T/summary" && ok || bad "summary: $(cat "$T/summary")"
 grep -qE "^hand +ok +ok +ok" "$T/summary" && ok || bad "summary rows: $(cat "$T/summary")"

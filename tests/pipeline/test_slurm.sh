@@ -36,16 +36,16 @@ grep -q "train: job .* (afterok: [0-9]" "$T/submit.out" && ok || bad "no train j
 grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
 wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"
 for m in hand bunny00 nefertiti; do
-  [ -f "$T/work/eval/$m.json" ] && [ -f "$T/work/report/$m.png" ] && ok || bad "$m: round trip outputs missing"
+  [ -f "$T/work/evaluate/$m.json" ] && [ -f "$T/work/render/$m.png" ] && ok || bad "$m: round trip outputs missing"
 done
 [ -f "$T/work/remesh/elephant.ply" ] && ok || bad "elephant remesh missing"
-[ -e "$T/work/conformal/elephant.ply" ] && bad "elephant conformal-map should have failed" || ok
+[ -e "$T/work/conformal-map/elephant.ply" ] && bad "elephant conformal-map should have failed" || ok
 ls "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "no per-task logs"
 grep -l "genus 3" "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok || bad "failure message not in the task log"
 # The report waits (afterok) on every array, so the failure keeps it from running.
 [ -e "$T/work/report/index.md" ] && bad "report ran despite a failed shape" || ok
 # So does training (elephant has no tensor).
-[ -e "$T/work/model/curvature/model.pt" ] && bad "train ran despite a failed shape" || ok
+[ -e "$T/work/train-vae/curvature/model.pt" ] && bad "train ran despite a failed shape" || ok
 
 # Resubmitting: only the failed shape is stale.
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit2.out" 2>&1
@@ -59,6 +59,6 @@ grep -q "everything is up to date" "$T/submit3.out" && ok || bad "third submit: 
 bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit4.out" 2>&1
 grep -q "train: job .* (afterok: none)" "$T/submit4.out" && ok || bad "fourth submit: $(cat "$T/submit4.out")"
 wait_idle 300 || bad "training jobs did not finish"
-[ -f "$T/work/model/curvature/model.pt" ] && [ -f "$T/work/report/samples-curvature.png" ] && ok ||
+[ -f "$T/work/train-vae/curvature/model.pt" ] && [ -f "$T/work/render/samples-curvature.png" ] && ok ||
   bad "train/generate jobs: $(cat "$T"/work/logs/slurm/train_*.out "$T"/work/logs/slurm/generate_*.out 2>&1 | tail -5)"
 report

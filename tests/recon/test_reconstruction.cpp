@@ -93,13 +93,13 @@ TEST_CASE("area calibration lowers the area distortion of a sheared sphere", "[r
     const Eigen::Vector3d p = to_eigen(m.point(v));
     m.set_point(v, to_openmesh((p + Eigen::Vector3d(0, 0, 0.6)).normalized()));
   }
-  for (const CalibrationMode mode : {CalibrationMode::Prescribed, CalibrationMode::Paper}) {
+  for (const CalibrationMode mode : {CalibrationMode::kPrescribed, CalibrationMode::kPaper}) {
     AreaCalibrationOptions o;
     o.mode = mode;
     const AreaCalibrationResult r = calibrate_areas(m, o);
     INFO("mode " << static_cast<int>(mode) << " before " << r.area_log_std_before << " after "
                  << r.area_log_std_after);
-    if (mode == CalibrationMode::Prescribed)
+    if (mode == CalibrationMode::kPrescribed)
       CHECK(r.area_log_std_after < 0.5 * r.area_log_std_before);
     CHECK(r.vertices.allFinite());
     CHECK(r.eigen_residual < 1e-6);
@@ -109,7 +109,7 @@ TEST_CASE("area calibration lowers the area distortion of a sheared sphere", "[r
 TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") {
   const Mesh m = ellipsoid(3);
   DiracOptions o;
-  o.op = SpinOperator::Vertex;
+  o.op = SpinOperator::kVertex;
   o.steps = 1;
   o.step_length = 1e-12;
   o.undo_worse_steps = false;
@@ -155,7 +155,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
     double rw[2], cd[2], compressed_share[2];
     for (int k = 0; k < 2; ++k) {
       DiracOptions o;
-      o.op = k == 0 ? SpinOperator::Face : SpinOperator::Vertex;
+      o.op = k == 0 ? SpinOperator::kFace : SpinOperator::kVertex;
       o.target_area = face_areas(surface).sum();
       const DiracResult r = dirac_reconstruct(domain, h, o);
       REQUIRE(r.vertices.allFinite());

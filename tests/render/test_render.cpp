@@ -5,6 +5,7 @@
 #include "../helpers.h"
 #include "core/errors.h"
 #include "mesh/primitives.h"
+#include "core/enum_names.h"
 #include "render/render.h"
 
 using namespace bonnet;
@@ -19,7 +20,7 @@ TEST_CASE("render: a sphere's silhouette is the fitted disk, shaded, no colour b
   const Mesh s = icosphere(4);
   RenderOptions o;
   o.width = o.height = 200;
-  o.color = ColorBy::None;
+  o.color = ColorBy::kNone;
   const Image im = render_mesh(vertex_matrix(s), face_matrix(s), {}, o);
   int inside = 0;
   for (int y = 0; y < im.height; ++y)
@@ -39,7 +40,7 @@ TEST_CASE("render: h colours: a convex ellipsoid is red only, with a colour bar"
   }
   RenderOptions o;
   o.width = o.height = 300;
-  const Eigen::VectorXd h = face_colors(m, ColorBy::H);
+  const Eigen::VectorXd h = face_colors(m, ColorBy::kH);
   CHECK(h.minCoeff() > 0);
   const Image im = render_mesh(vertex_matrix(m), face_matrix(m), h, o);
   int reddish = 0, bluish = 0;
@@ -71,12 +72,12 @@ TEST_CASE("render: contact sheet tiles pictures; bad sizes are rejected", "[rend
   o.width = 64;
   o.height = 48;
   o.caption = "a, b";
-  const Image a = render_mesh(vertex_matrix(s), face_matrix(s), face_colors(s, ColorBy::H), o);
+  const Image a = render_mesh(vertex_matrix(s), face_matrix(s), face_colors(s, ColorBy::kH), o);
   const Image sheet = contact_sheet({a, a, a}, 2);
   CHECK(sheet.width == 128);
   CHECK(sheet.height == 96);
   CHECK(sheet.pixel(70, 10) == a.pixel(6, 10));
   o.width = 4;
   CHECK_THROWS_AS(render_mesh(vertex_matrix(s), face_matrix(s), {}, o), InvalidInputError);
-  CHECK_THROWS_AS(parse_color_by("rainbow"), InvalidInputError);
+  CHECK_THROWS_AS(parse_enum<ColorBy>("rainbow", "--color"), InvalidInputError);
 }

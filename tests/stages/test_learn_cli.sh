@@ -93,7 +93,7 @@ set -- $names
 for i in 000 001 002; do
   "$BIN/bonnet-cvt" "$T/rand/random_$i.h5" -o "$T/g$i.cvt.ply" --quiet &&
     "$BIN/bonnet-dirac-reconstruct" "$T/g$i.cvt.ply" -o "$T/g$i.rec.ply" --quiet &&
-    "$BIN/bonnet-area-calibrate" "$T/g$i.rec.ply" --target-areas "$T/g$i.cvt.ply" -o "$T/g$i.ply" --quiet &&
+    "$BIN/bonnet-area-calibrate" "$T/g$i.rec.ply" -o "$T/g$i.ply" --quiet &&
     ok || bad "random_$i to a mesh"
 done
 python3 - "$T" <<'PY' && ok || bad "generated meshes"

@@ -16,7 +16,7 @@ MESHES=$2
 "$BIN/bonnet-cvt" "$T/hand.h5" -o "$T/cvt2.ply" --quiet
 cmp -s "$T/cvt.ply" "$T/cvt2.ply" && ok || bad "cvt not deterministic"
 "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" -o "$T/rec.ply" --quiet && ok || bad "dirac-reconstruct"
-"$BIN/bonnet-area-calibrate" "$T/rec.ply" --target-areas "$T/cvt.ply" -o "$T/final.ply" --quiet && ok || bad "area-calibrate"
+"$BIN/bonnet-area-calibrate" "$T/rec.ply" -o "$T/final.ply" --quiet && ok || bad "area-calibrate"
 "$BIN/bonnet-evaluate" "$T/hand.ply" "$T/final.ply" >"$T/eval.json" --quiet && ok || bad "evaluate"
 python3 - "$T" <<'PY' && ok || bad "round-trip figures"
 import json, sys
@@ -35,7 +35,7 @@ PY
 
 # Direct reconstruction from the parameterization with the surface's own h, both operators.
 for op in face vertex; do
-  "$BIN/bonnet-dirac-reconstruct" "$T/hand.a.ply" --target-h "$T/hand.ply" --operator $op -o "$T/$op.ply" --quiet && ok || bad "dirac $op"
+  "$BIN/bonnet-dirac-reconstruct" "$T/hand.a.ply" --target-surface "$T/hand.ply" --operator $op -o "$T/$op.ply" --quiet && ok || bad "dirac $op"
   "$BIN/bonnet-evaluate" "$T/hand.ply" "$T/$op.ply" -o "$T/$op.json" --quiet && ok || bad "evaluate $op"
 done
 python3 - "$T" <<'PY' && ok || bad "face operator beats the vertex baseline"
@@ -53,7 +53,7 @@ expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e4 -o "$T
 expect_exit 3 "empty.h5" "$BIN/bonnet-cvt" "$T/empty.h5" -o "$T/bad.ply"
 expect_exit 4 "did not converge" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --max-inverse-iterations 1 -o "$T/bad.ply"
 expect_exit 3 "no face field" "$BIN/bonnet-dirac-reconstruct" "$T/hand.ply" -o "$T/bad.ply"
-expect_exit 3 "faces" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --target-h "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "faces" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --target-surface "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "operator" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --operator edge -o "$T/bad.ply"
 expect_exit 3 "target_area" "$BIN/bonnet-area-calibrate" "$T/rec.ply" --target-areas "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "mode" "$BIN/bonnet-area-calibrate" "$T/rec.ply" --mode other -o "$T/bad.ply"

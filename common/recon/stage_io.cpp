@@ -1,0 +1,113 @@
+// The file side of dirac-reconstruct and area-calibrate: resolving the targets, the
+// manifest's figures.
+#include <sstream>
+
+#include "core/enum_names.h"
+#include "core/errors.h"
+#include "geometry/curvature.h"
+#include "mesh/topology.h"
+#include "recon/area_calibration.h"
+#include "recon/dirac.h"
+
+namespace bonnet {
+
+DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
+                                 const std::string& domain_path, const DiracTargetFiles& files) {
+  if (!files.target_h.empty() && !files.target_surface.empty())
+    throw InvalidInputError("give --target-h or --target-surface, not both");
+  const size_t F = domain.n_faces();
+  DiracTarget t;
+  if (const ScalarField* ta = fields.find_face("target_area")) {
+    t.target_area = ta->vector();
+    t.total_area = t.target_area.sum();
+  }
+  MeshChecks checks;
+  checks.reject_degenerate = false;  // conformal maps shrink protrusions to tiny triangles
+  const std::string& path = files.target_h.empty() ? files.target_surface : files.target_h;
+  if (!path.empty()) {
+    t.files.push_back(path);
+    MeshFields tf;
+    const Mesh target = read_mesh(path, &tf, checks);
+    if (target.n_faces() != F)
+      throw InvalidInputError(path + ": " + std::to_string(target.n_faces()) +
+                              " faces, the domain " + domain_path + " has " + std::to_string(F));
+    if (!files.target_h.empty()) {
+      const ScalarField* th = tf.find_face("h");
+      if (!th) throw InvalidInputError(path + ": no face field 'h'");
+      t.h = th->vector();
+    } else {
+      if (face_matrix(target) != face_matrix(domain))
+        throw InvalidInputError(path + ": connectivity differs from " + domain_path);
+      t.h = mean_curvature_half_density(target);
+      if (t.total_area <= 0) t.total_area = face_areas(target).sum();
+    }
+  } else if (const ScalarField* th = fields.find_face("h")) {
+    t.h = th->vector();
+  } else {
+    throw InvalidInputError(domain_path +
+                            ": no face field 'h' and no --target-h or --target-surface given");
+  }
+  if (!t.h.allFinite())
+    throw InvalidInputError(file_message(path.empty() ? domain_path : path,
+                                         "target h has non-finite values"));
+  return t;
+}
+
+Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string& input,
+                                     size_t face_count, const std::string& target_areas) {
+  if (target_areas.empty()) {
+    const ScalarField* ta = fields.find_face("target_area");
+    return ta ? ta->vector() : Eigen::VectorXd();
+  }
+  MeshChecks relaxed;
+  relaxed.reject_degenerate = false;
+  MeshFields tf;
+  read_mesh(target_areas, &tf, relaxed);
+  const ScalarField* ta = tf.find_face("target_area");
+  if (!ta) throw InvalidInputError(target_areas + ": no face field 'target_area'");
+  if (ta->values.size() != face_count)
+    throw InvalidInputError(target_areas + ": " + std::to_string(ta->values.size()) +
+                            " target areas, " + input + " has " + std::to_string(face_count) +
+                            " faces");
+  return ta->vector();
+}
+
+std::string describe(const DiracStepReport& s) {
+  std::ostringstream line;
+  line << "step t=" << s.step_length << ": r.W/W " << s.relative_willmore
+       << (s.accepted ? "" : " (worse, undone)") << ", " << s.inverse_iterations
+       << " inverse iterations, " << s.seconds << " s";
+  return line.str();
+}
+
+nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
+                       const Eigen::VectorXd& target_h, const Mesh& out) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& s : r.steps)
+    steps.push_back({{"step_length", s.step_length},
+                     {"relative_willmore", s.relative_willmore},
+                     {"eigenvalue", s.eigenvalue},
+                     {"eigen_residual", s.eigen_residual},
+                     {"inverse_iterations", s.inverse_iterations},
+                     {"accepted", s.accepted},
+                     {"seconds", s.seconds},
+                     {"assembly_seconds", s.assembly_seconds},
+                     {"factorization_seconds", s.factorization_seconds},
+                     {"solve_seconds", s.solve_seconds},
+                     {"poisson_seconds", s.poisson_seconds}});
+  return {{"operator", enum_name(options.op)},
+          {"willmore_target", target_h.squaredNorm()},
+          {"relative_willmore_initial", r.initial_relative_willmore},
+          {"relative_willmore", r.final_relative_willmore},
+          {"relative_willmore_note", "r.W/W = sum_i (h_i - h*_i)^2 / sum_i h*_i^2, per face"},
+          {"compressed_face_fraction", r.compressed_face_fraction},
+          {"compressed_relative_willmore", r.compressed_relative_willmore},
+          {"min_domain_area_ratio", r.min_domain_area_ratio},
+          {"compressed_note",
+           "faces whose domain area is under 1% of the mean (conformally compressed limbs) and "
+           "their part of the final r.W/W"},
+          {"surface_area", face_areas(out).sum()},
+          {"steps", steps}};
+}
+
+}  // namespace bonnet

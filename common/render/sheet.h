@@ -1,0 +1,38 @@
+#pragma once
+// The `render` stage's job: meshes read from files, optionally aligned to a reference, drawn
+// with one colour range and tiled into a contact sheet with captions.
+#include <string>
+#include <vector>
+
+#include "render/render.h"
+
+namespace bonnet {
+
+struct SheetOptions {
+  RenderOptions view;
+  std::string size = "400x400";
+  std::string captions;
+  int columns = 0;
+  std::string align_to;
+};
+
+/// The flags of SheetOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(SheetOptions& o, F&& f) {
+  for_each_option(o.view, f);
+  f("size", o.size, "WIDTHxHEIGHT of each picture");
+  f("captions", o.captions, "comma-separated captions, one per mesh");
+  f("columns", o.columns, "contact sheet columns (0: all in one row)");
+  f("align-to", o.align_to, "reference mesh every input is rigidly aligned to first");
+}
+
+struct Sheet {
+  Image image;
+  double range = 0;                 ///< the h colour range used (shared by all pictures)
+  std::vector<std::string> inputs;  ///< every file read
+};
+
+/// Renders the meshes at `paths`. Throws InvalidInputError (bad size, unreadable meshes).
+Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& options);
+
+}  // namespace bonnet

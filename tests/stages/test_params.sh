@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# One source per option: for every stage, --help, pipelines/params/<stage>.json and the
+# manifest's "params" list the same options with the same defaults. Each stage runs once on
+# small real inputs (the hand, 400 vertices), with its pipeline params file, and its manifest
+# must equal --print-params given the same arguments.
+# usage: test_params.sh REPO_ROOT BIN_DIR MESH_DIR
+set -u
+ROOT=$1 BIN=$2 MESHES=$3
+. "$(dirname "$0")/lib.sh"
+P=$ROOT/pipelines/params
+
+# The command of each stage (inputs and outputs; the parameters come from its params file).
+declare -A CMD=(
+  [remesh]="$MESHES/hand.off -o $T/r.ply --target-vertices 400"
+  [conformal-map]="$T/r.ply -o $T/c.ply"
+  [align]="$T/c.ply --surface $T/r.ply -o $T/a.ply"
+  [rasterize-to-icosphere]="$T/r.ply $T/a.ply -o $T/x.h5"
+  [cvt]="$T/x.h5 -o $T/v.ply"
+  [dirac-reconstruct]="$T/v.ply -o $T/d.ply --steps 1"
+  [area-calibrate]="$T/d.ply -o $T/f.ply"
+  [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
+  [render]="$T/f.ply -o $T/p.png --size 64x64"
+  [stack]="$T/x.h5 $T/x.h5 --names a,b -o $T/s.h5"
+  [train-vae]="$T/s.h5 -o $T/m --epochs 1 --batch 2 --val-split 0"
+  [sample]="$T/m -o $T/g --count 2"
+)
+ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
+  evaluate render stack train-vae sample"
+# Flags of --help that are not parameters: common ones and a few stage switches.
+NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe"
+
+for s in $ORDER; do
+  exe=$BIN/bonnet-$s
+  [ -x "$exe" ] || { echo "skip $s: $exe not built"; continue; }
+  [ -f "$P/$s.json" ] && ok || { bad "$s: no pipelines/params/$s.json"; continue; }
+  # shellcheck disable=SC2086
+  $exe ${CMD[$s]} --params "$P/$s.json" --quiet || { bad "$s: run failed"; continue; }
+  $exe ${CMD[$s]} --params "$P/$s.json" --print-params >"$T/$s.given.json" || bad "$s: --print-params"
+  $exe --print-params >"$T/$s.defaults.json" || bad "$s: --print-params (defaults)"
+  $exe --help >"$T/$s.help" || bad "$s: --help"
+  out=$(echo ${CMD[$s]} | sed -E 's/.*-o ([^ ]+).*/\1/')
+  manifest=$out.manifest.json
+  [ -d "$out" ] && manifest=$(ls "$out"/*.manifest.json | grep -E "model.pt|samples.json" | head -1)
+  python3 - "$s" "$P/$s.json" "$T/$s.defaults.json" "$T/$s.given.json" "$manifest" "$T/$s.help" \
+    "$NOT_PARAMS" <<'PY' && ok || bad "$s: options disagree"
+import json, re, sys
+stage, pipeline, defaults, given, manifest, helpfile, not_params = sys.argv[1:]
+pipe, dflt, gvn = (json.load(open(p)) for p in (pipeline, defaults, given))
+man = json.load(open(manifest))["params"]
+errors = []
+if pipe != dflt:
+    errors.append("pipelines/params differs from the defaults: %s vs %s" % (pipe, dflt))
+if man != gvn:
+    errors.append("manifest params %s != --print-params %s" % (man, gvn))
+# --help: "  --flag TYPE=default   help" (the default is left out for empty strings)
+helps = {}
+for line in open(helpfile):
+    m = re.match(r"\s+(?:-\w,)?--([a-z0-9-]+)(?:\s+([A-Z]+)(?:=(\S+))?)?", line)
+    if m:
+        helps[m.group(1).replace("-", "_")] = m.group(3)
+skip = set(n.replace("-", "_") for n in not_params.split())
+for key in set(helps) - skip - set(dflt):
+    errors.append("--%s is in --help but not a parameter" % key)
+for key, value in dflt.items():
+    if key not in helps:
+        errors.append("parameter %s is not in --help" % key)
+        continue
+    shown = helps[key]
+    if isinstance(value, str):
+        ok = (shown or "") == value
+    elif isinstance(value, bool):
+        ok = shown in ("true", "false", "1", "0") and (shown in ("true", "1")) == value
+    else:
+        ok = shown is not None and float(shown) == float(value)
+    if not ok:
+        errors.append("--%s: --help shows %r, the default is %r" % (key, shown, value))
+if errors:
+    print(stage + ": " + "; ".join(errors))
+    sys.exit(1)
+PY
+done
+
+# FULL=1's overlay holds only keys that differ from the base files.
+for f in "$ROOT"/pipelines/params-full/*.json; do
+  python3 - "$f" "$P/$(basename "$f")" <<'PY' && ok || bad "$(basename "$f"): overlay repeats the base"
+import json, sys
+over, base = (json.load(open(p)) for p in sys.argv[1:])
+assert all(k in base and base[k] != v for k, v in over.items()), (over, base)
+PY
+done
+report
