@@ -5,10 +5,9 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config git
-  libopenmesh-dev           # mesh data structure and OFF/OBJ/PLY/STL I/O
+  libopenmesh-dev           # half-edge mesh structure (file readers are our own)
   libeigen3-dev             # dense/sparse linear algebra
   libsuitesparse-dev        # CHOLMOD supernodal Cholesky
-  libarpack2-dev            # shift-invert eigen solves
   libopenblas0-pthread libopenblas-dev  # fast BLAS for CHOLMOD and LibTorch
   libtorch-dev              # VAE (CPU)
   libhdf5-dev hdf5-tools    # tensors; h5ls/h5dump to inspect them

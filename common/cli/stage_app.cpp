@@ -80,8 +80,8 @@ int StageApp::resolve_params() {
       for (const auto& p : params_)
         if (p.key == key) b = &p;
       if (!b) {
-        std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(),
-                     path.c_str(), it.key().c_str());
+        std::fprintf(stderr, "%s: error: %s: unknown parameter '%s'\n", prog.c_str(), path.c_str(),
+                     it.key().c_str());
         return kExitUsage;
       }
       if (b->option->count() > 0) continue;  // the flag wins

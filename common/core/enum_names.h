@@ -21,8 +21,7 @@ std::string enum_name(E value) {
 template <class E>
 E parse_enum(const std::string& name, const std::string& what) {
   const E value = nlohmann::json(name).template get<E>();
-  if (enum_name(value) != name)
-    throw InvalidInputError(what + ": unknown value '" + name + "'");
+  if (enum_name(value) != name) throw InvalidInputError(what + ": unknown value '" + name + "'");
   return value;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Reconstruction metrics (DESIGN.md §11), always after alignment: both shapes are centred
+// Reconstruction metrics (docs/design.md#metrics), always after alignment: both shapes are centred
 // (area-weighted), B is scaled to A's RMS radius, and B is rotated onto A — by Procrustes on
 // the vertices when the connectivity matches, otherwise by the best of the 24 axis-aligned
 // rotations between the PCA frames followed by ICP. No reflections: a mirrored result is an

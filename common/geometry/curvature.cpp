@@ -34,8 +34,7 @@ Eigen::VectorXd log_vertex_density(const Mesh& mesh) {
   const Eigen::VectorXd a = vertex_areas(mesh);
   Eigen::VectorXd log_density(a.size());
   for (Eigen::Index i = 0; i < a.size(); ++i) {
-    if (!(a[i] > 0))
-      throw InvalidInputError("zero vertex area at vertex " + std::to_string(i));
+    if (!(a[i] > 0)) throw InvalidInputError("zero vertex area at vertex " + std::to_string(i));
     log_density[i] = -std::log(a[i]);
   }
   return log_density;

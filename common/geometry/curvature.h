@@ -1,5 +1,5 @@
 #pragma once
-// Discrete curvature quantities of DESIGN.md §3 (face based, Ye et al. 2018).
+// Discrete curvature quantities of docs/design.md#curvature (face based, Ye et al. 2018).
 //
 // Conventions: faces are counter-clockwise seen from outside (outward normals). The bending
 // angle θ_e of an interior edge is the signed angle between the two face normals, positive

@@ -1,5 +1,6 @@
 #pragma once
-// Quaternions q = a + bi + cj + dk (DESIGN.md §2). Vectors of R³ are imaginary quaternions.
+// Quaternions q = a + bi + cj + dk (docs/design.md#quaternions). Vectors of R³ are imaginary
+// quaternions.
 #include <cmath>
 
 #include <Eigen/Core>

@@ -140,8 +140,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SampleMode, {{SampleMode::kRandom, "random"},
 /// On small datasets the posteriors fill a low-dimensional part of the latent space far from
 /// the origin, and N(0, I) decodes to shapes near the mean; see docs/stages/sample.md.
 enum class SamplePrior { kStandard, kFitted };
-NLOHMANN_JSON_SERIALIZE_ENUM(SamplePrior,
-                             {{SamplePrior::kStandard, "standard"}, {SamplePrior::kFitted, "fitted"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(SamplePrior, {{SamplePrior::kStandard, "standard"},
+                                           {SamplePrior::kFitted, "fitted"}})
 
 struct SampleOptions {
   SampleMode mode = SampleMode::kRandom;

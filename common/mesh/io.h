@@ -50,8 +50,9 @@ struct PolygonSoup {
   MeshFields fields;  ///< only PLY carries fields; face fields follow fan triangulation
 };
 
-/// Reads OFF/OBJ/PLY/STL by extension. Throws InvalidInputError (empty, truncated, unparsable,
-/// bad index) or IOError (cannot open). Does not check geometry; see validate_soup().
+/// Reads OFF/OBJ/PLY/STL by extension. Throws InvalidInputError naming the file (missing or
+/// unreadable, empty, truncated, unparsable, bad index). Checks no geometry or topology:
+/// read_mesh() in mesh/topology.h builds the mesh from the soup and checks it.
 PolygonSoup read_polygon_soup(const std::string& path);
 
 /// Writes a binary PLY directly at `path` (use StagedOutputs for the write-then-rename rule).

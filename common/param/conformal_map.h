@@ -1,5 +1,5 @@
 #pragma once
-// Conformal parameterizations onto the canonical domains (DESIGN.md §6).
+// Conformal parameterizations onto the canonical domains (docs/design.md#conformal-maps).
 //
 // Sphere (closed, genus 0): a FLASH-style map (Choi, Lam, Lui 2015). One cotan-Laplace solve
 // with a puncture triangle fixed to its own (mirrored) shape maps the mesh into the plane;

@@ -1,5 +1,5 @@
 #pragma once
-// Möbius normalization of parameterizations (DESIGN.md §6, the paper's "alignment"):
+// Möbius normalization of parameterizations (docs/design.md#alignment, the paper's "alignment"):
 // conformal maps to the sphere / disk are unique only up to the domain's Möbius group.
 #include <array>
 

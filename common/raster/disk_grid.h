@@ -1,5 +1,5 @@
 #pragma once
-// The fixed disk domain of the representation (DESIGN.md §7): an n x n grid on the square
+// The fixed disk domain of the representation (docs/design.md#grids): an n x n grid on the square
 // [−1, 1]², carried onto the unit disk by the Schwarz–Christoffel conformal map of the square
 // onto the disk. The map is computed numerically, once per process, as the discrete conformal
 // map (boundary-first flattening to a circle, common/param) of the triangulated grid itself,

@@ -1,6 +1,6 @@
 #pragma once
-// The fixed spherical domain of the representation (DESIGN.md §7): a level-L icosphere whose
-// faces carry P x P tangent-plane patches.
+// The fixed spherical domain of the representation (docs/design.md#grids): a level-L icosphere
+// whose faces carry P x P tangent-plane patches.
 //
 // Numbering: the 20 icosahedron faces are 0..19; the 4 children of level-(k−1) face q are
 // 4q..4q+3 at level k (corner children for corners 0, 1, 2, then the middle one), so merging

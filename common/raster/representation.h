@@ -1,6 +1,6 @@
 #pragma once
-// The representation tensor (DESIGN.md §1, §7): mean curvature half-density h and log vertex
-// density log 𝔡 of a shape, resampled on the fixed icosphere grid.
+// The representation tensor (docs/design.md#representation, #grids): mean curvature half-density h
+// and log vertex density log 𝔡 of a shape, resampled on the fixed icosphere grid.
 //
 // Sphere: float32 [F0·4^L, 2, P, P] (default L = 2, P = 32: [320, 2, 32, 32]); channel 0 = h,
 // channel 1 = log 𝔡 with 𝔡_v = 1 / (vertex area of the aligned sphere mesh), so ∫ 𝔡 dA over
@@ -25,7 +25,7 @@ enum class RasterChannels {
 };
 
 NLOHMANN_JSON_SERIALIZE_ENUM(RasterChannels, {{RasterChannels::kCurvature, "curvature"},
-                                             {RasterChannels::kCoords, "coords"}})
+                                              {RasterChannels::kCoords, "coords"}})
 
 /// The channel names written to the `channels` attribute.
 std::vector<std::string> channel_names(RasterChannels channels);
@@ -95,8 +95,8 @@ Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& po
 /// lookup_sphere or lookup_disk by rep.domain.
 Eigen::MatrixXd lookup(const Representation& rep, const Eigen::MatrixXd& points);
 
-/// Writes `/representation` with the attributes of DESIGN.md §1 (domain, level, patch,
-/// patch_half_width, channels, vertex_count, surface_area, provenance JSON).
+/// Writes `/representation` with the attributes of docs/design.md#representation (domain, level,
+/// patch, patch_half_width, channels, vertex_count, surface_area, provenance JSON).
 void write_representation(const std::string& path, const Representation& rep);
 
 /// Reads and validates a representation file: shape consistent with its attributes, finite
@@ -130,7 +130,8 @@ struct StackOptions {
 template <class F>
 void for_each_option(StackOptions& o, F&& f) {
   f("names", o.names, "comma-separated names (empty: the file names without extension)");
-  f("domain", o.domain, "keep only the inputs of this domain: sphere | disk (empty: all, which must agree)");
+  f("domain", o.domain,
+    "keep only the inputs of this domain: sphere | disk (empty: all, which must agree)");
 }
 
 void stack_representations(const std::vector<std::string>& inputs,

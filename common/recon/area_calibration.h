@@ -1,11 +1,11 @@
 #pragma once
-// Area calibration (docs/design.md#area-calibration; the paper's E_u after Chern et al. 2015): a vertex-based spin
-// transformation of the current surface f whose length scale |φ|² = e^u brings the vertex
-// areas to their targets, with u_v = ½ log(a*_v / a_v) (mean removed), a_v = ⅓ of the adjacent
-// face areas and a*_v = (faces at v)·Ā_F/3 for the equal-area target (or the given per-face
-// target areas). The energy E_u = ∫ |dφ + ½ G df φ|², G = grad u per triangle, is assembled per
-// triangle in an orthonormal tangent frame and integrated exactly by the edge-midpoint rule
-// into a symmetric PSD 4V x 4V matrix K.
+// Area calibration (docs/design.md#area-calibration; the paper's E_u after Chern et al. 2015): a
+// vertex-based spin transformation of the current surface f whose length scale |φ|² = e^u brings
+// the vertex areas to their targets, with u_v = ½ log(a*_v / a_v) (mean removed), a_v = ⅓ of the
+// adjacent face areas and a*_v = (faces at v)·Ā_F/3 for the equal-area target (or the given
+// per-face target areas). The energy E_u = ∫ |dφ + ½ G df φ|², G = grad u per triangle, is
+// assembled per triangle in an orthonormal tangent frame and integrated exactly by the
+// edge-midpoint rule into a symmetric PSD 4V x 4V matrix K.
 //   paper:      φ = the smallest eigenvector of K φ = λ M φ, M = lumped vertex areas ⊗ I₄.
 //   prescribed: φ = e^{u/2} ψ with ψ the smallest eigenvector of
 //               diag(e^{u/2}) K diag(e^{u/2}) ψ = λ diag(a_v e^{u_v}) ψ, normalized to unit

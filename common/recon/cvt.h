@@ -1,6 +1,6 @@
 #pragma once
 // Domain meshes from a representation by density-weighted centroidal Voronoi tessellation
-// (the `cvt` stage; DESIGN.md §8, paper appendix "CVT").
+// (the `cvt` stage; docs/design.md#cvt, paper appendix "CVT").
 //
 // Points are sampled with n_i = m·𝔡_i·Ã_i per face of a fine integration mesh of the domain
 // (icosphere level 5 on the sphere, a 96-ring disk), then moved by density-weighted Lloyd

@@ -77,9 +77,9 @@ void for_each_option(DiracTargetFiles& o, F&& f) {
 
 /// The target of one reconstruction, resolved from the domain's fields and the files.
 struct DiracTarget {
-  Eigen::VectorXd h;            ///< #F
-  Eigen::VectorXd target_area;  ///< #F, the domain's face field target_area (cvt), or empty
-  double total_area = 0;        ///< its sum, else the target surface's area, else 0
+  Eigen::VectorXd h;               ///< #F
+  Eigen::VectorXd target_area;     ///< #F, the domain's face field target_area (cvt), or empty
+  double total_area = 0;           ///< its sum, else the target surface's area, else 0
   std::vector<std::string> files;  ///< the files read besides the domain
 };
 

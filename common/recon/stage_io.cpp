@@ -48,8 +48,8 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
                             ": no face field 'h' and no --target-h or --target-surface given");
   }
   if (!t.h.allFinite())
-    throw InvalidInputError(file_message(path.empty() ? domain_path : path,
-                                         "target h has non-finite values"));
+    throw InvalidInputError(
+        file_message(path.empty() ? domain_path : path, "target h has non-finite values"));
   return t;
 }
 

@@ -7,7 +7,8 @@
 // boundary). The target edge length adapts so the vertex count reaches the target, and a
 // final pass of single splits/collapses makes it exact. An area-equalization pass then moves
 // vertices tangentially so that triangle areas become nearly equal, which the area
-// calibration of the reconstruction assumes (docs/design.md#area-calibration). Topology is preserved.
+// calibration of the reconstruction assumes (docs/design.md#area-calibration). Topology is
+// preserved.
 #include <functional>
 #include <string>
 

@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
     for (const auto& f : target.files) run.add_input(f);
     if (opt.target_area <= 0) opt.target_area = target.total_area;
 
-    const DiracResult r = dirac_reconstruct(domain, target.h, opt,
-                                            [](const DiracStepReport& s) { Log::info(describe(s)); });
+    const DiracResult r = dirac_reconstruct(
+        domain, target.h, opt, [](const DiracStepReport& s) { Log::info(describe(s)); });
     if (!r.vertices.allFinite()) throw SolverError("dirac: non-finite vertex positions");
     const Mesh out = mesh_from_matrices(r.vertices, face_matrix(domain));
     MeshFields of;

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     Log::info(input + ": " + std::to_string(mesh.n_vertices()) + " vertices, " +
               describe_topology(topology(mesh)));
     Progress progress("remeshing", opt.iterations + opt.equalize_iterations + 1, true);
-    const Mesh out = remesh(mesh, opt, [&](int i, int) { progress.update(i); }, input);
+    const Mesh out = remesh(
+        mesh, opt, [&](int i, int) { progress.update(i); }, input);
     progress.finish();
     write_ply(run.outputs.stage(run.output), out);
     run.manifest.quality = to_json(evaluate_remesh(mesh, out));

@@ -81,6 +81,16 @@ cp "$MESHES/elephant.off" "$T/raw/"
 run -k >"$T/log"; rc=$?
 [ "$rc" -ne 0 ] && ok || bad "failing shape did not fail make"
 grep -q "genus 3" "$T/log" && ok || bad "stage message not shown: $(tail -3 "$T/log")"
+# One line per failure naming the log, and the summary at the end.
+grep -q "^\[conformal-map\] elephant FAILED (exit 3), log: .*logs/conformal-map/elephant.ply.log" "$T/log" &&
+  ok || bad "failure line: $(cat "$T/log")"
+grep -q "^summary: 1 ran (remesh 1), 1 failed" "$T/log" &&
+  ok || bad "summary line: $(tail -3 "$T/log")"
+# V=1 prints the commands; without it no command line shows.
+rm -f "$T/work/align/hand.ply"
+run -k V=1 | grep -q "bonnet-align .*hand" && ok || bad "V=1 shows no command"
+rm -f "$T/work/align/hand.ply"
+run -k | grep -q "bonnet-align" && bad "a command line was printed without V=1" || ok
 [ ! -e "$T/work/conformal-map/elephant.ply" ] && [ -s "$T/work/remesh/elephant.ply" ] && ok || bad "elephant outputs"
 make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" summary >"$T/summary" 2>&1
 [ $? -ne 0 ] && grep -q "elephant conformal-map: .*genus 3" "$T/summary" && ok || bad "summary: $(cat "$T/summary")"

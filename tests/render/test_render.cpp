@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "../helpers.h"
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "mesh/primitives.h"
-#include "core/enum_names.h"
 #include "render/render.h"
 
 using namespace bonnet;

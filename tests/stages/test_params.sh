@@ -80,6 +80,18 @@ if errors:
 PY
 done
 
+# --params is repeatable (later files win, flags win over all); unknown enum names from a file
+# are invalid input like on the command line.
+echo '{"iterations": 7, "tolerance": 0.5}' >"$T/p1.json"
+echo '{"iterations": 8}' >"$T/p2.json"
+got=$("$BIN/bonnet-cvt" --params "$T/p1.json" --params "$T/p2.json" --tolerance 0.25 --print-params |
+  python3 -c 'import json, sys; j = json.load(sys.stdin); print(j["iterations"], j["tolerance"])')
+[ "$got" = "8 0.25" ] && ok || bad "layered params: $got"
+echo '{"operator": "edge"}' >"$T/op.json"
+expect_exit 3 "unknown value 'edge'" "$BIN/bonnet-dirac-reconstruct" "$T/v.ply" --params "$T/op.json" -o "$T/bad.ply"
+echo '{"iterationz": 8}' >"$T/typo.json"
+expect_exit 2 "unknown parameter 'iterationz'" "$BIN/bonnet-cvt" "$T/x.h5" --params "$T/typo.json" -o "$T/bad.ply"
+
 # FULL=1's overlay holds only keys that differ from the base files.
 for f in "$ROOT"/pipelines/params-full/*.json; do
   python3 - "$f" "$P/$(basename "$f")" <<'PY' && ok || bad "$(basename "$f"): overlay repeats the base"
