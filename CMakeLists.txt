@@ -35,6 +35,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # GIFTI and .gii.gz
 if(BONNET_WITH_LEARN)
   find_package(Torch REQUIRED)  # Debian's libtorch-dev (CPU)
 endif()

@@ -4,6 +4,7 @@ configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/vers
 add_library(bonnet_common STATIC
   mesh/mesh.cpp
   mesh/io.cpp
+  mesh/io_neuro.cpp
   mesh/topology.cpp
   mesh/primitives.cpp
   geometry/curvature.cpp
@@ -51,7 +52,8 @@ target_link_libraries(bonnet_common PUBLIC
   ${HDF5_C_LIBRARIES}
   ${CHOLMOD_LIBRARY}
   qhull_r
-  PNG::PNG)
+  PNG::PNG
+  ZLIB::ZLIB)
 
 # The learning code: the only place that includes <torch/torch.h> (each such file costs ~20 s
 # to compile). Its public header learn/vae.h is LibTorch-free.

@@ -17,6 +17,7 @@ PACKAGES=(
   libnanoflann-dev          # k-d tree for k-NN
   libcli11-dev              # command-line parsing
   libpng-dev                # PNG output of render
+  zlib1g-dev                # GIFTI GZipBase64Binary and .gii.gz
   libcgal-demo              # real test meshes (data.tar.gz)
   python3                   # small helper scripts (bench, report)
   slurm-wlm munge           # the localhost Slurm test of pipelines/slurm (ctest -L slurm)

@@ -5,6 +5,7 @@ find_package(Catch2 2 REQUIRED)
 add_executable(bonnet_tests
   main.cpp
   mesh/test_io.cpp
+  mesh/test_io_formats.cpp
   mesh/test_topology.cpp
   geometry/test_curvature.cpp
   geometry/test_quaternion.cpp
@@ -20,11 +21,14 @@ add_executable(bonnet_tests
   recon/test_reconstruction.cpp
   render/test_render.cpp
 )
-target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2)
+target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2 ZLIB::ZLIB)
 target_precompile_headers(bonnet_tests PRIVATE ${BONNET_PRECOMPILED_HEADERS} <catch2/catch.hpp>)
 # main.cpp defines CATCH_CONFIG_MAIN before including Catch, so it cannot take the header.
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}")
+# The paper's teeth (not in the repository); tests that need them skip without them.
+set(BONNET_TEETH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/teeth" CACHE PATH "the teeth dataset")
+target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}"
+                                                BONNET_TEETH_DIR="${BONNET_TEETH_DIR}")
 
 # Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
 add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]")

@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/version.h"
+#include "mesh/io_formats.h"
 
 namespace bonnet {
 
@@ -109,12 +110,22 @@ PolygonSoup read_off(const std::string& path, const std::string& text) {
   Tokens toks(text);
   std::string tok;
   if (!toks.next(tok)) fail(path, "file is empty");
-  // Header is "OFF" (optionally with counts glued on the same token stream), or counts only.
+  // Header keyword [ST][C][N][4][n]OFF, or counts only. Texture coordinates, colours and
+  // normals follow a vertex's x y z on its line and are skipped; homogeneous (4OFF),
+  // n-dimensional (nOFF) and binary OFF are refused.
   long nv, nf;
   std::string t1 = tok;
   if (t1.size() >= 3 && t1.compare(t1.size() - 3, 3, "OFF") == 0) {
-    if (t1 != "OFF") fail(path, "unsupported OFF variant '" + t1 + "'");
+    std::string prefix = t1.substr(0, t1.size() - 3);
+    for (const char* part : {"ST", "C", "N"})
+      if (prefix.compare(0, std::strlen(part), part) == 0) prefix.erase(0, std::strlen(part));
+    if (!prefix.empty() && prefix[0] == '4')
+      fail(path, "'" + t1 + "': homogeneous coordinates (4OFF) are not supported");
+    if (!prefix.empty() && prefix[0] == 'n')
+      fail(path, "'" + t1 + "': n-dimensional OFF (nOFF) is not supported");
+    if (!prefix.empty()) fail(path, "unknown OFF variant '" + t1 + "'");
     if (!toks.next(tok)) fail(path, "truncated header");
+    if (tok == "BINARY") fail(path, "binary OFF is not supported");
     t1 = tok;
   }
   nv = parse_long(path, t1, toks.line());
@@ -527,13 +538,19 @@ void MeshFields::set_face(const std::string& name, std::vector<double> values) {
 
 PolygonSoup read_polygon_soup(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext != "off" && ext != "obj" && ext != "ply" && ext != "stl")
-    fail(path, "unknown mesh format '." + ext + "' (expected .off, .obj, .ply or .stl)");
+  const bool gifti = ext == "gii" || (ext == "gz" && path.size() > 7 &&
+                                      lower_extension(path.substr(0, path.size() - 3)) == "gii");
   const std::string data = read_whole_file(path);
   if (ext == "off") return read_off(path, data);
   if (ext == "obj") return read_obj(path, data);
   if (ext == "stl") return read_stl(path, data);
-  return read_ply(path, data);
+  if (ext == "ply") return read_ply(path, data);
+  if (gifti) return read_gifti(path, data);
+  // FreeSurfer surfaces have no extension of their own (lh.pial, rh.white): known by magic.
+  if (is_freesurfer_surface(data)) return read_freesurfer(path, data);
+  fail(path,
+       "unknown mesh format (expected .off .obj .ply .stl .gii .gii.gz or a FreeSurfer "
+       "surface)");
 }
 
 void write_ply(const std::string& path, const Mesh& mesh, const MeshFields& fields) {

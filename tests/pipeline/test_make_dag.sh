@@ -96,4 +96,33 @@ make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" summary 
 [ $? -ne 0 ] && grep -q "elephant conformal-map: .*genus 3" "$T/summary" && ok || bad "summary: $(cat "$T/summary")"
 grep -qE "^hand +ok +ok +ok" "$T/summary" && ok || bad "summary rows: $(cat "$T/summary")"
 
+# Cortical-surface formats go through the DAG like the others: a FreeSurfer surface keeps
+# its whole name (lh.pial), GIFTI and gzipped GIFTI lose the extension.
+mkdir -p "$T/raw2"
+python3 - "$MESHES/hand.off" "$T/raw2" <<'PY'
+import gzip, struct, sys
+src, out = sys.argv[1:]
+tok = [t for l in open(src) for t in l.split("#")[0].split()]
+nv, nf = int(tok[1]), int(tok[2])
+v = [float(x) for x in tok[4:4 + 3 * nv]]
+f, i = [], 4 + 3 * nv
+for _ in range(nf):
+    f += [int(x) for x in tok[i + 1:i + 4]]; i += 4
+with open(out + "/lh.pial", "wb") as o:
+    o.write(b"\xff\xff\xfe" + b"created by test_make_dag\n\n" + struct.pack(">ii", nv, nf))
+    o.write(struct.pack(">%df" % len(v), *v) + struct.pack(">%di" % len(f), *f))
+def arr(intent, kind, rows, vals):
+    return ('<DataArray Intent="%s" DataType="%s" ArrayIndexingOrder="RowMajorOrder" '
+            'Dimensionality="2" Dim0="%d" Dim1="3" Encoding="ASCII" Endian="LittleEndian">'
+            '<Data>%s</Data></DataArray>' % (intent, kind, rows, " ".join(map(str, vals))))
+xml = ('<?xml version="1.0"?><GIFTI Version="1.0">' + arr("NIFTI_INTENT_POINTSET", "NIFTI_TYPE_FLOAT32", nv, v)
+       + arr("NIFTI_INTENT_TRIANGLE", "NIFTI_TYPE_INT32", nf, f) + "</GIFTI>")
+open(out + "/g.gii", "w").write(xml)
+with gzip.open(out + "/z.gii.gz", "wt") as o:
+    o.write(xml)
+PY
+make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw2" WORK="$T/work2" PARAMS="$T/params" BIN="$BIN" remesh >"$T/log2" 2>&1 &&
+  [ -s "$T/work2/remesh/lh.pial.ply" ] && [ -s "$T/work2/remesh/g.ply" ] && [ -s "$T/work2/remesh/z.ply" ] &&
+  ok || bad "FreeSurfer / GIFTI shapes: $(cat "$T/log2")"
+
 report
