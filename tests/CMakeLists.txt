@@ -57,6 +57,10 @@ set_tests_properties(stage_raster PROPERTIES LABELS fast)
 add_test(NAME stage_recon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_recon_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_recon PROPERTIES LABELS fast)
+# Folded limb-free surfaces at 10k: direct reconstruction targets (label real).
+add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
+         ${CMAKE_BINARY_DIR}/bin 3)
+set_tests_properties(folded_surfaces PROPERTIES LABELS real)
 # --help, pipelines/params and manifests agree for every stage (learning stages when built).
 add_test(NAME stage_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_params.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})

@@ -166,7 +166,7 @@ EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd&
 }
 
 // One flow step of length t from `mesh`: the new positions (not yet normalized).
-Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, double t,
+Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, double t, double c,
                           const DiracOptions& o, Solvers& solvers, DiracStepReport& rep) {
   auto t0 = Clock::now();
   const Eigen::VectorXd He = edge_mean_curvature(mesh);
@@ -180,8 +180,7 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
     const SpMat D = face_dirac(mesh, He, rho);
     double max_edge = 0;
     for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
-    const SpMat E =
-        SpMat(D.transpose() * D) + (o.regularization * max_edge) * face_regularizer(mesh);
+    const SpMat E = SpMat(D.transpose() * D) + (c * max_edge) * face_regularizer(mesh);
     Eigen::VectorXd m(4 * F), start = Eigen::VectorXd::Zero(4 * F);
     for (int i = 0; i < F; ++i) {
       m.segment<4>(4 * i).setConstant(A[i]);
@@ -267,10 +266,10 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
   if (o.steps < 0 || !(o.step_length > 0) || o.max_inverse_iterations < 1 || o.max_halvings < 0 ||
-      !(o.regularization >= 0))
+      !(o.regularization >= 0) || !(o.tolerance >= 0))
     throw InvalidInputError(
-        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0 and iterations "
-        ">= 1 are required");
+        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0, tolerance >= 0 "
+        "and iterations >= 1 are required");
 
   Mesh mesh = domain;
   const double area = o.target_area > 0 ? o.target_area : face_areas(domain).sum();
@@ -279,14 +278,36 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   double rw = relative_willmore(mesh, target_h);
   result.initial_relative_willmore = rw;
   Solvers solvers;
-  double t = o.step_length;
+  // The flow runs until r.W/W stops improving. A step that raises r.W is retried with t/2; when
+  // that fails max_halvings times, or an accepted step gains less than `tolerance`, a flow on a
+  // limb-free domain goes on with 4x the regularization until it would pass
+  // max_regularization. Limb-free closed domains start stiffer too: there the weak regularizer
+  // stalls at a fixed point on folded surfaces, while on compressed limbs a stiffer operator
+  // smooths the limbs away (docs/notes.md).
+  const Eigen::VectorXd domain_area = face_areas(domain) / face_areas(domain).mean();
+  // Closed domains only: on disks a stiffer operator moved the measured shapes away.
+  bool closed = true;
+  for (auto v : domain.vertices()) closed = closed && !domain.is_boundary(v);
+  const bool limb_free = closed && static_cast<double>((domain_area.array() < 0.01).count()) <
+                                       o.limb_free_below * static_cast<double>(F);
+  double t = o.step_length, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
+  auto stiffen = [&]() {
+    if (o.op != SpinOperator::kFace || !limb_free || !(c > 0) ||
+        4 * c > o.max_regularization * (1 + 1e-12))
+      return false;
+    c *= 4;
+    t = o.step_length;
+    halvings = 0;
+    return true;
+  };
   for (int accepted = 0; accepted < o.steps;) {
     const auto t0 = Clock::now();
     DiracStepReport rep;
     rep.step_length = t;
+    rep.regularization = c;
     Mesh next = mesh;
-    set_vertex_matrix(next, spin_step(mesh, target_h, t, o, solvers, rep));
+    set_vertex_matrix(next, spin_step(mesh, target_h, t, c, o, solvers, rep));
     normalize_area(next, area);
     const double rw_next = relative_willmore(next, target_h);
     rep.relative_willmore = rw_next;
@@ -295,15 +316,17 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     result.steps.push_back(rep);
     if (progress) progress(rep);
     if (rep.accepted) {
+      const double gain = (rw - rw_next) / rw;
       mesh = std::move(next);
       rw = rw_next;
       ++accepted;
       halvings = 0;
       t = std::min(o.step_length, 2 * t);  // after a shortened step, try the full one again
+      if (gain < o.tolerance && !stiffen()) break;  // converged
     } else if (halvings < o.max_halvings) {
       t *= 0.5;  // overshoot: retry the step shorter
       ++halvings;
-    } else {
+    } else if (!stiffen()) {
       break;  // r.W stopped decreasing: keep the previous surface
     }
   }

@@ -15,10 +15,11 @@
 // matrix (inverse iteration on its square); ẽ = ⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b.
 //
 // Both: positions by a cotan Poisson solve from the edges, then recentre and rescale to the
-// target area. A step that raises r.W = Σ(h − h*)² is retried with half the step length (up to
-// max_halvings times; the next step tries the full length again) and otherwise undone, which
-// ends the flow. Boundaries are allowed (disk
-// domains): boundary edges simply couple nothing.
+// target area. The flow runs until r.W/W stops improving (relative `tolerance`, at most `steps`
+// accepted steps): a step that raises r.W = Σ(h − h*)² is retried with half the step length
+// (up to max_halvings times); on limb-free closed domains the regularization starts higher
+// and a flow that stalls goes on with 4x of it, up to max_regularization. Boundaries are allowed
+// (disk domains): a boundary edge couples its face to itself.
 #include <functional>
 #include <string>
 #include <vector>
@@ -37,10 +38,14 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SpinOperator,
 
 struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
-  int steps = 5;
+  int steps = 30;
+  double tolerance = 1e-3;
   double step_length = 0.5;
   int max_halvings = 2;
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
+  double limb_free_regularization = 4e-3;
+  double max_regularization = 16e-3;
+  double limb_free_below = 0.01;
   int max_inverse_iterations = 50;
   double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration
   double target_area = 0;          ///< rescale to this total area; 0 keeps the domain's area
@@ -52,9 +57,19 @@ template <class F>
 void for_each_option(DiracOptions& o, F&& f) {
   f("operator", o.op, "face (the paper's, regularized) | vertex (Crane et al. 2011 baseline)");
   f("steps", o.steps, "at most this many accepted flow steps");
+  f("tolerance", o.tolerance,
+    "converged when an accepted step lowers r.W/W by less than this fraction");
   f("step-length", o.step_length, "t, the fraction of (h* - h) one step prescribes");
   f("max-halvings", o.max_halvings, "retries with t/2 when a step raises r.W");
-  f("regularization", o.regularization, "face operator: c / max|e|");
+  f("regularization", o.regularization,
+    "face operator: c / max|e| on domains with compressed limbs (kept fixed)");
+  f("limb-free-regularization", o.limb_free_regularization,
+    "face operator: c / max|e| to start with on limb-free closed domains");
+  f("max-regularization", o.max_regularization,
+    "face operator, limb-free closed domains: a stalled flow goes on with 4x c up to this");
+  f("limb-free-below", o.limb_free_below,
+    "a domain is limb-free when fewer than this share of its faces have under 1% of the "
+    "mean area");
   f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per step");
   f("surface-area", o.target_area,
     "total area of the result (0: the domain's face field target_area summed, else the "
@@ -91,6 +106,7 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
 
 struct DiracStepReport {
   double step_length = 0;        ///< t used
+  double regularization = 0;     ///< c / max|e| used
   double relative_willmore = 0;  ///< r.W / W after the step, W = Σ h*²
   double eigenvalue = 0;
   double eigen_residual = 0;  ///< ‖E φ − λ M φ‖ / ‖M φ‖

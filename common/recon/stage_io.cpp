@@ -85,6 +85,7 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& s : r.steps)
     steps.push_back({{"step_length", s.step_length},
+                     {"regularization", s.regularization},
                      {"relative_willmore", s.relative_willmore},
                      {"eigenvalue", s.eigenvalue},
                      {"eigen_residual", s.eigen_residual},

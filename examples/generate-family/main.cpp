@@ -5,6 +5,8 @@
 //   elongated   c_20 = +0.5 (prolate)          flattened  c_20 = -0.45 (oblate)
 //   four-lobed  c_44 = +0.6 (four equatorial lobes)
 //   folded      fixed random coefficients of degrees 8..12 (a bumpy, folded surface)
+//   sulcal      per-shape random coefficients of degrees 10..24 with std(Σ c Y) =
+//               --sulcal-amplitude: deep, cortex-like folds without limbs (the fidelity set)
 // Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape. Deterministic given
 // the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not conformal and
 // is never used: the meshes go through the whole pipeline like any other input.
@@ -56,6 +58,7 @@ std::vector<Coefficient> class_mean(const std::string& name) {
   if (name == "elongated") return {{2, 0, 0.5}};
   if (name == "flattened") return {{2, 0, -0.45}};
   if (name == "four-lobed") return {{4, 4, 0.6}};
+  if (name == "sulcal") return {};  // all per shape
   if (name == "folded") {
     std::mt19937_64 gen(20261215);  // the class's own fixed coefficients
     std::normal_distribution<double> n(0, 0.06);
@@ -65,7 +68,7 @@ std::vector<Coefficient> class_mean(const std::string& name) {
     return c;
   }
   throw std::invalid_argument("unknown class '" + name +
-                              "' (elongated, flattened, four-lobed, folded)");
+                              "' (elongated, flattened, four-lobed, folded, sulcal)");
 }
 
 }  // namespace
@@ -81,6 +84,10 @@ int main(int argc, char** argv) {
   app.add_option("--level", level, "icosphere level of the meshes (10·4^L + 2 vertices)")
       ->capture_default_str();
   app.add_option("--seed", seed, "random seed")->capture_default_str();
+  double sulcal_amplitude = 0.15;
+  app.add_option("--sulcal-amplitude", sulcal_amplitude,
+                 "sulcal: std of the exponent of r over the sphere")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (per_class < 1 || level < 1 || level > 7) {
     std::fprintf(stderr, "bonnet-generate-family: error: --per-class >= 1 and 1 <= --level <= 7\n");
@@ -101,6 +108,12 @@ int main(int argc, char** argv) {
         for (int l = 2; l <= 4; ++l) {
           std::normal_distribution<double> n(0, 0.12 / l);
           for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
+        }
+        if (name == "sulcal") {
+          // Σ over l = 10..24 of (2l + 1) = 525 coefficients; the mean of Y² is 1/(4π).
+          std::normal_distribution<double> n(0, sulcal_amplitude * std::sqrt(4 * M_PI / 525));
+          for (int l = 10; l <= 24; ++l)
+            for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
         }
         std::ostringstream path;
         char id[16];

@@ -157,6 +157,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
       DiracOptions o;
       o.op = k == 0 ? SpinOperator::kFace : SpinOperator::kVertex;
       o.target_area = face_areas(surface).sum();
+      o.steps = 5;  // both operators on the same budget of five steps, as measured
       const DiracResult r = dirac_reconstruct(domain, h, o);
       REQUIRE(r.vertices.allFinite());
       CHECK(r.final_relative_willmore < r.initial_relative_willmore);
@@ -218,7 +219,8 @@ TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps ke
   const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface), o);
   int accepted = 0;
   for (const auto& s : r.steps) accepted += s.accepted ? 1 : 0;
-  CHECK(accepted == 5);
+  CHECK(accepted >= 5);  // every step of the flow's first five accepted
+  for (size_t k = 0; k < 5 && k < r.steps.size(); ++k) CHECK(r.steps[k].accepted);
   CHECK(r.final_relative_willmore < 0.05);  // measured 0.0055 at 5000 vertices
   const AreaCalibrationResult c =
       calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
