@@ -284,7 +284,9 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // max_regularization. Limb-free closed domains start stiffer too: there the weak regularizer
   // stalls at a fixed point on folded surfaces, while on compressed limbs a stiffer operator
   // smooths the limbs away (docs/notes.md).
-  const Eigen::VectorXd domain_area = face_areas(domain) / face_areas(domain).mean();
+  Eigen::VectorXd domain_area = face_areas(domain) / face_areas(domain).mean();
+  if (o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
+    domain_area = domain_area.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
   // Closed domains only: on disks a stiffer operator moved the measured shapes away.
   bool closed = true;
   for (auto v : domain.vertices()) closed = closed && !domain.is_boundary(v);

@@ -45,10 +45,14 @@ struct DiracOptions {
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
-  double limb_free_below = 0.01;
+  double limb_free_below = 0.005;
   int max_inverse_iterations = 50;
   double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration
   double target_area = 0;          ///< rescale to this total area; 0 keeps the domain's area
+  /// #F areas each face stands for (cvt's target_area, a target surface's face areas), or
+  /// empty for equal areas: a face is compressed where its share of the domain is under 1 %
+  /// of its share of these.
+  Eigen::VectorXd target_face_areas;
   bool undo_worse_steps = true;    ///< false: keep every step even if r.W rises (experiments)
 };
 
@@ -68,8 +72,8 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("max-regularization", o.max_regularization,
     "face operator, limb-free closed domains: a stalled flow goes on with 4x c up to this");
   f("limb-free-below", o.limb_free_below,
-    "a domain is limb-free when fewer than this share of its faces have under 1% of the "
-    "mean area");
+    "a domain is limb-free when fewer than this share of its faces are compressed (their "
+    "share of its area under 1% of their share of the target area)");
   f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per step");
   f("surface-area", o.target_area,
     "total area of the result (0: the domain's face field target_area summed, else the "
@@ -94,6 +98,7 @@ void for_each_option(DiracTargetFiles& o, F&& f) {
 struct DiracTarget {
   Eigen::VectorXd h;               ///< #F
   Eigen::VectorXd target_area;     ///< #F, the domain's face field target_area (cvt), or empty
+  Eigen::VectorXd face_areas;      ///< #F: target_area, else the target surface's, else empty
   double total_area = 0;           ///< its sum, else the target surface's area, else 0
   std::vector<std::string> files;  ///< the files read besides the domain
 };

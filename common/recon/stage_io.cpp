@@ -19,6 +19,7 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
   DiracTarget t;
   if (const ScalarField* ta = fields.find_face("target_area")) {
     t.target_area = ta->vector();
+    t.face_areas = t.target_area;
     t.total_area = t.target_area.sum();
   }
   MeshChecks checks;
@@ -39,6 +40,7 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
       if (face_matrix(target) != face_matrix(domain))
         throw InvalidInputError(path + ": connectivity differs from " + domain_path);
       t.h = mean_curvature_half_density(target);
+      if (t.face_areas.size() == 0) t.face_areas = face_areas(target);
       if (t.total_area <= 0) t.total_area = face_areas(target).sum();
     }
   } else if (const ScalarField* th = fields.find_face("h")) {

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     const DiracTarget target = resolve_dirac_target(domain, fields, input, target_files);
     for (const auto& f : target.files) run.add_input(f);
     if (opt.target_area <= 0) opt.target_area = target.total_area;
+    opt.target_face_areas = target.face_areas;
 
     const DiracResult r = dirac_reconstruct(
         domain, target.h, opt, [](const DiracStepReport& s) { Log::info(describe(s)); });
