@@ -45,7 +45,7 @@ struct DiracOptions {
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
-  double limb_free_below = 0.005;
+  double limb_free_below = 0.0075;
   int max_inverse_iterations = 50;
   double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration
   double target_area = 0;          ///< rescale to this total area; 0 keeps the domain's area
