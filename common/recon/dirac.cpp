@@ -11,6 +11,7 @@
 #include "geometry/quaternion.h"
 #include "linalg/cholesky.h"
 #include "linalg/eigen.h"
+#include "mesh/topology.h"
 
 namespace bonnet {
 
@@ -272,7 +273,9 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
         "and iterations >= 1 are required");
 
   Mesh mesh = domain;
-  const double area = o.target_area > 0 ? o.target_area : face_areas(domain).sum();
+  const Eigen::VectorXd domain_areas = face_areas(domain);
+  const Eigen::VectorXd domain_share = domain_areas / domain_areas.mean();
+  const double area = o.target_area > 0 ? o.target_area : domain_areas.sum();
   normalize_area(mesh, area);
   DiracResult result;
   double rw = relative_willmore(mesh, target_h);
@@ -284,14 +287,13 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // max_regularization. Limb-free closed domains start stiffer too: there the weak regularizer
   // stalls at a fixed point on folded surfaces, while on compressed limbs a stiffer operator
   // smooths the limbs away (docs/notes.md).
-  Eigen::VectorXd domain_area = face_areas(domain) / face_areas(domain).mean();
+  Eigen::VectorXd compression = domain_share;
   if (o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
-    domain_area = domain_area.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
+    compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
   // Closed domains only: on disks a stiffer operator moved the measured shapes away.
-  bool closed = true;
-  for (auto v : domain.vertices()) closed = closed && !domain.is_boundary(v);
-  const bool limb_free = closed && static_cast<double>((domain_area.array() < 0.01).count()) <
-                                       o.limb_free_below * static_cast<double>(F);
+  const bool limb_free = topology(domain).boundary_loops == 0 &&
+                         static_cast<double>((compression.array() < 0.01).count()) <
+                             o.limb_free_below * static_cast<double>(F);
   double t = o.step_length, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {
@@ -334,8 +336,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   }
   result.vertices = vertex_matrix(mesh);
   result.final_relative_willmore = rw;
-  Eigen::VectorXd a = face_areas(domain);
-  a /= a.mean();
+  const Eigen::VectorXd& a = domain_share;
   const Eigen::VectorXd err = (mean_curvature_half_density(mesh) - target_h).array().square();
   const double W = target_h.squaredNorm();
   int compressed = 0;

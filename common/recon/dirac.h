@@ -53,7 +53,7 @@ struct DiracOptions {
   /// empty for equal areas: a face is compressed where its share of the domain is under 1 %
   /// of its share of these.
   Eigen::VectorXd target_face_areas;
-  bool undo_worse_steps = true;    ///< false: keep every step even if r.W rises (experiments)
+  bool undo_worse_steps = true;  ///< false: keep every step even if r.W rises (experiments)
 };
 
 /// The flags of DiracOptions with their help: the one place they are described.
@@ -96,10 +96,10 @@ void for_each_option(DiracTargetFiles& o, F&& f) {
 
 /// The target of one reconstruction, resolved from the domain's fields and the files.
 struct DiracTarget {
-  Eigen::VectorXd h;               ///< #F
-  Eigen::VectorXd target_area;     ///< #F, the domain's face field target_area (cvt), or empty
-  Eigen::VectorXd face_areas;      ///< #F: target_area, else the target surface's, else empty
-  double total_area = 0;           ///< its sum, else the target surface's area, else 0
+  Eigen::VectorXd h;  ///< #F
+  /// #F: the domain's face field target_area (cvt), else the target surface's face areas, else
+  /// empty; their sum is the total area the result gets (unless given).
+  Eigen::VectorXd face_areas;
   std::vector<std::string> files;  ///< the files read besides the domain
 };
 

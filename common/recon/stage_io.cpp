@@ -17,11 +17,7 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
     throw InvalidInputError("give --target-h or --target-surface, not both");
   const size_t F = domain.n_faces();
   DiracTarget t;
-  if (const ScalarField* ta = fields.find_face("target_area")) {
-    t.target_area = ta->vector();
-    t.face_areas = t.target_area;
-    t.total_area = t.target_area.sum();
-  }
+  if (const ScalarField* ta = fields.find_face("target_area")) t.face_areas = ta->vector();
   MeshChecks checks;
   checks.reject_degenerate = false;  // conformal maps shrink protrusions to tiny triangles
   const std::string& path = files.target_h.empty() ? files.target_surface : files.target_h;
@@ -41,7 +37,6 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
         throw InvalidInputError(path + ": connectivity differs from " + domain_path);
       t.h = mean_curvature_half_density(target);
       if (t.face_areas.size() == 0) t.face_areas = face_areas(target);
-      if (t.total_area <= 0) t.total_area = face_areas(target).sum();
     }
   } else if (const ScalarField* th = fields.find_face("h")) {
     t.h = th->vector();

@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
     run.add_input(input);
     const DiracTarget target = resolve_dirac_target(domain, fields, input, target_files);
     for (const auto& f : target.files) run.add_input(f);
-    if (opt.target_area <= 0) opt.target_area = target.total_area;
     opt.target_face_areas = target.face_areas;
+    if (opt.target_area <= 0) opt.target_area = target.face_areas.sum();  // 0 when empty
 
     const DiracResult r = dirac_reconstruct(
         domain, target.h, opt, [](const DiracStepReport& s) { Log::info(describe(s)); });
@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     MeshFields of;
     of.set_face("h", mean_curvature_half_density(out));
     of.set_face("target_h", target.h);
-    if (target.target_area.size() > 0) of.set_face("target_area", target.target_area);
+    if (const ScalarField* ta = fields.find_face("target_area"))
+      of.set_face("target_area", ta->values);
     write_ply(run.outputs.stage(run.output), out, of);
     run.manifest.quality = to_json(r, opt, target.h, out);
   });
