@@ -61,6 +61,11 @@ set_tests_properties(stage_recon PROPERTIES LABELS fast)
 add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
          ${CMAKE_BINARY_DIR}/bin 3)
 set_tests_properties(folded_surfaces PROPERTIES LABELS real)
+# Ten of the paper's teeth at 5k: direct targets, round trip at its measured level (label real;
+# skipped without the data).
+add_test(NAME teeth COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_teeth.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_TEETH_DIR} 10)
+set_tests_properties(teeth PROPERTIES LABELS real SKIP_RETURN_CODE 77)
 # --help, pipelines/params and manifests agree for every stage (learning stages when built).
 add_test(NAME stage_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_params.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})

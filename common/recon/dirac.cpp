@@ -150,6 +150,8 @@ SpMat vertex_dirac(const Mesh& mesh, const Eigen::VectorXd& rho) {
 struct Solvers {
   SparseCholesky eigen{"dirac: eigen solve"};
   bool analyzed = false;
+  SparseCholesky density{"dirac: density solve"};
+  bool density_analyzed = false;
 };
 
 EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd& start,
@@ -166,8 +168,48 @@ EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd&
   return s;
 }
 
+// What a step moves toward. On a disk the constant part of ρ is the cap's bending and stays
+// (removing it, as on closed surfaces, left a hemisphere flat); and since h and the conformal
+// class leave a disk's shape free (docs/design.md#disks), its target face areas pin |φ|.
+struct StepTarget {
+  const Eigen::VectorXd& h;
+  bool closed = true;
+  Eigen::VectorXd areas;  ///< #F on disks with target areas, else empty
+};
+
+// On a disk: the φ near `phi` whose modulus makes the face areas t of the way to the target,
+// (E + w M/F) φ = (w M/F) s∘φ/|φ| with s = (A*/A)^{t/4} (area scales as |φ|⁴), a few
+// alternations (docs/design.md#disks).
+Eigen::VectorXd pin_density(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd& A,
+                            const Eigen::VectorXd& target_areas, double t, Eigen::VectorXd phi,
+                            const DiracOptions& o, Solvers& solvers) {
+  const auto F = A.size();
+  const Eigen::VectorXd goal = target_areas * (A.sum() / target_areas.sum());
+  const Eigen::ArrayXd scale = (goal.array() / A.array()).pow(0.25 * t);
+  const double w = o.density_weight / static_cast<double>(F);
+  SpMat K = E;
+  for (Eigen::Index i = 0; i < 4 * F; ++i) K.coeffRef(i, i) += w * m[i];
+  if (!solvers.density_analyzed) {
+    solvers.density.compute(K);
+    solvers.density_analyzed = true;
+  } else {
+    solvers.density.factorize(K);
+  }
+  for (int k = 0; k < o.density_iterations; ++k) {
+    Eigen::VectorXd rhs(4 * F);
+    for (Eigen::Index i = 0; i < F; ++i) {
+      const Eigen::Vector4d q = phi.segment<4>(4 * i);
+      const double n = q.norm();
+      rhs.segment<4>(4 * i) =
+          w * m[4 * i] * scale[i] * (n > 0 ? Eigen::Vector4d(q / n) : Eigen::Vector4d::UnitX());
+    }
+    phi = solvers.density.solve(rhs);
+  }
+  return phi;
+}
+
 // One flow step of length t from `mesh`: the new positions (not yet normalized).
-Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, double t, double c,
+Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, double c,
                           const DiracOptions& o, Solvers& solvers, DiracStepReport& rep) {
   auto t0 = Clock::now();
   const Eigen::VectorXd He = edge_mean_curvature(mesh);
@@ -176,8 +218,8 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
   Eigen::MatrixXd edges;
   if (o.op == SpinOperator::kFace) {
     const int F = static_cast<int>(mesh.n_faces());
-    Eigen::VectorXd rho = t * (target_h - h).cwiseProduct(A.cwiseSqrt());
-    rho -= (rho.sum() / A.sum()) * A;
+    Eigen::VectorXd rho = t * (target.h - h).cwiseProduct(A.cwiseSqrt());
+    if (target.closed) rho -= (rho.sum() / A.sum()) * A;
     const SpMat D = face_dirac(mesh, He, rho);
     double max_edge = 0;
     for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
@@ -188,13 +230,18 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const Eigen::VectorXd& target_h, dou
       start[4 * i] = 1;
     }
     rep.assembly_seconds = seconds_since(t0);
-    const EigenPair s = solve(E, m, start, solvers, o, rep);
-    edges = face_edges(mesh, s.vector, He);
+    Eigen::VectorXd phi = solve(E, m, start, solvers, o, rep).vector;
+    if (target.areas.size() == F && o.density_weight > 0) {
+      const auto t1 = Clock::now();
+      phi = pin_density(E, m, A, target.areas, t, std::move(phi), o, solvers);
+      rep.density_seconds = seconds_since(t1);
+    }
+    edges = face_edges(mesh, phi, He);
   } else {
     const int V = static_cast<int>(mesh.n_vertices());
     // ρ as a function: the half-density change divided by √A, mean removed (Σ ρ A = 0).
-    Eigen::VectorXd rho = t * (target_h - h).cwiseQuotient(A.cwiseSqrt());
-    rho.array() -= rho.dot(A) / A.sum();
+    Eigen::VectorXd rho = t * (target.h - h).cwiseQuotient(A.cwiseSqrt());
+    if (target.closed) rho.array() -= rho.dot(A) / A.sum();
     const SpMat Dv = vertex_dirac(mesh, rho);
     const SpMat E = Dv.transpose() * Dv;  // smallest |eigenvalue| of Dv, positive semi-definite
     Eigen::VectorXd m = Eigen::VectorXd::Ones(4 * V), start = Eigen::VectorXd::Zero(4 * V);
@@ -267,10 +314,11 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
   if (o.steps < 0 || !(o.step_length > 0) || o.max_inverse_iterations < 1 || o.max_halvings < 0 ||
-      !(o.regularization >= 0) || !(o.tolerance >= 0))
+      !(o.regularization >= 0) || !(o.tolerance >= 0) || !(o.density_weight >= 0) ||
+      o.density_iterations < 0)
     throw InvalidInputError(
-        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0, tolerance >= 0 "
-        "and iterations >= 1 are required");
+        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0, tolerance >= 0, "
+        "density weight >= 0, density iterations >= 0 and iterations >= 1 are required");
 
   Mesh mesh = domain;
   const Eigen::VectorXd domain_areas = face_areas(domain);
@@ -284,16 +332,17 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // The flow runs until r.W/W stops improving. A step that raises r.W is retried with t/2; when
   // that fails max_halvings times, or an accepted step gains less than `tolerance`, a flow on a
   // limb-free domain goes on with 4x the regularization until it would pass
-  // max_regularization. Limb-free closed domains start stiffer too: there the weak regularizer
-  // stalls at a fixed point on folded surfaces, while on compressed limbs a stiffer operator
-  // smooths the limbs away (docs/notes.md).
+  // max_regularization. Limb-free domains start stiffer too: there the weak regularizer stalls
+  // at a fixed point on folded surfaces and on teeth, while on compressed limbs a stiffer
+  // operator smooths the limbs away (docs/notes.md).
   Eigen::VectorXd compression = domain_share;
   if (o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
     compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
-  // Closed domains only: on disks a stiffer operator moved the measured shapes away.
-  const bool limb_free = topology(domain).boundary_loops == 0 &&
-                         static_cast<double>((compression.array() < 0.01).count()) <
-                             o.limb_free_below * static_cast<double>(F);
+  StepTarget target{target_h, true, {}};
+  target.closed = topology(domain).boundary_loops == 0;
+  if (!target.closed && o.target_face_areas.size() == F) target.areas = o.target_face_areas;
+  const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
+                         o.limb_free_below * static_cast<double>(F);
   double t = o.step_length, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {
@@ -311,7 +360,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     rep.step_length = t;
     rep.regularization = c;
     Mesh next = mesh;
-    set_vertex_matrix(next, spin_step(mesh, target_h, t, c, o, solvers, rep));
+    set_vertex_matrix(next, spin_step(mesh, target, t, c, o, solvers, rep));
     normalize_area(next, area);
     const double rw_next = relative_willmore(next, target_h);
     rep.relative_willmore = rw_next;

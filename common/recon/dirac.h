@@ -17,9 +17,12 @@
 // Both: positions by a cotan Poisson solve from the edges, then recentre and rescale to the
 // target area. The flow runs until r.W/W stops improving (relative `tolerance`, at most `steps`
 // accepted steps): a step that raises r.W = Σ(h − h*)² is retried with half the step length
-// (up to max_halvings times); on limb-free closed domains the regularization starts higher
-// and a flow that stalls goes on with 4x of it, up to max_regularization. Boundaries are allowed
-// (disk domains): a boundary edge couples its face to itself.
+// (up to max_halvings times); on limb-free domains (closed or disk) the regularization starts
+// higher and a flow that stalls goes on with 4x of it, up to max_regularization. Boundaries are
+// allowed (disk domains): a boundary edge couples its face to itself, ρ keeps its mean (the bending
+// of a cap), and with target face areas the face operator pins |φ|⁴ to the area ratio, t of the way
+// per step: (E + w M/F) φ = (w M/F) s∘φ/|φ|, alternated from the eigenvector
+// (docs/design.md#disks).
 #include <functional>
 #include <string>
 #include <vector>
@@ -53,6 +56,8 @@ struct DiracOptions {
   /// empty for equal areas: a face is compressed where its share of the domain is under 1 %
   /// of its share of these.
   Eigen::VectorXd target_face_areas;
+  double density_weight = 1;     ///< disks: w of the target-area pin on |φ| (0: off)
+  int density_iterations = 3;    ///< disks: alternations of the pin per step
   bool undo_worse_steps = true;  ///< false: keep every step even if r.W rises (experiments)
 };
 
@@ -68,13 +73,17 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("regularization", o.regularization,
     "face operator: c / max|e| on domains with compressed limbs (kept fixed)");
   f("limb-free-regularization", o.limb_free_regularization,
-    "face operator: c / max|e| to start with on limb-free closed domains");
+    "face operator: c / max|e| to start with on limb-free domains (closed or disk)");
   f("max-regularization", o.max_regularization,
-    "face operator, limb-free closed domains: a stalled flow goes on with 4x c up to this");
+    "face operator, limb-free domains: a stalled flow goes on with 4x c up to this");
   f("limb-free-below", o.limb_free_below,
     "a domain is limb-free when fewer than this share of its faces are compressed (their "
     "share of its area under 1% of their share of the target area)");
   f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per step");
+  f("density-weight", o.density_weight,
+    "face operator, disks with target areas: weight w of the pin of |phi| to the areas (0: off)");
+  f("density-iterations", o.density_iterations,
+    "face operator, disks: alternations of the area pin per step");
   f("surface-area", o.target_area,
     "total area of the result (0: the domain's face field target_area summed, else the "
     "target surface's area, else the domain's)");
@@ -118,7 +127,8 @@ struct DiracStepReport {
   int inverse_iterations = 0;
   double seconds = 0;  ///< total; the split below
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0, poisson_seconds = 0;
-  bool accepted = true;  ///< false: r.W rose and the step was undone
+  double density_seconds = 0;  ///< disks: the area pin (its factorization and solves)
+  bool accepted = true;        ///< false: r.W rose and the step was undone
 };
 
 struct DiracResult {

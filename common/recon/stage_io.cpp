@@ -92,7 +92,8 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
                      {"assembly_seconds", s.assembly_seconds},
                      {"factorization_seconds", s.factorization_seconds},
                      {"solve_seconds", s.solve_seconds},
-                     {"poisson_seconds", s.poisson_seconds}});
+                     {"poisson_seconds", s.poisson_seconds},
+                     {"density_seconds", s.density_seconds}});
   return {{"operator", enum_name(options.op)},
           {"willmore_target", target_h.squaredNorm()},
           {"relative_willmore_initial", r.initial_relative_willmore},

@@ -34,6 +34,32 @@ Mesh ellipsoid() {
   }
   return m;
 }
+// The upper half of an icosphere (faces with centroid z > 0): a disk of constant H.
+Mesh hemisphere(int level) {
+  const Mesh s = icosphere(level);
+  const Eigen::MatrixXd V = vertex_matrix(s);
+  const Eigen::MatrixXi F = face_matrix(s);
+  std::vector<int> index(V.rows(), -1), kept;
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2) <= 0) continue;
+    Eigen::RowVector3i g;
+    for (int k = 0; k < 3; ++k) {
+      int& i = index[F(f, k)];
+      if (i < 0) {
+        i = static_cast<int>(kept.size());
+        kept.push_back(F(f, k));
+      }
+      g[k] = i;
+    }
+    faces.push_back(g);
+  }
+  Eigen::MatrixXd W(kept.size(), 3);
+  for (size_t i = 0; i < kept.size(); ++i) W.row(i) = V.row(kept[i]);
+  Eigen::MatrixXi G(faces.size(), 3);
+  for (size_t f = 0; f < faces.size(); ++f) G.row(f) = faces[f];
+  return mesh_from_matrices(W, G);
+}
 }  // namespace
 
 TEST_CASE("dirac: a vanishing step reproduces the domain", "[recon]") {
@@ -77,4 +103,31 @@ TEST_CASE("dirac: bad input", "[recon]") {
   Eigen::VectorXd h = mean_curvature_half_density(m);
   h.head(40).array() += 3.0;  // far from the domain: one inverse iteration cannot converge
   CHECK_THROWS_AS(dirac_reconstruct(m, h, o), SolverError);
+}
+
+TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains)", "[recon]") {
+  // Regression: ρ's mean was removed on disks as on closed surfaces; for a cap of constant H
+  // that is all of ρ, and the disk stayed flat (r.W/W 0.81 after 30 steps at 5k vertices).
+  const Mesh cap = hemisphere(4);
+  const Parameterization p = parameterize(cap, {}, "hemisphere");
+  REQUIRE(p.domain == Domain::kDisk);
+  const Mesh domain = mesh_from_matrices(p.uv, face_matrix(cap));
+  DiracOptions o;
+  o.target_area = face_areas(cap).sum();
+  o.target_face_areas = face_areas(cap);
+  const Eigen::VectorXd h = mean_curvature_half_density(cap);
+  const DiracResult r = dirac_reconstruct(domain, h, o);
+  const double pinned = procrustes_error(r.vertices, vertex_matrix(cap));
+  WARN("hemisphere " << cap.n_vertices() << " v: r.W/W " << r.final_relative_willmore
+                     << ", Procrustes " << pinned);
+  CHECK(r.initial_relative_willmore > 0.99);
+  CHECK(r.final_relative_willmore < 0.002);
+  CHECK(pinned < 0.035);  // measured 0.026 (max vertex error, of the diagonal; 0.041 unpinned)
+  // Without the area pin h alone leaves the disk's metric free: the cap comes out further off.
+  o.density_weight = 0;
+  const DiracResult free = dirac_reconstruct(domain, h, o);
+  const double unpinned = procrustes_error(free.vertices, vertex_matrix(cap));
+  WARN("hemisphere without the area pin: r.W/W " << free.final_relative_willmore << ", Procrustes "
+                                                 << unpinned);
+  CHECK(pinned < unpinned);
 }
