@@ -3,7 +3,8 @@
 # aligned; directly from the aligned disk with its own h (dirac-reconstruct --target-surface,
 # area-calibrate), and the full round trip through its 256² tensor (rasterize, cvt,
 # dirac-reconstruct, area-calibrate). Writes OUT/NAME.json with the figures (CD-L1 and
-# Hausdorff against the remesh, relative to its bounding-box diagonal).
+# Hausdorff against the remesh, relative to its bounding-box diagonal). TEETH_DIRECT_ONLY=1
+# skips the round trip.
 # usage: teeth_one.sh BIN_DIR OUT_DIR TOOTH.off
 set -u
 BIN=$1 OUT=$2 f=$3
@@ -15,23 +16,26 @@ run "$BIN/bonnet-align" "$d.c.ply" --surface "$d.r.ply" -o "$d.a.ply"
 run "$BIN/bonnet-dirac-reconstruct" "$d.a.ply" --target-surface "$d.r.ply" -o "$d.d.ply"
 run "$BIN/bonnet-area-calibrate" "$d.d.ply" -o "$d.f.ply"
 run "$BIN/bonnet-evaluate" "$d.r.ply" "$d.f.ply" -o "$d.e.json"
-run "$BIN/bonnet-rasterize-to-icosphere" "$d.r.ply" "$d.a.ply" -o "$d.h5"
-run "$BIN/bonnet-cvt" "$d.h5" -o "$d.v.ply"
-run "$BIN/bonnet-dirac-reconstruct" "$d.v.ply" -o "$d.vd.ply"
-run "$BIN/bonnet-area-calibrate" "$d.vd.ply" -o "$d.vf.ply"
-run "$BIN/bonnet-evaluate" "$d.r.ply" "$d.vf.ply" -o "$d.ve.json"
+if [ "${TEETH_DIRECT_ONLY:-0}" != 1 ]; then
+  run "$BIN/bonnet-rasterize-to-icosphere" "$d.r.ply" "$d.a.ply" -o "$d.h5"
+  run "$BIN/bonnet-cvt" "$d.h5" -o "$d.v.ply"
+  run "$BIN/bonnet-dirac-reconstruct" "$d.v.ply" -o "$d.vd.ply"
+  run "$BIN/bonnet-area-calibrate" "$d.vd.ply" -o "$d.vf.ply"
+  run "$BIN/bonnet-evaluate" "$d.r.ply" "$d.vf.ply" -o "$d.ve.json"
+fi
 python3 - "$d" "$s" <<'PY'
-import json, sys
+import json, os, sys
 d, s = sys.argv[1:]
 m = lambda p: json.load(open(p + ".manifest.json"))
-e, ve = json.load(open(d + ".e.json")), json.load(open(d + ".ve.json"))
-rec, trip = m(d + ".d.ply"), m(d + ".vd.ply")
-json.dump({"shape": s, "relative_willmore": rec["quality"]["relative_willmore"],
-           "steps": len(rec["quality"]["steps"]),
-           "chamfer_l1": e["chamfer_l1"], "hausdorff": e["hausdorff"],
-           "seconds": rec["wall_time_s"] + m(d + ".f.ply")["wall_time_s"],
-           "trip_relative_willmore": trip["quality"]["relative_willmore"],
-           "trip_chamfer_l1": ve["chamfer_l1"], "trip_hausdorff": ve["hausdorff"],
-           "trip_seconds": trip["wall_time_s"] + m(d + ".vf.ply")["wall_time_s"]},
-          open(d + ".json", "w"))
+e, rec = json.load(open(d + ".e.json")), m(d + ".d.ply")
+row = {"shape": s, "relative_willmore": rec["quality"]["relative_willmore"],
+       "steps": len(rec["quality"]["steps"]),
+       "chamfer_l1": e["chamfer_l1"], "hausdorff": e["hausdorff"],
+       "seconds": rec["wall_time_s"] + m(d + ".f.ply")["wall_time_s"]}
+if os.path.exists(d + ".ve.json"):
+    ve, trip = json.load(open(d + ".ve.json")), m(d + ".vd.ply")
+    row.update({"trip_relative_willmore": trip["quality"]["relative_willmore"],
+                "trip_chamfer_l1": ve["chamfer_l1"], "trip_hausdorff": ve["hausdorff"],
+                "trip_seconds": trip["wall_time_s"] + m(d + ".vf.ply")["wall_time_s"]})
+json.dump(row, open(d + ".json", "w"))
 PY
