@@ -239,7 +239,8 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
     edges = face_edges(mesh, phi, He);
   } else {
     const int V = static_cast<int>(mesh.n_vertices());
-    // ρ as a function: the half-density change divided by √A, mean removed (Σ ρ A = 0).
+    // ρ as a function: the half-density change divided by √A; on closed domains mean removed
+    // (Σ ρ A = 0), as for the face operator.
     Eigen::VectorXd rho = t * (target.h - h).cwiseQuotient(A.cwiseSqrt());
     if (target.closed) rho.array() -= rho.dot(A) / A.sum();
     const SpMat Dv = vertex_dirac(mesh, rho);
@@ -340,7 +341,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
   StepTarget target{target_h, true, {}};
   target.closed = topology(domain).boundary_loops == 0;
-  if (!target.closed && o.target_face_areas.size() == F) target.areas = o.target_face_areas;
+  if (!target.closed && o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
+    target.areas = o.target_face_areas;
   const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
                          o.limb_free_below * static_cast<double>(F);
   double t = o.step_length, c = limb_free ? o.limb_free_regularization : o.regularization;
