@@ -13,7 +13,7 @@ print("%-26s %8s %5s %8s %8s %6s | %8s %8s %8s %6s" % (
 for r in rows:
     trip = ("%8.4f %8.3f %8.2f %6.1f" % (
         r["trip_relative_willmore"], 100 * r["trip_chamfer_l1"], 100 * r["trip_hausdorff"],
-        r["trip_seconds"]) if "trip_chamfer_l1" in r else "%8s %8s %8s %6s" % ("-",) * 4)
+        r["trip_seconds"]) if "trip_chamfer_l1" in r else "%8s %8s %8s %6s" % (("-",) * 4))
     print("%-26s %8.4f %5d %8.3f %8.2f %6.1f | %s" % (
         r["shape"], r["relative_willmore"], r["steps"], 100 * r["chamfer_l1"],
         100 * r["hausdorff"], r["seconds"], trip))
