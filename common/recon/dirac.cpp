@@ -174,7 +174,7 @@ EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd&
 struct StepTarget {
   const Eigen::VectorXd& h;
   bool closed = true;
-  Eigen::VectorXd areas;  ///< #F on disks with target areas, else empty
+  Eigen::VectorXd areas;  ///< #F: pin |φ| to these (disks, face operator, w > 0), else empty
 };
 
 // On a disk: the φ near `phi` whose modulus makes the face areas t of the way to the target,
@@ -231,7 +231,7 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
     }
     rep.assembly_seconds = seconds_since(t0);
     Eigen::VectorXd phi = solve(E, m, start, solvers, o, rep).vector;
-    if (target.areas.size() == F && o.density_weight > 0) {
+    if (target.areas.size() > 0) {
       const auto t1 = Clock::now();
       phi = pin_density(E, m, A, target.areas, t, std::move(phi), o, solvers);
       rep.density_seconds = seconds_since(t1);
@@ -336,12 +336,13 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // max_regularization. Limb-free domains start stiffer too: there the weak regularizer stalls
   // at a fixed point on folded surfaces and on teeth, while on compressed limbs a stiffer
   // operator smooths the limbs away (docs/notes.md).
+  const bool has_target_areas =
+      o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0;
   Eigen::VectorXd compression = domain_share;
-  if (o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
+  if (has_target_areas)
     compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
-  StepTarget target{target_h, true, {}};
-  target.closed = topology(domain).boundary_loops == 0;
-  if (!target.closed && o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0)
+  StepTarget target{target_h, topology(domain).boundary_loops == 0, {}};
+  if (!target.closed && has_target_areas && o.density_weight > 0 && o.op == SpinOperator::kFace)
     target.areas = o.target_face_areas;
   const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
                          o.limb_free_below * static_cast<double>(F);
