@@ -42,6 +42,9 @@ endif()
 # SuiteSparse 5 on Debian ships no CMake package: find CHOLMOD directly.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# ARPACK-NG (shift-invert Lanczos for the spin flow's eigen solves, --eigensolver arpack).
+find_path(ARPACK_INCLUDE_DIR arpack.hpp PATH_SUFFIXES arpack REQUIRED)
+find_library(ARPACK_LIBRARY arpack REQUIRED)
 
 include(cmake/CgalData.cmake)
 

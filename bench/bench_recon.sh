@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Reconstruction benchmark (target: dirac-reconstruct + area-calibrate under 15 s on 2 cores
-# for 10k vertices): armadillo remeshed to 10k, its aligned sphere with the original h, both
-# operators, then cvt from its tensor. Prints wall time, peak memory and the time split of the
-# flow (assembly / factorization / solves / Poisson).
+# Reconstruction benchmark (issue target: dirac-reconstruct to convergence + area-calibrate
+# within 5 s on 2 cores at 10k vertices; the vertex baseline within 1 s per step). Three 10k
+# surfaces: armadillo and bunny00 remeshed, and a folded member of the generated sulcal class
+# (limb-free, the flow's convergence case). Each is rebuilt from its aligned sphere with the
+# original h by both operators, then calibrated; armadillo also through cvt from its tensor.
+# Prints one row per run: steps, wall time, peak memory and the split (assembly /
+# factorization / solves / Poisson / the rest: I/O, setup, r.W and normalization), per step
+# and in all, and the calibration.
 # usage: bench/bench_recon.sh [BIN_DIR] [MESH_DIR]
 set -euo pipefail
 bin=${1:-build/bin}
@@ -10,15 +14,22 @@ meshes=${2:-build/data/meshes}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 n=10000
-"$bin/bonnet-remesh" "$meshes/armadillo.off" -o "$out/s.ply" --target-vertices $n --quiet
-"$bin/bonnet-conformal-map" "$out/s.ply" -o "$out/c.ply" --quiet
-"$bin/bonnet-align" "$out/c.ply" --surface "$out/s.ply" -o "$out/a.ply" --quiet
-"$bin/bonnet-rasterize-to-icosphere" "$out/s.ply" "$out/a.ply" -o "$out/r.h5" --quiet
-"$bin/bonnet-cvt" "$out/r.h5" -o "$out/cvt.ply" --quiet
-for op in face vertex; do
-  "$bin/bonnet-dirac-reconstruct" "$out/a.ply" --target-surface "$out/s.ply" --operator $op -o "$out/$op.ply" --quiet
-  "$bin/bonnet-area-calibrate" "$out/$op.ply" -o "$out/$op.cal.ply" --quiet
+"$bin/bonnet-generate-family" -o "$out/raw" --classes sulcal --per-class 1 --level 6 \
+  --sulcal-amplitude 0.09 2>/dev/null
+for s in armadillo bunny00 sulcal; do
+  src=$meshes/$s.off
+  [ $s = sulcal ] && src=$out/raw/sulcal_000.off
+  "$bin/bonnet-remesh" "$src" -o "$out/$s.s.ply" --target-vertices $n --quiet
+  "$bin/bonnet-conformal-map" "$out/$s.s.ply" -o "$out/$s.c.ply" --quiet
+  "$bin/bonnet-align" "$out/$s.c.ply" --surface "$out/$s.s.ply" -o "$out/$s.a.ply" --quiet
+  for op in face vertex; do
+    "$bin/bonnet-dirac-reconstruct" "$out/$s.a.ply" --target-surface "$out/$s.s.ply" \
+      --operator $op -o "$out/$s.$op.ply" --quiet
+    "$bin/bonnet-area-calibrate" "$out/$s.$op.ply" -o "$out/$s.$op.cal.ply" --quiet
+  done
 done
+"$bin/bonnet-rasterize-to-icosphere" "$out/armadillo.s.ply" "$out/armadillo.a.ply" -o "$out/r.h5" --quiet
+"$bin/bonnet-cvt" "$out/r.h5" -o "$out/cvt.ply" --quiet
 python3 - "$out" $n <<'PY'
 import json, sys
 d, n = sys.argv[1], sys.argv[2]
@@ -26,13 +37,23 @@ m = lambda p: json.load(open(f"{d}/{p}.manifest.json"))
 cvt = m("cvt.ply")
 print(f"cvt ({cvt['quality']['vertices']} points, {cvt['quality']['iterations']} Lloyd iterations): "
       f"{cvt['wall_time_s']:.2f} s, {cvt['peak_rss_mib']:.0f} MiB")
-for op in ("face", "vertex"):
-    r, c = m(f"{op}.ply"), m(f"{op}.cal.ply")
-    steps = r["quality"]["steps"]
-    split = {k: sum(s[k + "_seconds"] for s in steps) for k in ("assembly", "factorization", "solve", "poisson")}
-    print(f"armadillo {n} v, {op}: dirac-reconstruct {r['wall_time_s']:.2f} s ({len(steps)} steps, "
-          f"{r['peak_rss_mib']:.0f} MiB; assembly {split['assembly']:.2f}, factorization "
-          f"{split['factorization']:.2f}, solves {split['solve']:.2f}, Poisson {split['poisson']:.2f} s) "
-          f"+ area-calibrate {c['wall_time_s']:.2f} s ({c['peak_rss_mib']:.0f} MiB) = "
-          f"{r['wall_time_s'] + c['wall_time_s']:.2f} s; r.W/W {r['quality']['relative_willmore']:.3f}")
+print(f"{'surface':10} {'op':6} {'steps':>5} {'r.W/W':>8} {'flow s':>7} {'MiB':>5} | per step: "
+      f"{'asm':>5} {'fact':>5} {'solve':>5} {'Pois':>5} {'total':>5} {'iters':>5} | {'rest s':>6} | "
+      f"{'calib s':>7} {'MiB':>5} | {'sum s':>6}")
+for s in ("armadillo", "bunny00", "sulcal"):
+    for op in ("face", "vertex"):
+        r, c = m(f"{s}.{op}.ply"), m(f"{s}.{op}.cal.ply")
+        steps = r["quality"]["steps"]
+        k = len(steps)
+        split = {x: sum(st[x + "_seconds"] for st in steps) / k
+                 for x in ("assembly", "factorization", "solve", "poisson")}
+        per = sum(st["seconds"] for st in steps) / k
+        iters = sum(st["inverse_iterations"] for st in steps) / k
+        rest = r["wall_time_s"] - per * k
+        print(f"{s:10} {op:6} {k:5d} {r['quality']['relative_willmore']:8.4f} "
+              f"{r['wall_time_s']:7.2f} {r['peak_rss_mib']:5.0f} | per step: "
+              f"{split['assembly']:5.3f} {split['factorization']:5.3f} {split['solve']:5.3f} "
+              f"{split['poisson']:5.3f} {per:5.3f} {iters:5.1f} | {rest:6.2f} | "
+              f"{c['wall_time_s']:7.2f} {c['peak_rss_mib']:5.0f} | "
+              f"{r['wall_time_s'] + c['wall_time_s']:6.2f}")
 PY

@@ -20,6 +20,7 @@ add_library(bonnet_common STATIC
   geometry/laplacian.cpp
   linalg/cholesky.cpp
   linalg/eigen.cpp
+  linalg/quaternion_matrix.cpp
   param/conformal_map.cpp
   param/mobius.cpp
   param/parameterize.cpp
@@ -40,7 +41,8 @@ target_include_directories(bonnet_common PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated
   ${HDF5_INCLUDE_DIRS}
-  ${CHOLMOD_INCLUDE_DIR})
+  ${CHOLMOD_INCLUDE_DIR}
+  ${ARPACK_INCLUDE_DIR})
 target_compile_definitions(bonnet_common PUBLIC _USE_MATH_DEFINES)
 target_precompile_headers(bonnet_common PRIVATE ${BONNET_PRECOMPILED_HEADERS})
 target_link_libraries(bonnet_common PUBLIC
@@ -51,6 +53,7 @@ target_link_libraries(bonnet_common PUBLIC
   nanoflann::nanoflann
   ${HDF5_C_LIBRARIES}
   ${CHOLMOD_LIBRARY}
+  ${ARPACK_LIBRARY}
   qhull_r
   PNG::PNG
   ZLIB::ZLIB)

@@ -8,6 +8,7 @@ PACKAGES=(
   libopenmesh-dev           # half-edge mesh structure (file readers are our own)
   libeigen3-dev             # dense/sparse linear algebra
   libsuitesparse-dev        # CHOLMOD supernodal Cholesky
+  libarpack2-dev            # ARPACK-NG shift-invert Lanczos (--eigensolver arpack)
   libopenblas0-pthread libopenblas-dev  # fast BLAS for CHOLMOD and LibTorch
   libtorch-dev              # VAE (CPU)
   libhdf5-dev hdf5-tools    # tensors; h5ls/h5dump to inspect them

@@ -19,6 +19,7 @@ add_executable(bonnet_tests
   raster/test_representation.cpp
   recon/test_dirac.cpp
   recon/test_reconstruction.cpp
+  linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2 ZLIB::ZLIB)

@@ -6,25 +6,35 @@
 
 namespace bonnet {
 
-struct SparseCholesky::Impl {
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+template <class Scalar>
+struct BasicSparseCholesky<Scalar>::Impl {
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<Scalar>, Eigen::Lower> llt;
   bool analyzed = false;
 };
 
-SparseCholesky::SparseCholesky(std::string what) : what_(std::move(what)), impl_(new Impl) {
+template <class Scalar>
+BasicSparseCholesky<Scalar>::BasicSparseCholesky(std::string what, Ordering ordering)
+    : what_(std::move(what)), impl_(new Impl) {
   // Failures become SolverError with our one-line message; CHOLMOD's own warnings would add
   // a second stderr line.
   impl_->llt.cholmod().print = 0;
+  if (ordering == Ordering::kMetis) {
+    impl_->llt.cholmod().nmethods = 1;
+    impl_->llt.cholmod().method[0].ordering = CHOLMOD_METIS;
+  }
 }
-SparseCholesky::~SparseCholesky() = default;
+template <class Scalar>
+BasicSparseCholesky<Scalar>::~BasicSparseCholesky() = default;
 
-void SparseCholesky::compute(const Eigen::SparseMatrix<double>& A) {
+template <class Scalar>
+void BasicSparseCholesky<Scalar>::compute(const Matrix& A) {
   impl_->llt.analyzePattern(A);
   impl_->analyzed = true;
   factorize(A);
 }
 
-void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+template <class Scalar>
+void BasicSparseCholesky<Scalar>::factorize(const Matrix& A) {
   if (!impl_->analyzed) {
     compute(A);
     return;
@@ -34,11 +44,16 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
     throw SolverError(what_ + ": Cholesky factorization failed (matrix not positive definite)");
 }
 
-Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
-  Eigen::MatrixXd X = impl_->llt.solve(B);
+template <class Scalar>
+typename BasicSparseCholesky<Scalar>::Dense BasicSparseCholesky<Scalar>::solve(
+    const Dense& B) const {
+  Dense X = impl_->llt.solve(B);
   if (impl_->llt.info() != Eigen::Success || !X.allFinite())
     throw SolverError(what_ + ": solve failed or produced non-finite values");
   return X;
 }
+
+template class BasicSparseCholesky<double>;
+template class BasicSparseCholesky<std::complex<double>>;
 
 }  // namespace bonnet

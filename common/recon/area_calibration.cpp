@@ -15,7 +15,6 @@ namespace bonnet {
 
 namespace {
 
-using SpMat = Eigen::SparseMatrix<double>;
 using Vec3 = Eigen::Vector3d;
 
 // std of log(A_i / A*_i) with both normalized to unit sum.
@@ -27,9 +26,9 @@ double log_ratio_std(const Eigen::VectorXd& A, const Eigen::VectorXd& target) {
 
 }  // namespace
 
-SpMat calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u) {
-  std::vector<Eigen::Triplet<double>> trips;
-  trips.reserve(mesh.n_faces() * 9 * 16);
+const ComplexSparse& calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u,
+                                        VertexBlocks& K) {
+  K.matrix.set_zero();
   for (auto f : mesh.faces()) {
     int idx[3];
     Vec3 p[3];
@@ -40,43 +39,29 @@ SpMat calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u) {
     }
     const Vec3 n2 = (p[1] - p[0]).cross(p[2] - p[0]);
     const double A = 0.5 * n2.norm();
-    if (!(A > 0)) {
-      // Degenerate: no energy, but the same pattern (the symbolic factorization is reused).
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) trips.emplace_back(4 * idx[a] + r, 4 * idx[b] + c, 0.0);
-      continue;
-    }
+    if (!(A > 0)) continue;  // degenerate: no energy (the pattern stays)
     const Vec3 n = n2.normalized();
     // ∇λ_a = n × e_a / (2A), e_a the edge opposite corner a (counter-clockwise).
     Vec3 grad[3];
     for (int a = 0; a < 3; ++a) grad[a] = n.cross(p[(a + 2) % 3] - p[(a + 1) % 3]) / (2 * A);
     const Vec3 G = u[idx[0]] * grad[0] + u[idx[1]] * grad[1] + u[idx[2]] * grad[2];
     const Vec3 t1 = (p[1] - p[0]).normalized(), t2 = n.cross(t1);
+    const auto& slot = K.slots[f.idx()];
     for (const Vec3& t : {t1, t2}) {
-      const Eigen::Matrix4d Q =
-          0.5 * left_matrix(Quaternion::imaginary(G) * Quaternion::imaginary(t));
-      // Edge midpoints: λ = ½ on two corners, 0 on the third; weight A/3.
+      const Quaternion Q = 0.5 * (Quaternion::imaginary(G) * Quaternion::imaginary(t));
+      // Edge midpoints: λ = ½ on two corners, 0 on the third; weight A/3. Each corner's term
+      // is a left multiplication by M_a = ∇λ_a·t + λ_a Q, so its block is (A/3) conj(M_a) M_b.
       for (int q = 0; q < 3; ++q) {
-        Eigen::Matrix4d M[3];
-        for (int a = 0; a < 3; ++a) {
-          const double lambda = a == q ? 0.0 : 0.5;
-          M[a] = grad[a].dot(t) * Eigen::Matrix4d::Identity() + lambda * Q;
-        }
+        Quaternion M[3];
         for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) {
-            const Eigen::Matrix4d B = (A / 3.0) * M[a].transpose() * M[b];
-            for (int r = 0; r < 4; ++r)
-              for (int c = 0; c < 4; ++c)
-                trips.emplace_back(4 * idx[a] + r, 4 * idx[b] + c, B(r, c));
-          }
+          M[a] = Quaternion::real(grad[a].dot(t)) + (a == q ? 0.0 : 0.5) * Q;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            K.matrix.add(slot[3 * a + b], (A / 3.0) * (M[a].conj() * M[b]));
       }
     }
   }
-  SpMat K(4 * mesh.n_vertices(), 4 * mesh.n_vertices());
-  K.setFromTriplets(trips.begin(), trips.end());
-  return K;
+  return K.matrix.complex();
 }
 
 AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibrationOptions& o) {
@@ -97,8 +82,8 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
   const double total = face_areas(surface).sum();
   res.area_log_std_before = log_ratio_std(face_areas(surface), target);
   const Eigen::VectorXd tf = target * (total / target.sum());
-  SparseCholesky chol("area calibration");
-  bool analyzed = false;
+  ComplexCholesky chol("area calibration", Ordering::kMetis);
+  VertexBlocks blocks(mesh);
   for (int round = 0; round < o.rounds; ++round) {
     const Eigen::VectorXd A = face_areas(mesh);
     Eigen::VectorXd a = Eigen::VectorXd::Zero(V), at = Eigen::VectorXd::Zero(V);
@@ -109,33 +94,33 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
       }
     Eigen::VectorXd u = 0.5 * (at.array() / a.array()).log().matrix();
     u.array() -= u.mean();
-    const SpMat K = calibration_energy(mesh, u);
-    InverseIteration it;
+    const ComplexSparse& K = calibration_energy(mesh, u, blocks);
+    EigenSolveOptions it;
     it.max_iterations = o.max_inverse_iterations;
-    Eigen::VectorXd start = Eigen::VectorXd::Zero(4 * V), m(4 * V);
-    Eigen::VectorXd phi;
+    Eigen::VectorXcd start = Eigen::VectorXcd::Zero(2 * V), phi;
+    Eigen::VectorXd m(2 * V);
     EigenPair s;
     if (o.mode == CalibrationMode::kPaper) {
       for (int i = 0; i < V; ++i) {
-        start[4 * i] = 1;
-        m.segment<4>(4 * i).setConstant(a[i]);
+        start[2 * i] = 1;
+        m.segment<2>(2 * i).setConstant(a[i]);
       }
-      s = smallest_eigenpair(K, m, start, chol, analyzed, it, "area calibration");
+      s = smallest_eigenpair(K, m, start, chol, it, "area calibration");
       phi = s.vector;
     } else {
-      Eigen::VectorXd s4(4 * V);
+      Eigen::VectorXd s2(2 * V);
       for (int i = 0; i < V; ++i) {
-        start[4 * i] = 1;
-        s4.segment<4>(4 * i).setConstant(std::exp(0.5 * u[i]));
-        m.segment<4>(4 * i).setConstant(a[i] * std::exp(u[i]));
+        start[2 * i] = 1;
+        s2.segment<2>(2 * i).setConstant(std::exp(0.5 * u[i]));
+        m.segment<2>(2 * i).setConstant(a[i] * std::exp(u[i]));
       }
-      const SpMat Ks = s4.asDiagonal() * K * s4.asDiagonal();
-      s = smallest_eigenpair(Ks, m, start, chol, analyzed, it, "area calibration");
+      const ComplexSparse Ks = s2.asDiagonal() * K * s2.asDiagonal();
+      s = smallest_eigenpair(Ks, m, start, chol, it, "area calibration");
       phi = s.vector;
       for (int i = 0; i < V; ++i) {
-        const double len = phi.segment<4>(4 * i).norm();
-        phi.segment<4>(4 * i) *= (len > 0 ? 1.0 / len : 0.0) * std::exp(0.5 * u[i]);
-        if (!(len > 0)) phi[4 * i] = std::exp(0.5 * u[i]);
+        const double len = phi.segment<2>(2 * i).norm();
+        phi.segment<2>(2 * i) *= (len > 0 ? 1.0 / len : 0.0) * std::exp(0.5 * u[i]);
+        if (!(len > 0)) phi[2 * i] = std::exp(0.5 * u[i]);
       }
     }
     res.eigenvalue = s.value;

@@ -19,8 +19,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "linalg/quaternion_matrix.h"
 #include "mesh/io.h"
 #include "mesh/mesh.h"
+#include "recon/dirac.h"
 
 namespace bonnet {
 
@@ -70,8 +72,10 @@ void for_each_option(CalibrationTargetFiles& o, F&& f) {
 Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string& input,
                                      size_t face_count, const std::string& target_areas);
 
-/// The E_u matrix K (4V x 4V) for log scale factors u (#V).
-Eigen::SparseMatrix<double> calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u);
+/// The E_u matrix K for log scale factors u (#V), written into `K` (built for `mesh`'s
+/// connectivity) and returned in complex form (2V x 2V).
+const ComplexSparse& calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u,
+                                        VertexBlocks& K);
 
 /// Throws InvalidInputError (sizes, non-positive targets), SolverError (eigen solve).
 AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibrationOptions& options);

@@ -1,7 +1,9 @@
 #include "recon/dirac.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <Eigen/Sparse>
 
@@ -25,14 +27,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// All 16 entries, zeros included: the sparsity pattern must depend on the connectivity only,
-// because the symbolic factorization is reused across steps (a flat disk has H = 0 at the
-// first step and not at the second).
-void add_block(std::vector<Trip>& t, int i, int j, const Eigen::Matrix4d& B) {
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) t.emplace_back(4 * i + r, 4 * j + c, B(r, c));
-}
-
 Eigen::Vector3d edge_vector(const Mesh& mesh, HalfedgeHandle h) {
   return to_eigen(mesh.point(mesh.to_vertex_handle(h))) -
          to_eigen(mesh.point(mesh.from_vertex_handle(h)));
@@ -44,56 +38,100 @@ Quaternion edge_quaternion(const Mesh& mesh, HalfedgeHandle h, const Eigen::Vect
   return {2 * He[mesh.edge_handle(h).idx()], e[0], e[1], e[2]};
 }
 
-Quaternion block(const Eigen::VectorXd& x, int i) {
-  return Quaternion::from_vector(x.segment<4>(4 * i));
-}
-
 // ---------------------------------------------------------------- face operator
 
-// D_f − diag(ρ) (4F x 4F; symmetric on closed meshes).
-SpMat face_dirac(const Mesh& mesh, const Eigen::VectorXd& He, const Eigen::VectorXd& rho) {
-  std::vector<Trip> t;
-  t.reserve(mesh.n_faces() * 4 * 16);
-  for (auto f : mesh.faces()) {
-    double Hi = 0;
-    for (auto h : mesh.fh_range(f)) {
-      Hi += He[mesh.edge_handle(h).idx()];
-      const FaceHandle j = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-      // A boundary edge couples the face to itself, so that constants stay in the kernel
-      // (the face's edges still close up); this block is not symmetric, D̂ᵀD̂ is.
-      add_block(t, f.idx(), j.is_valid() ? j.idx() : f.idx(),
-                0.5 * left_matrix(edge_quaternion(mesh, h, He)));
-    }
-    add_block(t, f.idx(), f.idx(), -(Hi + rho[f.idx()]) * Eigen::Matrix4d::Identity());
-  }
-  SpMat D(4 * mesh.n_faces(), 4 * mesh.n_faces());
-  D.setFromTriplets(t.begin(), t.end());
-  return D;
-}
+// The pattern of D̂ᵀD̂ + cR over faces, built once per flow: row k of D̂ = D_f − diag(ρ) has
+// blocks at face k and its neighbours, so block (a, b) of D̂ᵀD̂ collects conj(D̂_ka)·D̂_kb over
+// the faces k next to both; R (face adjacency) lies inside that pattern.
+struct FaceSystem {
+  QuaternionMatrix matrix;
+  struct Row {
+    int count = 1;                   // distinct blocks of row k of D̂: face k first
+    int column_of_halfedge[3] = {};  // which of them each half-edge of face k feeds
+    int slot[4][4] = {};             // slot of block (block a, block b) of this row's square
+  };
+  std::vector<Row> rows;
+  std::vector<std::array<int, 4>> edge_slots;  // interior edges: (i,i), (j,j), (i,j), (j,i)
 
-// Face-graph Laplacian ⊗ I₄ with dual-edge-length weights |e|(cot α + cot β)/2, clamped ≥ 0.
-SpMat face_regularizer(const Mesh& mesh) {
-  const Eigen::VectorXd w = cotan_weights(mesh);
-  std::vector<Trip> t;
-  for (auto e : mesh.edges()) {
-    if (mesh.is_boundary(e)) continue;
-    const double we = std::max(0.0, w[e.idx()] * mesh.calc_edge_length(e));
-    const int i = mesh.face_handle(mesh.halfedge_handle(e, 0)).idx();
-    const int j = mesh.face_handle(mesh.halfedge_handle(e, 1)).idx();
-    for (int k = 0; k < 4; ++k) {
-      t.emplace_back(4 * i + k, 4 * i + k, we);
-      t.emplace_back(4 * j + k, 4 * j + k, we);
-      t.emplace_back(4 * i + k, 4 * j + k, -we);
-      t.emplace_back(4 * j + k, 4 * i + k, -we);
+  explicit FaceSystem(const Mesh& mesh) : matrix(static_cast<int>(mesh.n_faces()), pairs(mesh)) {
+    rows.resize(mesh.n_faces());
+    for (auto f : mesh.faces()) {
+      Row& r = rows[f.idx()];
+      int columns[4] = {f.idx(), -1, -1, -1}, k = 0;
+      for (auto h : mesh.fh_range(f)) {
+        r.column_of_halfedge[k++] = column(mesh, h, columns, r.count);
+      }
+      for (int a = 0; a < r.count; ++a)
+        for (int b = 0; b < r.count; ++b) r.slot[a][b] = matrix.slot(columns[a], columns[b]);
+    }
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e)) continue;
+      const int i = mesh.face_handle(mesh.halfedge_handle(e, 0)).idx();
+      const int j = mesh.face_handle(mesh.halfedge_handle(e, 1)).idx();
+      edge_slots.push_back(
+          {matrix.slot(i, i), matrix.slot(j, j), matrix.slot(i, j), matrix.slot(j, i)});
     }
   }
-  SpMat R(4 * mesh.n_faces(), 4 * mesh.n_faces());
-  R.setFromTriplets(t.begin(), t.end());
-  return R;
-}
 
-// New edge vectors from per-face φ: the two faces' estimates of each edge, averaged.
-Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi,
+  // Index among `columns` of the face across h (a boundary edge couples the face to itself, so
+  // that constants stay in the kernel: the face's edges still close up).
+  static int column(const Mesh& mesh, HalfedgeHandle h, int* columns, int& count) {
+    const FaceHandle j = mesh.face_handle(mesh.opposite_halfedge_handle(h));
+    if (!j.is_valid()) return 0;
+    for (int a = 0; a < count; ++a)
+      if (columns[a] == j.idx()) return a;
+    columns[count] = j.idx();
+    return count++;
+  }
+
+  static std::vector<std::pair<int, int>> pairs(const Mesh& mesh) {
+    std::vector<std::pair<int, int>> p;
+    for (auto f : mesh.faces()) {
+      int columns[4] = {f.idx(), -1, -1, -1}, count = 1;
+      for (auto h : mesh.fh_range(f)) column(mesh, h, columns, count);
+      for (int a = 0; a < count; ++a)
+        for (int b = a + 1; b < count; ++b) p.emplace_back(columns[a], columns[b]);
+    }
+    return p;
+  }
+
+  // D̂ᵀD̂ + c_abs R with D̂ = D_f − diag(ρ), R the face-graph Laplacian with dual-edge weights
+  // |e|(cot α + cot β)/2 clamped ≥ 0 (its blocks are real).
+  const ComplexSparse& assemble(const Mesh& mesh, const Eigen::VectorXd& He,
+                                const Eigen::VectorXd& rho, double c_abs) {
+    matrix.set_zero();
+    for (auto f : mesh.faces()) {
+      const Row& r = rows[f.idx()];
+      Quaternion d[4];
+      double Hi = 0;
+      int k = 0;
+      for (auto h : mesh.fh_range(f)) {
+        Hi += He[mesh.edge_handle(h).idx()];
+        Quaternion& dk = d[r.column_of_halfedge[k++]];
+        dk = dk + 0.5 * edge_quaternion(mesh, h, He);
+      }
+      d[0].a -= Hi + rho[f.idx()];
+      for (int a = 0; a < r.count; ++a)
+        for (int b = 0; b < r.count; ++b) matrix.add(r.slot[a][b], d[a].conj() * d[b]);
+    }
+    const Eigen::VectorXd w = cotan_weights(mesh);
+    int k = 0;
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e)) continue;
+      const double we = c_abs * std::max(0.0, w[e.idx()] * mesh.calc_edge_length(e));
+      const auto& s = edge_slots[k++];
+      matrix.add(s[0], we);
+      matrix.add(s[1], we);
+      matrix.add(s[2], -we);
+      matrix.add(s[3], -we);
+    }
+    return matrix.complex();
+  }
+};
+
+// New edge vectors from per-face φ (complex form): the two faces' estimates of each edge,
+// averaged.
+Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXcd& phi,
                            const Eigen::VectorXd& He) {
   Eigen::MatrixXd target(mesh.n_edges(), 3);
   for (auto e : mesh.edges()) {
@@ -102,12 +140,12 @@ Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi,
     if (!fi.is_valid() || !fj.is_valid()) {
       // Boundary edge: only its own face sees it.
       const auto h = fi.is_valid() ? h0 : h1;
-      const Quaternion p = block(phi, mesh.face_handle(h).idx());
+      const Quaternion p = quaternion_at(phi, mesh.face_handle(h).idx());
       const Eigen::Vector3d v = (p.conj() * Quaternion::imaginary(edge_vector(mesh, h)) * p).im();
       target.row(e.idx()) = (fi.is_valid() ? v : Eigen::Vector3d(-v)).transpose();
       continue;
     }
-    const Quaternion pi = block(phi, fi.idx()), pj = block(phi, fj.idx());
+    const Quaternion pi = quaternion_at(phi, fi.idx()), pj = quaternion_at(phi, fj.idx());
     const Eigen::Vector3d from_i = (pi.conj() * edge_quaternion(mesh, h0, He) * pj).im();
     const Eigen::Vector3d from_j = (pj.conj() * edge_quaternion(mesh, h1, He) * pi).im();
     target.row(e.idx()) = (0.5 * (from_i - from_j)).transpose();
@@ -117,55 +155,61 @@ Eigen::MatrixXd face_edges(const Mesh& mesh, const Eigen::VectorXd& phi,
 
 // ---------------------------------------------------------------- vertex operator
 
-// Crane et al. 2011: the Hermitian 4V x 4V matrix of D − ρ, ρ per face (a function).
-SpMat vertex_dirac(const Mesh& mesh, const Eigen::VectorXd& rho) {
-  std::vector<Trip> t;
-  t.reserve(mesh.n_faces() * 9 * 16);
+// Crane et al. 2011: their Hermitian 4V x 4V matrix E, ρ per face (a function). E is the
+// face-summed square A·|D λ − ρ λ|² of linear λ, positive semi-definite, so its smallest
+// eigenvalue is taken directly.
+const ComplexSparse& vertex_dirac(const Mesh& mesh, const Eigen::VectorXd& rho, VertexBlocks& E) {
+  E.matrix.set_zero();
   for (auto f : mesh.faces()) {
-    VertexHandle v[3];
     Eigen::Vector3d p[3];
     int k = 0;
-    for (auto w : mesh.fv_range(f)) {
-      v[k] = w;
-      p[k++] = to_eigen(mesh.point(w));
-    }
+    for (auto w : mesh.fv_range(f)) p[k++] = to_eigen(mesh.point(w));
     const double A = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
     const double r = rho[f.idx()];
     Quaternion e[3];  // edge opposite corner a, counter-clockwise
     for (int a = 0; a < 3; ++a) e[a] = Quaternion::imaginary(p[(a + 2) % 3] - p[(a + 1) % 3]);
+    const auto& slot = E.slots[f.idx()];
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        const Quaternion q = (-1.0 / (4 * A)) * (e[a] * e[b]) + (r / 6.0) * (e[b] - e[a]) +
-                             Quaternion::real(A * r * r / 9.0);
-        add_block(t, v[a].idx(), v[b].idx(), left_matrix(q));
-      }
+      for (int b = 0; b < 3; ++b)
+        E.matrix.add(slot[3 * a + b], (-1.0 / (4 * A)) * (e[a] * e[b]) + (r / 6.0) * (e[b] - e[a]) +
+                                          Quaternion::real(A * r * r / 9.0));
   }
-  SpMat E(4 * mesh.n_vertices(), 4 * mesh.n_vertices());
-  E.setFromTriplets(t.begin(), t.end());
-  return E;
+  return E.matrix.complex();
 }
 
 // ---------------------------------------------------------------- shared
 
+// What stays from step to step: the patterns, their symbolic factorizations (METIS: a fifth
+// less fill than AMD on these systems), the Poisson factor's analysis.
 struct Solvers {
-  SparseCholesky eigen{"dirac: eigen solve"};
-  bool analyzed = false;
-  SparseCholesky density{"dirac: density solve"};
-  bool density_analyzed = false;
+  ComplexCholesky eigen{"dirac: eigen solve", Ordering::kMetis};
+  ComplexCholesky density{"dirac: density solve", Ordering::kMetis};
+  SparseCholesky poisson{"dirac: Poisson solve"};
+  std::unique_ptr<FaceSystem> face;
+  std::unique_ptr<VertexBlocks> vertex;
 };
 
-EigenPair solve(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd& start,
+EigenPair solve(const ComplexSparse& E, const Eigen::VectorXd& m, Eigen::VectorXcd start,
                 Solvers& solvers, const DiracOptions& o, DiracStepReport& rep) {
-  InverseIteration it;
+  EigenSolveOptions it;
+  it.solver = o.eigensolver;
   it.max_iterations = o.max_inverse_iterations;
   it.tolerance = o.eigen_tolerance;
-  EigenPair s = smallest_eigenpair(E, m, start, solvers.eigen, solvers.analyzed, it, "dirac");
+  EigenPair s = smallest_eigenpair(E, m, std::move(start), solvers.eigen, it, "dirac");
   rep.eigenvalue = s.value;
+  rep.second_eigenvalue = s.second_value;
   rep.eigen_residual = s.residual;
   rep.inverse_iterations = s.iterations;
   rep.factorization_seconds = s.factorization_seconds;
   rep.solve_seconds = s.solve_seconds;
   return s;
+}
+
+// The identity transformation, φ ≡ 1, in complex form (n quaternions).
+Eigen::VectorXcd ones(Eigen::Index n) {
+  Eigen::VectorXcd y = Eigen::VectorXcd::Zero(2 * n);
+  for (Eigen::Index i = 0; i < n; ++i) y[2 * i] = 1;
+  return y;
 }
 
 // What a step moves toward. On a disk the constant part of ρ is the cap's bending and stays
@@ -180,28 +224,24 @@ struct StepTarget {
 // On a disk: the φ near `phi` whose modulus makes the face areas t of the way to the target,
 // (E + w M/F) φ = (w M/F) s∘φ/|φ| with s = (A*/A)^{t/4} (area scales as |φ|⁴), a few
 // alternations (docs/design.md#disks).
-Eigen::VectorXd pin_density(const SpMat& E, const Eigen::VectorXd& m, const Eigen::VectorXd& A,
-                            const Eigen::VectorXd& target_areas, double t, Eigen::VectorXd phi,
-                            const DiracOptions& o, Solvers& solvers) {
+Eigen::VectorXcd pin_density(const ComplexSparse& E, const Eigen::VectorXd& m,
+                             const Eigen::VectorXd& A, const Eigen::VectorXd& target_areas,
+                             double t, Eigen::VectorXcd phi, const DiracOptions& o,
+                             Solvers& solvers) {
   const auto F = A.size();
   const Eigen::VectorXd goal = target_areas * (A.sum() / target_areas.sum());
   const Eigen::ArrayXd scale = (goal.array() / A.array()).pow(0.25 * t);
   const double w = o.density_weight / static_cast<double>(F);
-  SpMat K = E;
-  for (Eigen::Index i = 0; i < 4 * F; ++i) K.coeffRef(i, i) += w * m[i];
-  if (!solvers.density_analyzed) {
-    solvers.density.compute(K);
-    solvers.density_analyzed = true;
-  } else {
-    solvers.density.factorize(K);
-  }
+  ComplexSparse K = E;
+  for (Eigen::Index i = 0; i < 2 * F; ++i) K.coeffRef(i, i) += w * m[i];
+  solvers.density.factorize(K);
   for (int k = 0; k < o.density_iterations; ++k) {
-    Eigen::VectorXd rhs(4 * F);
+    Eigen::VectorXcd rhs(2 * F);
     for (Eigen::Index i = 0; i < F; ++i) {
-      const Eigen::Vector4d q = phi.segment<4>(4 * i);
+      const Eigen::Vector2cd q = phi.segment<2>(2 * i);
       const double n = q.norm();
-      rhs.segment<4>(4 * i) =
-          w * m[4 * i] * scale[i] * (n > 0 ? Eigen::Vector4d(q / n) : Eigen::Vector4d::UnitX());
+      rhs.segment<2>(2 * i) =
+          w * m[2 * i] * scale[i] * (n > 0 ? Eigen::Vector2cd(q / n) : Eigen::Vector2cd(1.0, 0.0));
     }
     phi = solvers.density.solve(rhs);
   }
@@ -220,17 +260,14 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
     const int F = static_cast<int>(mesh.n_faces());
     Eigen::VectorXd rho = t * (target.h - h).cwiseProduct(A.cwiseSqrt());
     if (target.closed) rho -= (rho.sum() / A.sum()) * A;
-    const SpMat D = face_dirac(mesh, He, rho);
     double max_edge = 0;
     for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
-    const SpMat E = SpMat(D.transpose() * D) + (c * max_edge) * face_regularizer(mesh);
-    Eigen::VectorXd m(4 * F), start = Eigen::VectorXd::Zero(4 * F);
-    for (int i = 0; i < F; ++i) {
-      m.segment<4>(4 * i).setConstant(A[i]);
-      start[4 * i] = 1;
-    }
+    if (!solvers.face) solvers.face = std::make_unique<FaceSystem>(mesh);
+    const ComplexSparse& E = solvers.face->assemble(mesh, He, rho, c * max_edge);
+    Eigen::VectorXd m(2 * F);
+    for (int i = 0; i < F; ++i) m.segment<2>(2 * i).setConstant(A[i]);
     rep.assembly_seconds = seconds_since(t0);
-    Eigen::VectorXd phi = solve(E, m, start, solvers, o, rep).vector;
+    Eigen::VectorXcd phi = solve(E, m, ones(F), solvers, o, rep).vector;
     if (target.areas.size() > 0) {
       const auto t1 = Clock::now();
       phi = pin_density(E, m, A, target.areas, t, std::move(phi), o, solvers);
@@ -243,16 +280,14 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
     // (Σ ρ A = 0), as for the face operator.
     Eigen::VectorXd rho = t * (target.h - h).cwiseQuotient(A.cwiseSqrt());
     if (target.closed) rho.array() -= rho.dot(A) / A.sum();
-    const SpMat Dv = vertex_dirac(mesh, rho);
-    const SpMat E = Dv.transpose() * Dv;  // smallest |eigenvalue| of Dv, positive semi-definite
-    Eigen::VectorXd m = Eigen::VectorXd::Ones(4 * V), start = Eigen::VectorXd::Zero(4 * V);
-    for (int i = 0; i < V; ++i) start[4 * i] = 1;
+    if (!solvers.vertex) solvers.vertex = std::make_unique<VertexBlocks>(mesh);
+    const ComplexSparse& E = vertex_dirac(mesh, rho, *solvers.vertex);
     rep.assembly_seconds = seconds_since(t0);
-    const EigenPair s = solve(E, m, start, solvers, o, rep);
+    const EigenPair s = solve(E, Eigen::VectorXd::Ones(2 * V), ones(V), solvers, o, rep);
     edges = vertex_spin_edges(mesh, s.vector);
   }
   t0 = Clock::now();
-  Eigen::MatrixXd X = integrate_edge_vectors(mesh, edges);
+  Eigen::MatrixXd X = integrate_edge_vectors(mesh, edges, &solvers.poisson);
   rep.poisson_seconds = seconds_since(t0);
   if (!X.allFinite()) throw SolverError("dirac: non-finite vertex positions");
   return X;
@@ -260,12 +295,30 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
 
 }  // namespace
 
-Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi) {
+VertexBlocks::VertexBlocks(const Mesh& mesh)
+    : matrix(static_cast<int>(mesh.n_vertices()), [&] {
+        std::vector<std::pair<int, int>> p;
+        for (auto e : mesh.edges()) {
+          const auto h = mesh.halfedge_handle(e, 0);
+          p.emplace_back(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
+        }
+        return p;
+      }()) {
+  slots.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    int v[3], k = 0;
+    for (auto w : mesh.fv_range(f)) v[k++] = w.idx();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) slots[f.idx()][3 * a + b] = matrix.slot(v[a], v[b]);
+  }
+}
+
+Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXcd& phi) {
   Eigen::MatrixXd target(mesh.n_edges(), 3);
   for (auto e : mesh.edges()) {
     const auto h = mesh.halfedge_handle(e, 0);
-    const Quaternion a = block(phi, mesh.from_vertex_handle(h).idx());
-    const Quaternion b = block(phi, mesh.to_vertex_handle(h).idx());
+    const Quaternion a = quaternion_at(phi, mesh.from_vertex_handle(h).idx());
+    const Quaternion b = quaternion_at(phi, mesh.to_vertex_handle(h).idx());
     const Quaternion x = Quaternion::imaginary(edge_vector(mesh, h));
     const Quaternion q = (1.0 / 3.0) * (a.conj() * x * a) + (1.0 / 6.0) * (a.conj() * x * b) +
                          (1.0 / 6.0) * (b.conj() * x * a) + (1.0 / 3.0) * (b.conj() * x * b);
@@ -274,7 +327,8 @@ Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi) 
   return target;
 }
 
-Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& target) {
+Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& target,
+                                       SparseCholesky* reuse) {
   const int n = static_cast<int>(mesh.n_vertices());
   const Eigen::VectorXd w = cotan_weights(mesh);
   const double floor = 1e-3 * w.cwiseAbs().mean();
@@ -295,8 +349,9 @@ Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& 
   L.setFromTriplets(t.begin(), t.end());
   // Fix vertex 0: drop its row and column.
   const SpMat Lr = L.bottomRightCorner(n - 1, n - 1);
-  SparseCholesky chol("dirac: Poisson solve");
-  chol.compute(Lr);
+  SparseCholesky own("dirac: Poisson solve");
+  SparseCholesky& chol = reuse ? *reuse : own;
+  chol.factorize(Lr);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, 3);
   X.bottomRows(n - 1) = chol.solve(B.bottomRows(n - 1));
   return X;

@@ -11,8 +11,8 @@
 //
 // Vertex operator (the baseline; Crane, Pinkall, Schröder 2011): one quaternion per vertex,
 // per face E(a,b) += −e_a e_b/(4A) + ρ/6 (e_b − e_a) + A ρ²/9 with ρ = t (h* − h)/√A the change
-// of the curvature function; the eigenvector of the smallest |eigenvalue| of that Hermitian
-// matrix (inverse iteration on its square); ẽ = ⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b.
+// of the curvature function; the eigenvector of the smallest eigenvalue of that Hermitian,
+// positive semi-definite matrix; ẽ = ⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b.
 //
 // Both: positions by a cotan Poisson solve from the edges, then recentre and rescale to the
 // target area. The flow runs until r.W/W stops improving (relative `tolerance`, at most `steps`
@@ -23,6 +23,11 @@
 // of a cap), and with target face areas the face operator pins |φ|⁴ to the area ratio, t of the way
 // per step: (E + w M/F) φ = (w M/F) s∘φ/|φ|, alternated from the eigenvector
 // (docs/design.md#disks).
+//
+// Both quaternion systems are assembled into a pattern fixed per flow and solved in their
+// complex form (linalg/quaternion_matrix.h, docs/design.md#complex-form).
+#include <array>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +35,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "linalg/cholesky.h"
+#include "linalg/eigen.h"
+#include "linalg/quaternion_matrix.h"
 #include "mesh/io.h"
 #include "mesh/mesh.h"
 
@@ -38,6 +46,8 @@ namespace bonnet {
 enum class SpinOperator { kFace, kVertex };
 NLOHMANN_JSON_SERIALIZE_ENUM(SpinOperator,
                              {{SpinOperator::kFace, "face"}, {SpinOperator::kVertex, "vertex"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(Eigensolver, {{Eigensolver::kInverseIteration, "inverse-iteration"},
+                                           {Eigensolver::kArpack, "arpack"}})
 
 struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
@@ -49,6 +59,7 @@ struct DiracOptions {
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
   double limb_free_below = 0.0075;
+  Eigensolver eigensolver = Eigensolver::kInverseIteration;
   int max_inverse_iterations = 50;
   double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration
   double target_area = 0;          ///< rescale to this total area; 0 keeps the domain's area
@@ -79,7 +90,11 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("limb-free-below", o.limb_free_below,
     "a domain is limb-free when fewer than this share of its faces are compressed (their "
     "share of its area under 1% of their share of the target area)");
-  f("max-inverse-iterations", o.max_inverse_iterations, "eigen solve cap per step");
+  f("eigensolver", o.eigensolver,
+    "inverse-iteration | arpack (shift-invert Lanczos through the same factor, then polished; "
+    "records the second eigenvalue per step)");
+  f("max-inverse-iterations", o.max_inverse_iterations,
+    "eigen solve cap per step (solves; ARPACK: restarts)");
   f("density-weight", o.density_weight,
     "face operator, disks with target areas: weight w of the pin of |phi| to the areas (0: off)");
   f("density-iterations", o.density_iterations,
@@ -123,9 +138,10 @@ struct DiracStepReport {
   double regularization = 0;     ///< c / max|e| used
   double relative_willmore = 0;  ///< r.W / W after the step, W = Σ h*²
   double eigenvalue = 0;
-  double eigen_residual = 0;  ///< ‖E φ − λ M φ‖ / ‖M φ‖
-  int inverse_iterations = 0;
-  double seconds = 0;  ///< total; the split below
+  double second_eigenvalue = NAN;  ///< λ₂ (--eigensolver arpack), else NaN
+  double eigen_residual = 0;       ///< ‖E φ − λ M φ‖ / ‖M φ‖
+  int inverse_iterations = 0;      ///< solves through the factor
+  double seconds = 0;              ///< total; the split below
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0, poisson_seconds = 0;
   double density_seconds = 0;  ///< disks: the area pin (its factorization and solves)
   bool accepted = true;        ///< false: r.W rose and the step was undone
@@ -166,12 +182,23 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
 
 /// Positions from per-edge vectors (#E x 3, along halfedge 0 of each edge): the least-squares
 /// fit Σ w_e |x_b − x_a − ẽ_e|² with the mesh's cotan weights (clamped to a small positive
-/// floor so the system stays definite), vertex 0 at the origin.
-Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& edges);
+/// floor so the system stays definite), vertex 0 at the origin. `reuse` keeps the symbolic
+/// factorization across calls on meshes of the same connectivity.
+Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& edges,
+                                       SparseCholesky* reuse = nullptr);
+
+/// The pattern of per-face 3 x 3 vertex blocks (V x V quaternions: the vertex operator and the
+/// area calibration) and each face's slots: slots[f][3a + b] is block (corner a, corner b),
+/// corners in the face's vertex order.
+struct VertexBlocks {
+  QuaternionMatrix matrix;
+  std::vector<std::array<int, 9>> slots;
+  explicit VertexBlocks(const Mesh& mesh);
+};
 
 /// Edge vectors (#E x 3, along halfedge 0) of the spin transformation by per-vertex
-/// quaternions φ (4V, linear along each edge): Im(⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b + ⅙φ̄_b e φ_a +
-/// ⅓φ̄_b e φ_b). Used by the vertex operator and the area calibration.
-Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXd& phi);
+/// quaternions φ (complex form, 2V; linear along each edge): Im(⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b +
+/// ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b). Used by the vertex operator and the area calibration.
+Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXcd& phi);
 
 }  // namespace bonnet

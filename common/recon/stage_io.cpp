@@ -1,5 +1,6 @@
 // The file side of dirac-reconstruct and area-calibrate: resolving the targets, the
 // manifest's figures.
+#include <cmath>
 #include <sstream>
 
 #include "core/enum_names.h"
@@ -85,6 +86,9 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
                      {"regularization", s.regularization},
                      {"relative_willmore", s.relative_willmore},
                      {"eigenvalue", s.eigenvalue},
+                     {"second_eigenvalue", std::isfinite(s.second_eigenvalue)
+                                               ? nlohmann::json(s.second_eigenvalue)
+                                               : nlohmann::json()},
                      {"eigen_residual", s.eigen_residual},
                      {"inverse_iterations", s.inverse_iterations},
                      {"accepted", s.accepted},
@@ -95,6 +99,7 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
                      {"poisson_seconds", s.poisson_seconds},
                      {"density_seconds", s.density_seconds}});
   return {{"operator", enum_name(options.op)},
+          {"eigensolver", enum_name(options.eigensolver)},
           {"willmore_target", target_h.squaredNorm()},
           {"relative_willmore_initial", r.initial_relative_willmore},
           {"relative_willmore", r.final_relative_willmore},

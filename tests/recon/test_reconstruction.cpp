@@ -75,9 +75,10 @@ TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
 TEST_CASE("area calibration: identity and kernel", "[recon]") {
   const Mesh m = ellipsoid(3);
   // u = 0: constants are in the kernel of K.
-  const auto K = calibration_energy(m, Eigen::VectorXd::Zero(m.n_vertices()));
-  Eigen::VectorXd one = Eigen::VectorXd::Zero(4 * m.n_vertices());
-  for (int i = 0; i < static_cast<int>(m.n_vertices()); ++i) one[4 * i] = 1;
+  VertexBlocks blocks(m);
+  const auto& K = calibration_energy(m, Eigen::VectorXd::Zero(m.n_vertices()), blocks);
+  Eigen::VectorXcd one = Eigen::VectorXcd::Zero(2 * m.n_vertices());
+  for (int i = 0; i < static_cast<int>(m.n_vertices()); ++i) one[2 * i] = 1;
   CHECK((K * one).norm() < 1e-12 * K.norm());
   // φ ≡ 1 through the edge formula and the Poisson solve returns the input.
   Eigen::MatrixXd X = integrate_edge_vectors(m, vertex_spin_edges(m, one));
