@@ -35,6 +35,7 @@ add_library(bonnet_common STATIC
   render/render.cpp
   render/sheet.cpp
   render/plot.cpp
+  render/tensor_image.cpp
   raster/representation.cpp
 )
 target_include_directories(bonnet_common PUBLIC

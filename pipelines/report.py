@@ -131,6 +131,12 @@ def main():
     if pictures:
         lines += ["", "## pictures (input / round trip / vertex baseline; colour = h, one range per row)", ""]
         lines += ["![{0}](../render/{0}.png)".format(s) for s in pictures]
+    tensors = [s for s in a.shapes
+               if os.path.exists(os.path.join(a.work, "render", s + ".tensor.png"))]
+    if tensors:
+        lines += ["", "## representation tensors (h and log density; sphere: the icosahedron "
+                  "net, disk: the square)", ""]
+        lines += ["![{0} tensor](../render/{0}.tensor.png)".format(s) for s in tensors]
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
     tmp = a.out + ".tmp"

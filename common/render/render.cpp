@@ -22,20 +22,6 @@ Vec3 lerp(const Vec3& a, const Vec3& b, double t) {
   return a + (b - a) * t;
 }
 
-// Diverging blue–white–red (the end points of Moreland's cool-warm map), t in [−1, 1].
-Vec3 diverging(double t) {
-  t = std::clamp(t, -1.0, 1.0);
-  const Vec3 blue(59, 76, 192), white(236, 236, 236), red(180, 4, 38);
-  return t < 0 ? lerp(white, blue, -t) : lerp(white, red, t);
-}
-
-// Sequential dark blue – teal – yellow (viridis-like), t in [0, 1].
-Vec3 sequential(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  const Vec3 a(68, 1, 84), b(33, 145, 140), c(253, 231, 37);
-  return t < 0.5 ? lerp(a, b, 2 * t) : lerp(b, c, 2 * t - 1);
-}
-
 void put(Image& im, int x, int y, const Vec3& c) {
   if (x < 0 || y < 0 || x >= im.width || y >= im.height) return;
   uint8_t* p = &im.rgb[3 * (static_cast<size_t>(y) * im.width + x)];
@@ -49,6 +35,36 @@ std::string label(double v) {
 }
 
 }  // namespace
+
+Eigen::Vector3d diverging_color(double t) {
+  t = std::clamp(t, -1.0, 1.0);
+  const Vec3 blue(59, 76, 192), white(236, 236, 236), red(180, 4, 38);
+  return t < 0 ? lerp(white, blue, -t) : lerp(white, red, t);
+}
+
+Eigen::Vector3d sequential_color(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  const Vec3 a(68, 1, 84), b(33, 145, 140), c(253, 231, 37);
+  return t < 0.5 ? lerp(a, b, 2 * t) : lerp(b, c, 2 * t - 1);
+}
+
+void put_pixel(Image& im, int x, int y, const Eigen::Vector3d& rgb) {
+  put(im, x, y, rgb);
+}
+
+void draw_color_bar(Image& im, int x, int y, int w, int h, double bottom, double top,
+                    bool diverging_map, const std::string& title, int ts) {
+  for (int r = 0; r <= h; ++r) {
+    const double t = 1 - static_cast<double>(r) / h;  // 1 at the top
+    const Vec3 c = diverging_map ? diverging_color(2 * t - 1) : sequential_color(t);
+    for (int k = x; k < x + w; ++k) put(im, k, y + r, c);
+  }
+  const Eigen::Vector3i black(0, 0, 0);
+  draw_text(im, x + w + 4, y - 3 * ts, label(top), ts, black);
+  draw_text(im, x + w + 4, y + h / 2 - 3 * ts, label(0.5 * (top + bottom)), ts, black);
+  draw_text(im, x + w + 4, y + h - 3 * ts, label(bottom), ts, black);
+  draw_text(im, x, y - 14 * ts, title, ts, black);
+}
 
 Eigen::Vector3i Image::pixel(int x, int y) const {
   const uint8_t* p = &rgb[3 * (static_cast<size_t>(y) * width + x)];
@@ -129,7 +145,8 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
     Vec3 base(200, 200, 200);
     if (colored) {
       const double v = values[f];
-      base = o.color == ColorBy::kH ? diverging(v / range) : sequential((v - vmin) / (vmax - vmin));
+      base = o.color == ColorBy::kH ? diverging_color(v / range)
+                                    : sequential_color((v - vmin) / (vmax - vmin));
     }
     const Vec3 col = base * shade;
     const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
@@ -153,21 +170,11 @@ Image render_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eige
       }
   }
   if (bar > 0) {
-    // Vertical colour bar with its end and middle values.
-    const int bx = W + bar / 6, bw = std::max(8, bar / 5), by0 = H / 5, by1 = H - H / 5;
-    for (int y = by0; y <= by1; ++y) {
-      const double t = 1 - static_cast<double>(y - by0) / (by1 - by0);  // 1 at the top
-      const Vec3 c = o.color == ColorBy::kH ? diverging(2 * t - 1) : sequential(t);
-      for (int x = bx; x < bx + bw; ++x) put(im, x, y, c);
-    }
-    const int ts = std::max(1, o.height / 400);
-    const Eigen::Vector3i black(0, 0, 0);
     const double top = o.color == ColorBy::kH ? range : vmax;
     const double bottom = o.color == ColorBy::kH ? -range : vmin;
-    draw_text(im, bx + bw + 4, by0 - 3 * ts, label(top), ts, black);
-    draw_text(im, bx + bw + 4, (by0 + by1) / 2 - 3 * ts, label(0.5 * (top + bottom)), ts, black);
-    draw_text(im, bx + bw + 4, by1 - 3 * ts, label(bottom), ts, black);
-    draw_text(im, bx, by0 - 14 * ts, o.color == ColorBy::kH ? "H" : "LOG D", ts, black);
+    draw_color_bar(im, W + bar / 6, H / 5, std::max(8, bar / 5), H - 2 * (H / 5), bottom, top,
+                   o.color == ColorBy::kH, o.color == ColorBy::kH ? "H" : "LOG D",
+                   std::max(1, o.height / 400));
   }
   if (text > 0)
     draw_text(im, 8, H + (text - 7 * (text / 10)) / 2, o.caption, std::max(1, text / 10),

@@ -63,6 +63,20 @@ Image contact_sheet(const std::vector<Image>& images, int columns);
 /// Writes an 8-bit RGB PNG directly at `path`. Throws IOError.
 void write_png(const std::string& path, const Image& image);
 
+/// Diverging blue–white–red (the end points of Moreland's cool-warm map), t in [−1, 1]; RGB
+/// 0..255.
+Eigen::Vector3d diverging_color(double t);
+/// Sequential dark blue – teal – yellow (viridis-like), t in [0, 1].
+Eigen::Vector3d sequential_color(double t);
+
+/// Sets one pixel (ignored outside the image).
+void put_pixel(Image& image, int x, int y, const Eigen::Vector3d& rgb);
+
+/// A vertical colour bar, top-left (x, y), w x h pixels, from `bottom` to `top` (diverging or
+/// sequential), with its end and middle values and a title above, text scale `ts`.
+void draw_color_bar(Image& image, int x, int y, int w, int h, double bottom, double top,
+                    bool diverging, const std::string& title, int ts);
+
 /// Draws text (5x7 font scaled by `scale`) with its top-left corner at (x, y).
 void draw_text(Image& image, int x, int y, const std::string& text, int scale,
                const Eigen::Vector3i& rgb);

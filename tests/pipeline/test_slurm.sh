@@ -36,7 +36,7 @@ grep -q "train: job .* (afterok: [0-9]" "$T/submit.out" && ok || bad "no train j
 grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
 wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"
 for m in hand bunny00 nefertiti; do
-  [ -f "$T/work/evaluate/$m.json" ] && [ -f "$T/work/render/$m.png" ] && ok || bad "$m: round trip outputs missing"
+  [ -f "$T/work/evaluate/$m.json" ] && [ -f "$T/work/render/$m.png" ] && [ -f "$T/work/render/$m.tensor.png" ] && ok || bad "$m: round trip outputs missing"
 done
 [ -f "$T/work/remesh/elephant.ply" ] && ok || bad "elephant remesh missing"
 [ -e "$T/work/conformal-map/elephant.ply" ] && bad "elephant conformal-map should have failed" || ok

@@ -35,4 +35,29 @@ expect_exit 3 "cut.h5" "$BIN/bonnet-stack" "$T/hand.h5" "$T/cut.h5" -o "$T/y.h5"
 : >"$T/empty.h5"
 expect_exit 3 "not an HDF5 file" "$BIN/bonnet-stack" "$T/empty.h5" -o "$T/y.h5"
 [ -e "$T/y.h5" ] && bad "partial output" || ok
+
+# Pictures of tensors: a raster of each domain and a stack (one row per item, one h range).
+for m in hand mushroom stack; do
+  "$BIN/bonnet-render" --tensor "$T/$m.h5" -o "$T/$m.png" --tensor-height 120 --quiet &&
+    python3 - "$T/$m.png" "$m" <<'PY' && ok || bad "render --tensor $m"
+import json, struct, sys
+png, m = sys.argv[1:]
+head = open(png, "rb").read(24)
+assert head[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+w, h = struct.unpack(">II", head[16:24])
+q = json.load(open(png + ".manifest.json"))["quality"]
+assert (q["width"], q["height"]) == (w, h), (q, w, h)
+assert q["domain"] == ("disk" if m == "mushroom" else "sphere"), q
+assert q["channels"] == ["h", "log_density"], q
+assert len(q["items"]) == (2 if m == "stack" else 1), q
+assert 0 < q["h_range"] <= max(abs(q["channel_min"][0]), q["channel_max"][0]), q
+assert q["channel_min"][1] < q["channel_max"][1], q
+PY
+done
+"$BIN/bonnet-render" --tensor "$T/stack.h5" --index 1 -o "$T/one.png" --tensor-height 120 --quiet &&
+  python3 -c "import json,sys; q=json.load(open(sys.argv[1]))['quality']; assert q['items']==['hand2'], q" "$T/one.png.manifest.json" && ok || bad "render --tensor --index"
+expect_exit 3 "index 2 outside its 2 items" "$BIN/bonnet-render" --tensor "$T/stack.h5" --index 2 -o "$T/z.png"
+expect_exit 3 "not an HDF5 file" "$BIN/bonnet-render" --tensor "$T/hand.ply" -o "$T/z.png"
+expect_exit 3 "not both" "$BIN/bonnet-render" "$T/hand.ply" --tensor "$T/hand.h5" -o "$T/z.png"
+[ -e "$T/z.png" ] && bad "partial picture" || ok
 report
