@@ -1,11 +1,15 @@
 #include "param/conformal_map.h"
 
+#include <Eigen/SparseLU>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <Eigen/SparseLU>
 
 #include "core/errors.h"
 #include "geometry/laplacian.h"
@@ -120,8 +124,70 @@ double correct_hemisphere(const SpMat& L, Eigen::MatrixXd& S, double s, double o
   return res;
 }
 
+// The puncture of the sphere maps: the most regular triangle (largest smallest angle), placed
+// in the plane with its own shape, mirrored: the rest of the sphere sees its boundary the
+// other way round and must map inside it with positive orientation.
+struct Puncture {
+  FaceHandle face;
+  int vertex[3] = {};
+  Eigen::Vector2d position[3];
+};
+
+Puncture choose_puncture(const Mesh& mesh) {
+  Puncture pu;
+  double best = -1;
+  for (auto f : mesh.faces()) {
+    Eigen::Vector3d p[3];
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) p[k++] = to_eigen(mesh.point(v));
+    double m = M_PI;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+      m = std::min(m, std::atan2(a.cross(b).norm(), a.dot(b)));
+    }
+    // Quantized so that rigid motions (which perturb angles at 1e-16) pick the same face:
+    // ties go to the lowest index.
+    m = std::round(m * 1e8);
+    if (m > best) {
+      best = m;
+      pu.face = f;
+    }
+  }
+  int k = 0;
+  for (auto v : mesh.fv_range(pu.face)) pu.vertex[k++] = v.idx();
+  const Eigen::Vector3d a = to_eigen(mesh.point(VertexHandle(pu.vertex[0])));
+  const Eigen::Vector3d b = to_eigen(mesh.point(VertexHandle(pu.vertex[1])));
+  const Eigen::Vector3d c = to_eigen(mesh.point(VertexHandle(pu.vertex[2])));
+  const double lab = (b - a).norm();
+  pu.position[0] = {0, 0};
+  pu.position[1] = {lab, 0};
+  pu.position[2] = {(c - a).dot(b - a) / lab, -(c - a).cross(b - a).norm() / lab};
+  return pu;
+}
+
+// The plane map (puncture excluded) oriented positively, balanced, and taken to the sphere by
+// inverse stereographic projection; the puncture ends at the south pole.
+Eigen::MatrixXd plane_to_sphere(const Mesh& mesh, FaceHandle puncture, Eigen::MatrixXd P) {
+  double signed_area = 0;
+  for (auto f : mesh.faces()) {
+    if (f == puncture) continue;
+    int k = 0, idx[3];
+    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
+    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
+  }
+  if (signed_area < 0) P.col(1) *= -1;
+  balance_plane(P);
+  Eigen::MatrixXd S(P.rows(), 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    S.row(i) = from_plane_north(P(i, 0), P(i, 1)).transpose();
+  // Stereographic projection from the north pole reverses orientation seen from outside.
+  S.col(2) *= -1;
+  return S;
+}
+
 // Faces that are flipped or too small to hold a reliable orientation in double precision.
-std::vector<char> bad_faces(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain) {
+std::vector<char> bad_faces(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain,
+                            bool flipped_only = false) {
   std::vector<char> bad(mesh.n_faces(), 0);
   double total = 0;
   std::vector<double> area(mesh.n_faces());
@@ -134,20 +200,106 @@ std::vector<char> bad_faces(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain 
     area[f.idx()] = s > 0 ? 0.5 * n.norm() : -1.0;
     total += std::max(area[f.idx()], 0.0);
   }
-  const double tiny = 1e-13 * total / mesh.n_faces();
+  const double tiny = flipped_only ? 0.0 : 1e-13 * total / mesh.n_faces();
   for (auto f : mesh.faces()) bad[f.idx()] = area[f.idx()] <= tiny;
   return bad;
 }
 
+// Flip-free relaxation of a sphere map (the mean value fallback): each vertex within two rings
+// of a flipped or tiny face moves toward the
+// area centroid of its star, in a gnomonic chart about it, by the longest of t = 1, ½, ¼, ⅛
+// that leaves fewer non-positive faces in its star, or none and a larger smallest one. It
+// inflates the faces that near-conformal maps shrink on limbs (down to 1e-23 of the mean at
+// 1k vertices) and re-opens faces that rounding flipped there. Returns the sweeps run.
+int relax_sphere_map(const Mesh& mesh, Eigen::MatrixXd& S, int max_sweeps) {
+  const int n = static_cast<int>(S.rows());
+  std::vector<std::vector<std::array<int, 2>>> star(n);  // (j, k): face (i, j, k) counter-clockwise
+  for (auto f : mesh.faces()) {
+    int k = 0, idx[3];
+    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
+    for (int a = 0; a < 3; ++a) star[idx[a]].push_back({idx[(a + 1) % 3], idx[(a + 2) % 3]});
+  }
+  auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  int sweep = 0;
+  for (; sweep < max_sweeps; ++sweep) {
+    const std::vector<char> bad = bad_faces(mesh, S, Domain::kSphere);
+    if (std::find(bad.begin(), bad.end(), 1) == bad.end()) break;
+    // Only near the bad faces (two rings), so the rest of the map stays as conformal as it is.
+    std::vector<char> near(n, 0);
+    for (auto f : mesh.faces())
+      if (bad[f.idx()])
+        for (auto v : mesh.fv_range(f)) near[v.idx()] = 1;
+    for (int ring = 0; ring < 2; ++ring) {
+      std::vector<char> grown = near;
+      for (auto v : mesh.vertices())
+        if (near[v.idx()])
+          for (auto w : mesh.vv_range(v)) grown[w.idx()] = 1;
+      near.swap(grown);
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!near[i]) continue;
+      const Eigen::Vector3d c = S.row(i).transpose();
+      const Eigen::Vector3d t1 = c.unitOrthogonal(), t2 = c.cross(t1);
+      bool chartable = true;
+      auto chart = [&](int j) {
+        const Eigen::Vector3d p = S.row(j).transpose();
+        const double d = p.dot(c);
+        if (!(d > 0.1)) chartable = false;
+        const Eigen::Vector3d q = p / std::max(d, 0.1) - c;
+        return Eigen::Vector2d(q.dot(t1), q.dot(t2));
+      };
+      std::vector<std::array<Eigen::Vector2d, 2>> tri;
+      for (const auto& jk : star[i]) tri.push_back({chart(jk[0]), chart(jk[1])});
+      if (!chartable) continue;
+      // The star's quality with the vertex at x: non-positive faces, smallest area.
+      auto quality = [&](const Eigen::Vector2d& x, int& nonpositive, double& smallest) {
+        nonpositive = 0;
+        smallest = INFINITY;
+        for (const auto& t : tri) {
+          const double a = 0.5 * cross2(t[0] - x, t[1] - x);
+          nonpositive += a > 0 ? 0 : 1;
+          smallest = std::min(smallest, a);
+        }
+      };
+      Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+      double total = 0;
+      for (const auto& t : tri) {
+        const double a = std::abs(0.5 * cross2(t[0], t[1]));
+        centroid += a * (t[0] + t[1]) / 3;
+        total += a;
+      }
+      if (!(total > 0)) continue;
+      centroid /= total;
+      int bad0;
+      double small0;
+      quality(Eigen::Vector2d::Zero(), bad0, small0);
+      for (double step = 1; step >= 0.125; step *= 0.5) {
+        int bad1;
+        double small1;
+        const Eigen::Vector2d x = step * centroid;
+        quality(x, bad1, small1);
+        if (bad1 < bad0 || (bad1 == 0 && bad0 == 0 && small1 > small0)) {
+          S.row(i) = (c + x.x() * t1 + x.y() * t2).normalized().transpose();
+          break;
+        }
+      }
+    }
+  }
+  return sweep;
+}
+
 }  // namespace
 
-int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings) {
+int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings,
+             bool flipped_only) {
   const int n = static_cast<int>(mesh.n_vertices());
   std::vector<char> seen(n, 0);  // vertices of bad faces so far
   std::vector<char> moved(n, 0);
   auto count_moved = [&] { return static_cast<int>(std::count(moved.begin(), moved.end(), 1)); };
   for (int round = 0; round < 6; ++round) {
-    const std::vector<char> bad = bad_faces(mesh, uv, domain);
+    const std::vector<char> bad = bad_faces(mesh, uv, domain, flipped_only);
     bool any = false;
     for (auto f : mesh.faces())
       if (bad[f.idx()]) {
@@ -260,62 +412,16 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
   const int n = static_cast<int>(mesh.n_vertices());
   const SpMat L = cotan_laplacian(mesh);
 
-  // Puncture: the most regular triangle (largest smallest angle).
-  FaceHandle puncture;
-  double best = -1;
-  for (auto f : mesh.faces()) {
-    Eigen::Vector3d p[3];
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) p[k++] = to_eigen(mesh.point(v));
-    double m = M_PI;
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
-      m = std::min(m, std::atan2(a.cross(b).norm(), a.dot(b)));
-    }
-    // Quantized so that rigid motions (which perturb angles at 1e-16) pick the same face:
-    // ties go to the lowest index.
-    m = std::round(m * 1e8);
-    if (m > best) {
-      best = m;
-      puncture = f;
-    }
-  }
-  int tri[3];
-  {
-    int k = 0;
-    for (auto v : mesh.fv_range(puncture)) tri[k++] = v.idx();
-  }
-  // The puncture triangle with its own shape, mirrored: the rest of the sphere sees its
-  // boundary the other way round and must map inside it with positive orientation.
-  const Eigen::Vector3d a = to_eigen(mesh.point(VertexHandle(tri[0])));
-  const Eigen::Vector3d b = to_eigen(mesh.point(VertexHandle(tri[1])));
-  const Eigen::Vector3d c = to_eigen(mesh.point(VertexHandle(tri[2])));
-  const double lab = (b - a).norm();
-  const double cx = (c - a).dot(b - a) / lab;
-  const double cy = (c - a).cross(b - a).norm() / lab;
+  const Puncture pu = choose_puncture(mesh);
+  const FaceHandle puncture = pu.face;
+  const int(&tri)[3] = pu.vertex;
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 2);
-  P.row(tri[0]) << 0, 0;
-  P.row(tri[1]) << lab, 0;
-  P.row(tri[2]) << cx, -cy;
+  for (int k = 0; k < 3; ++k) P.row(tri[k]) = pu.position[k].transpose();
   std::vector<char> free(n, 1);
   for (int i : tri) free[i] = 0;
   double max_res = harmonic_extension(L, free, P, "sphere map (punctured Laplace solve)");
 
-  // Orientation check in the plane (the puncture face itself excluded).
-  double signed_area = 0;
-  for (auto f : mesh.faces()) {
-    if (f == puncture) continue;
-    int k = 0, idx[3];
-    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
-    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
-  }
-  if (signed_area < 0) P.col(1) *= -1;
-  balance_plane(P);
-
-  Eigen::MatrixXd S(n, 3);
-  for (int i = 0; i < n; ++i) S.row(i) = from_plane_north(P(i, 0), P(i, 1)).transpose();
-  // Stereographic projection from the north pole reverses orientation seen from outside.
-  S.col(2) *= -1;
+  Eigen::MatrixXd S = plane_to_sphere(mesh, puncture, P);
   // The puncture now sits at the south pole; correct that hemisphere first.
   double side = -1;
   for (int pass = 0; pass < options.correction_passes; ++pass, side = -side)
@@ -326,6 +432,101 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
     report->untangled_vertices = untangled;
     report->puncture_face = puncture.idx();
     report->max_residual = max_res;
+  }
+  return S;
+}
+
+Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOptions& options,
+                                         ConformalSolveReport* report) {
+  if (detect_domain(mesh, "") != Domain::kSphere)
+    throw TopologyError("mean_value_spherical_map: mesh is not a closed genus-0 surface");
+  const int n = static_cast<int>(mesh.n_vertices());
+  const Puncture pu = choose_puncture(mesh);
+  std::vector<int> index(n, -1);
+  int nf = 0;
+  for (int i = 0; i < n; ++i)
+    if (i != pu.vertex[0] && i != pu.vertex[1] && i != pu.vertex[2]) index[i] = nf++;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 2);
+  for (int k = 0; k < 3; ++k) P.row(pu.vertex[k]) = pu.position[k].transpose();
+  // Floater's mean value weights w_ij = (tan(α/2) + tan(β/2)) / |x_j − x_i|, α and β the angles
+  // at i beside edge ij: always positive, so with the convex (triangle) boundary the map is a
+  // bijection (Floater 2003), where the cotan weights of FLASH can be negative.
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, 2);
+  for (auto v : mesh.vertices()) {
+    const int i = index[v.idx()];
+    if (i < 0) continue;
+    const Eigen::Vector3d xi = to_eigen(mesh.point(v));
+    double total = 0;
+    std::vector<std::pair<int, double>> row;
+    for (auto h : mesh.voh_range(v)) {
+      const VertexHandle j = mesh.to_vertex_handle(h);
+      const Eigen::Vector3d e = to_eigen(mesh.point(j)) - xi;
+      double w = 0;
+      // The third vertices of the two faces beside edge ij: the angles at i there.
+      for (auto g : {h, mesh.opposite_halfedge_handle(h)}) {
+        if (!mesh.face_handle(g).is_valid()) continue;
+        const VertexHandle k = mesh.to_vertex_handle(mesh.next_halfedge_handle(g));
+        const Eigen::Vector3d f = to_eigen(mesh.point(k)) - xi;
+        w += std::tan(0.5 * std::atan2(e.cross(f).norm(), e.dot(f)));
+      }
+      const double len = e.norm();
+      w = len > 0 && std::isfinite(w / len) && w > 0 ? w / len : 1.0;  // degenerate: uniform
+      row.emplace_back(j.idx(), w);
+      total += w;
+    }
+    for (const auto& [j, w] : row) {
+      const double a = w / total;
+      if (index[j] >= 0)
+        t.emplace_back(i, index[j], -a);
+      else
+        rhs.row(i) += a * P.row(j);
+    }
+    t.emplace_back(i, i, 1.0);
+  }
+  SpMat A(nf, nf);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::SparseLU<SpMat> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) throw SolverError("sphere map (mean value): LU failed");
+  const Eigen::MatrixXd Y = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !Y.allFinite())
+    throw SolverError("sphere map (mean value): solve failed");
+  for (int i = 0; i < n; ++i)
+    if (index[i] >= 0) P.row(i) = Y.row(index[i]);
+  Eigen::MatrixXd S = plane_to_sphere(mesh, pu.face, P);
+  // FLASH's hemisphere corrections make it conformal; each is kept only if it folds nothing.
+  const SpMat L = cotan_laplacian(mesh);
+  double side = -1, max_res = (A * Y - rhs).norm() / std::max(rhs.norm(), 1e-300);
+  int kept = 0;
+  for (int pass = 0; pass < options.correction_passes; ++pass, side = -side) {
+    Eigen::MatrixXd T = S;
+    const double res = correct_hemisphere(L, T, side, options.overlap);
+    T.rowwise().normalize();
+    if (T.allFinite() && count_flips(mesh, T, Domain::kSphere) == 0) {
+      S = std::move(T);
+      max_res = std::max(max_res, res);
+      ++kept;
+    }
+  }
+  S.rowwise().normalize();
+  // The plane map is a bijection, but limbs shrink in it as in any near-conformal map (camel
+  // at 1k: faces down to 1e-23 of the mean area), and rounding flips some of them (dino, man).
+  // Relaxation inflates them; untangling, which also re-places tiny faces, then runs only
+  // where a face is still flipped.
+  const int sweeps = relax_sphere_map(mesh, S, 200);
+  int untangled = 0;
+  if (count_flips(mesh, S, Domain::kSphere) > 0) {
+    untangled = untangle(mesh, S, Domain::kSphere, 12, true);
+    if (count_flips(mesh, S, Domain::kSphere) > 0)
+      throw SolverError("sphere map (mean value): flipped triangles remain after untangling");
+  }
+  if (report) {
+    report->untangled_vertices = untangled;
+    report->puncture_face = pu.face.idx();
+    report->max_residual = max_res;
+    report->iterations = kept;
+    report->relaxation_sweeps = sweeps;
   }
   return S;
 }

@@ -51,12 +51,21 @@ struct ConformalSolveReport {
   double fixed_point_change = 0;  ///< disk: last relative change of boundary lengths
   double max_residual = 0;        ///< max relative residual of the linear solves
   int untangled_vertices = 0;     ///< vertices re-placed by untangle()
+  int relaxation_sweeps = 0;      ///< mean value fallback: flip-free relaxation sweeps run
 };
 
 /// #V x 3 positions on the unit sphere, same vertex order. Throws TopologyError if the mesh is
 /// not closed genus 0, SolverError if a solve fails.
 Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions& options = {},
                                         ConformalSolveReport* report = nullptr);
+
+/// The last resort for closed genus 0: the punctured mesh embedded in the plane with Floater's
+/// mean value weights (positive, so the map is a bijection in exact arithmetic even where
+/// FLASH's cotan weights fold it), then FLASH's hemisphere corrections, each kept only if it
+/// flips nothing (report->iterations counts the kept ones), then a flip-free relaxation that
+/// inflates the faces limbs shrink to below double precision. Less conformal than FLASH.
+Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOptions& options = {},
+                                         ConformalSolveReport* report = nullptr);
 
 /// #V x 3 positions in the unit disk (z = 0), boundary on the unit circle.
 Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options = {},
@@ -79,8 +88,10 @@ ConformalQuality conformal_quality(const Mesh& mesh, const Eigen::MatrixXd& uv, 
 /// protrusions shrink their tips by factors double precision cannot hold (a tail's tip by
 /// e^(−length/radius)), which folds triangles there. Each folded spot, grown by rings, is
 /// re-embedded by a Tutte (uniform-weight) solve in a local chart with its rim fixed; that
-/// gives up conformality only where it was already lost. Returns the vertices moved.
-int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings = 12);
+/// gives up conformality only where it was already lost. `flipped_only`: spots are the
+/// flipped faces alone, not the tiny ones too. Returns the vertices moved.
+int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings = 12,
+             bool flipped_only = false);
 
 /// The last step of every map: throws SolverError (naming `what`) on non-finite positions,
 /// untangles, and throws if flipped triangles remain. Returns the vertices untangle() moved.

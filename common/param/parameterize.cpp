@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "core/errors.h"
 #include "geometry/curvature.h"
@@ -61,25 +62,34 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
                                                describe_topology(topology(mesh))));
   }
   if (p.domain == Domain::kSphere) {
-    if (o.fallback != "cmcf" && o.fallback != "none")
-      throw InvalidInputError("unknown fallback '" + o.fallback + "' (cmcf or none)");
-    p.method = o.method;
-    if (o.method == "flash") {
+    // The method, then each fallback in turn: FLASH's untangling can fail where the map folds
+    // whole limbs; cMCF, slower, often succeeds there (armadillo at 5k); the mean value map is
+    // a bijection by construction (docs/design.md#conformal-maps).
+    std::vector<std::string> chain = {o.method};
+    if (o.fallback != "none") {
+      std::stringstream list(o.fallback);
+      for (std::string m; std::getline(list, m, ',');)
+        if (m != o.method) chain.push_back(m);
+    }
+    for (const std::string& m : chain)
+      if (m != "flash" && m != "cmcf" && m != "mean-value")
+        throw InvalidInputError("unknown sphere method '" + m + "' (flash, cmcf or mean-value)");
+    for (size_t k = 0; k < chain.size(); ++k) {
+      p.method = chain[k];
+      p.solve = {};
       try {
-        p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
+        if (chain[k] == "flash")
+          p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
+        else if (chain[k] == "cmcf")
+          p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
+        else
+          p.uv = mean_value_spherical_map(mesh, o.sphere, &p.solve);
+        break;
       } catch (const SolverError& e) {
-        // FLASH's untangling can fail where the map folds whole limbs; cMCF, slower, often
-        // succeeds there (armadillo at 5k).
-        if (o.fallback == "none") throw;
-        p.fallback_reason = e.what();
-        p.method = "cmcf";
-        p.solve = {};
-        p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
+        if (k + 1 == chain.size()) throw;
+        p.fallback_reason += (p.fallback_reason.empty() ? "" : "; ") + std::string(e.what());
       }
-    } else if (o.method == "cmcf")
-      p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
-    else
-      throw InvalidInputError("unknown sphere method '" + o.method + "' (flash or cmcf)");
+    }
   } else {
     if (o.method != "flash" && o.method != "bff")
       throw InvalidInputError("unknown disk method '" + o.method + "' (bff)");

@@ -17,7 +17,7 @@ namespace bonnet {
 struct ParameterizeOptions {
   std::string domain = "auto";
   std::string method = "flash";
-  std::string fallback = "cmcf";
+  std::string fallback = "cmcf,mean-value";
   SphereMapOptions sphere;
   DiskMapOptions disk;
   int cmcf_steps = 40;
@@ -28,8 +28,10 @@ struct ParameterizeOptions {
 template <class F>
 void for_each_option(ParameterizeOptions& o, F&& f) {
   f("domain", o.domain, "auto | sphere | disk (auto: from the topology)");
-  f("method", o.method, "sphere: flash | cmcf; disk: bff");
-  f("fallback", o.fallback, "sphere: the method tried when flash fails (cmcf | none)");
+  f("method", o.method, "sphere: flash | cmcf | mean-value; disk: bff");
+  f("fallback", o.fallback,
+    "sphere: the methods tried in turn when the first fails (comma-separated cmcf, "
+    "mean-value; none)");
   f("correction-passes", o.sphere.correction_passes,
     "flash: hemisphere re-solves after the punctured solve (alternating)");
   f("overlap", o.sphere.overlap,
@@ -45,7 +47,7 @@ struct Parameterization {
   ConformalSolveReport solve;
   ConformalQuality quality;
   std::string method;           ///< the method that produced uv
-  std::string fallback_reason;  ///< why the requested method was replaced, or empty
+  std::string fallback_reason;  ///< why the requested method(s) failed ("; "-joined), or empty
 };
 
 /// Conformal map of `mesh` onto its canonical domain. `path` names the input in errors.

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
                                       {"iterations", p.solve.iterations},
                                       {"fixed_point_change", p.solve.fixed_point_change},
                                       {"max_residual", p.solve.max_residual},
-                                      {"untangled_vertices", p.solve.untangled_vertices}};
+                                      {"untangled_vertices", p.solve.untangled_vertices},
+                                      {"relaxation_sweeps", p.solve.relaxation_sweeps}};
   });
 }

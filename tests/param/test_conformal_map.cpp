@@ -88,6 +88,42 @@ TEST_CASE("disk map: boundary on the unit circle, conformal inside", "[param]") 
   }
 }
 
+TEST_CASE("sphere map: the mean value map is a bijection and near-conformal where it can be",
+          "[param]") {
+  Mesh m = icosphere(4);
+  for (auto v : m.vertices()) {
+    auto p = m.point(v);
+    m.set_point(v, {2.0 * p[0], p[1], 0.7 * p[2]});
+  }
+  ConformalSolveReport rep;
+  const Eigen::MatrixXd S = mean_value_spherical_map(m, {}, &rep);
+  const ConformalQuality q = conformal_quality(m, S, Domain::kSphere);
+  CHECK(q.flipped_triangles == 0);
+  CHECK(q.max_radius_error < 1e-12);
+  CHECK(rep.iterations == 4);  // every hemisphere correction kept on a smooth shape
+  CHECK(q.mean_angle_error_deg < 1.5);
+  CHECK_THROWS_AS(mean_value_spherical_map(test::remeshed("mushroom", 1000)), TopologyError);
+}
+
+TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean value map",
+          "[param][real]") {
+  // FLASH's untangling and cMCF both fail on these at 1000 vertices (docs/results.md); the
+  // chain ends with the mean value map, a bijection: no flips, poor angles (measured 18–47°
+  // mean) where the limbs are thinner than double precision holds.
+  for (const std::string name : {"camel", "cow", "dino", "man"}) {
+    INFO(name);
+    const Mesh& m = test::remeshed(name, 1000);
+    const Parameterization p = parameterize(m, {}, name);
+    CHECK(p.method == "mean-value");
+    CHECK(!p.fallback_reason.empty());
+    CHECK(p.quality.flipped_triangles == 0);
+    CHECK(p.quality.max_radius_error < 1e-9);
+    ParameterizeOptions strict;
+    strict.fallback = "cmcf";
+    CHECK_THROWS_AS(parameterize(m, strict, name), SolverError);
+  }
+}
+
 TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
   // Measured quality (see README): the 1.5° mean is not reachable at this
   // resolution for shapes with long protrusions (both FLASH and cMCF give the same figures);
