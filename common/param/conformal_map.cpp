@@ -185,6 +185,64 @@ Eigen::MatrixXd plane_to_sphere(const Mesh& mesh, FaceHandle puncture, Eigen::Ma
   return S;
 }
 
+// Floater's mean value embedding: the free vertices (not `fixed`) solve
+// Σ_j w_ij (P_i − P_j) = 0 with w_ij = (tan(α/2) + tan(β/2)) / |x_j − x_i|, α and β the mesh's
+// angles at i beside edge ij. The weights are positive, so with the fixed vertices on a convex
+// polygon the map is a bijection (Floater 2003), where cotan weights can be negative and fold.
+// Returns the relative residual.
+double mean_value_embedding(const Mesh& mesh, const std::vector<char>& fixed, Eigen::MatrixXd& P,
+                            const std::string& what) {
+  const int n = static_cast<int>(mesh.n_vertices());
+  std::vector<int> index(n, -1);
+  int nf = 0;
+  for (int i = 0; i < n; ++i)
+    if (!fixed[i]) index[i] = nf++;
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, 2);
+  for (auto v : mesh.vertices()) {
+    const int i = index[v.idx()];
+    if (i < 0) continue;
+    const Eigen::Vector3d xi = to_eigen(mesh.point(v));
+    double total = 0;
+    std::vector<std::pair<int, double>> row;
+    for (auto h : mesh.voh_range(v)) {
+      const VertexHandle j = mesh.to_vertex_handle(h);
+      const Eigen::Vector3d e = to_eigen(mesh.point(j)) - xi;
+      double w = 0;
+      // The third vertices of the two faces beside edge ij: the angles at i there.
+      for (auto g : {h, mesh.opposite_halfedge_handle(h)}) {
+        if (!mesh.face_handle(g).is_valid()) continue;
+        const VertexHandle k = mesh.to_vertex_handle(mesh.next_halfedge_handle(g));
+        const Eigen::Vector3d f = to_eigen(mesh.point(k)) - xi;
+        w += std::tan(0.5 * std::atan2(e.cross(f).norm(), e.dot(f)));
+      }
+      const double len = e.norm();
+      w = len > 0 && std::isfinite(w / len) && w > 0 ? w / len : 1.0;  // degenerate: uniform
+      row.emplace_back(j.idx(), w);
+      total += w;
+    }
+    for (const auto& [j, w] : row) {
+      const double a = w / total;
+      if (index[j] >= 0)
+        t.emplace_back(i, index[j], -a);
+      else
+        rhs.row(i) += a * P.row(j);
+    }
+    t.emplace_back(i, i, 1.0);
+  }
+  if (nf == 0) return 0;
+  SpMat A(nf, nf);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::SparseLU<SpMat> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) throw SolverError(what + ": LU factorization failed");
+  const Eigen::MatrixXd Y = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !Y.allFinite()) throw SolverError(what + ": solve failed");
+  for (int i = 0; i < n; ++i)
+    if (index[i] >= 0) P.row(i) = Y.row(index[i]);
+  return (A * Y - rhs).norm() / std::max(rhs.norm(), 1e-300);
+}
+
 // Faces that are flipped or too small to hold a reliable orientation in double precision.
 std::vector<char> bad_faces(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain,
                             bool flipped_only = false) {
@@ -442,62 +500,17 @@ Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOption
     throw TopologyError("mean_value_spherical_map: mesh is not a closed genus-0 surface");
   const int n = static_cast<int>(mesh.n_vertices());
   const Puncture pu = choose_puncture(mesh);
-  std::vector<int> index(n, -1);
-  int nf = 0;
-  for (int i = 0; i < n; ++i)
-    if (i != pu.vertex[0] && i != pu.vertex[1] && i != pu.vertex[2]) index[i] = nf++;
+  std::vector<char> fixed(n, 0);
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 2);
-  for (int k = 0; k < 3; ++k) P.row(pu.vertex[k]) = pu.position[k].transpose();
-  // Floater's mean value weights w_ij = (tan(α/2) + tan(β/2)) / |x_j − x_i|, α and β the angles
-  // at i beside edge ij: always positive, so with the convex (triangle) boundary the map is a
-  // bijection (Floater 2003), where the cotan weights of FLASH can be negative.
-  std::vector<Eigen::Triplet<double>> t;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, 2);
-  for (auto v : mesh.vertices()) {
-    const int i = index[v.idx()];
-    if (i < 0) continue;
-    const Eigen::Vector3d xi = to_eigen(mesh.point(v));
-    double total = 0;
-    std::vector<std::pair<int, double>> row;
-    for (auto h : mesh.voh_range(v)) {
-      const VertexHandle j = mesh.to_vertex_handle(h);
-      const Eigen::Vector3d e = to_eigen(mesh.point(j)) - xi;
-      double w = 0;
-      // The third vertices of the two faces beside edge ij: the angles at i there.
-      for (auto g : {h, mesh.opposite_halfedge_handle(h)}) {
-        if (!mesh.face_handle(g).is_valid()) continue;
-        const VertexHandle k = mesh.to_vertex_handle(mesh.next_halfedge_handle(g));
-        const Eigen::Vector3d f = to_eigen(mesh.point(k)) - xi;
-        w += std::tan(0.5 * std::atan2(e.cross(f).norm(), e.dot(f)));
-      }
-      const double len = e.norm();
-      w = len > 0 && std::isfinite(w / len) && w > 0 ? w / len : 1.0;  // degenerate: uniform
-      row.emplace_back(j.idx(), w);
-      total += w;
-    }
-    for (const auto& [j, w] : row) {
-      const double a = w / total;
-      if (index[j] >= 0)
-        t.emplace_back(i, index[j], -a);
-      else
-        rhs.row(i) += a * P.row(j);
-    }
-    t.emplace_back(i, i, 1.0);
+  for (int k = 0; k < 3; ++k) {
+    P.row(pu.vertex[k]) = pu.position[k].transpose();
+    fixed[pu.vertex[k]] = 1;
   }
-  SpMat A(nf, nf);
-  A.setFromTriplets(t.begin(), t.end());
-  Eigen::SparseLU<SpMat> lu;
-  lu.compute(A);
-  if (lu.info() != Eigen::Success) throw SolverError("sphere map (mean value): LU failed");
-  const Eigen::MatrixXd Y = lu.solve(rhs);
-  if (lu.info() != Eigen::Success || !Y.allFinite())
-    throw SolverError("sphere map (mean value): solve failed");
-  for (int i = 0; i < n; ++i)
-    if (index[i] >= 0) P.row(i) = Y.row(index[i]);
+  double max_res = mean_value_embedding(mesh, fixed, P, "sphere map (mean value)");
   Eigen::MatrixXd S = plane_to_sphere(mesh, pu.face, P);
   // FLASH's hemisphere corrections make it conformal; each is kept only if it folds nothing.
   const SpMat L = cotan_laplacian(mesh);
-  double side = -1, max_res = (A * Y - rhs).norm() / std::max(rhs.norm(), 1e-300);
+  double side = -1;
   int kept = 0;
   for (int pass = 0; pass < options.correction_passes; ++pass, side = -side) {
     Eigen::MatrixXd T = S;
@@ -529,6 +542,49 @@ Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOption
     report->relaxation_sweeps = sweeps;
   }
   return S;
+}
+
+Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, ConformalSolveReport* report) {
+  if (detect_domain(mesh, "") != Domain::kDisk)
+    throw TopologyError(
+        "mean_value_disk_map: mesh is not a genus-0 surface with one boundary loop");
+  const int n = static_cast<int>(mesh.n_vertices());
+  const std::vector<int> loop = boundary_loop(mesh);
+  const int nb = static_cast<int>(loop.size());
+  // The boundary on the unit circle by arc length (convex, so the embedding is a bijection).
+  std::vector<double> arc(nb + 1, 0.0);
+  for (int i = 0; i < nb; ++i)
+    arc[i + 1] =
+        arc[i] +
+        (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
+  std::vector<char> fixed(n, 0);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 2);
+  for (int i = 0; i < nb; ++i) {
+    const double theta = 2 * M_PI * arc[i] / arc[nb];
+    P.row(loop[i]) << std::cos(theta), std::sin(theta);
+    fixed[loop[i]] = 1;
+  }
+  const double res = mean_value_embedding(mesh, fixed, P, "disk map (mean value)");
+  double signed_area = 0;
+  for (auto f : mesh.faces()) {
+    int k = 0, idx[3];
+    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
+    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
+  }
+  if (signed_area < 0) P.col(1) *= -1;
+  Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
+  uv.leftCols(2) = P;
+  int untangled = 0;
+  if (count_flips(mesh, uv, Domain::kDisk) > 0) {
+    untangled = untangle(mesh, uv, Domain::kDisk, 12, true);
+    if (count_flips(mesh, uv, Domain::kDisk) > 0)
+      throw SolverError("disk map (mean value): flipped triangles remain after untangling");
+  }
+  if (report) {
+    report->max_residual = res;
+    report->untangled_vertices = untangled;
+  }
+  return uv;
 }
 
 Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options,

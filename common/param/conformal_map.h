@@ -67,6 +67,10 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
 Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOptions& options = {},
                                          ConformalSolveReport* report = nullptr);
 
+/// The disk's fallback: Floater's mean value embedding with the boundary on the unit circle by
+/// arc length; a bijection, less conformal than boundary-first flattening.
+Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, ConformalSolveReport* report = nullptr);
+
 /// #V x 3 positions in the unit disk (z = 0), boundary on the unit circle.
 Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options = {},
                                    ConformalSolveReport* report = nullptr);

@@ -94,7 +94,17 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
     if (o.method != "flash" && o.method != "bff")
       throw InvalidInputError("unknown disk method '" + o.method + "' (bff)");
     p.method = "bff";
-    p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
+    try {
+      p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
+    } catch (const SolverError& e) {
+      // Boundary-first flattening's untangling can fail on disks with sharp corners (CGAL's
+      // "negative" at 5k); the mean value map cannot fold.
+      if (o.fallback == "none") throw;
+      p.fallback_reason = e.what();
+      p.method = "mean-value";
+      p.solve = {};
+      p.uv = mean_value_disk_map(mesh, &p.solve);
+    }
   }
   p.quality = conformal_quality(mesh, p.uv, p.domain);
   return p;

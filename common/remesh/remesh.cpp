@@ -94,6 +94,7 @@ class Remesher {
       fix_vertex_count();
       flip_delaunay();
     }
+    repair_degenerate();
     mesh_.garbage_collection();
     return mesh_;
   }
@@ -342,6 +343,47 @@ class Remesher {
         if (h.is_valid() && try_collapse(h, hi)) changed = true;
       }
     }
+  }
+
+  // Removes faces of (numerically) zero area, which CAD models with straight creases can leave
+  // (CGAL's cube_poly, fandisk_large, prim, spool): flip the face's longest edge where that
+  // gives two proper faces, else collapse its shortest edge. Every later stage refuses such
+  // faces.
+  void repair_degenerate() {
+    const double tiny = 1e-12 * diagonal_ * diagonal_;
+    for (int round = 0; round < 10; ++round) {
+      bool any = false, changed = false;
+      for (auto f : mesh_.faces()) {
+        if (mesh_.status(f).deleted() || !(0.5 * face_normal_raw(f).norm() <= tiny)) continue;
+        any = true;
+        HalfedgeHandle longest, shortest;
+        for (auto h : mesh_.fh_range(f)) {
+          const double l = length(mesh_.edge_handle(h));
+          if (!longest.is_valid() || l > length(mesh_.edge_handle(longest))) longest = h;
+          if (!shortest.is_valid() || l < length(mesh_.edge_handle(shortest))) shortest = h;
+        }
+        const EdgeHandle e = mesh_.edge_handle(longest);
+        if (!mesh_.is_boundary(e) && mesh_.is_flip_ok(e) && flip_makes_proper_faces(e, tiny)) {
+          mesh_.flip(e);
+          changed = true;
+        } else if (mesh_.is_collapse_ok(shortest) && try_collapse(shortest, 4 * length_)) {
+          changed = true;
+        } else if (mesh_.is_collapse_ok(mesh_.opposite_halfedge_handle(shortest)) &&
+                   try_collapse(mesh_.opposite_halfedge_handle(shortest), 4 * length_)) {
+          changed = true;
+        }
+      }
+      if (!any || !changed) return;
+    }
+  }
+
+  bool flip_makes_proper_faces(EdgeHandle e, double tiny) const {
+    const auto h0 = mesh_.halfedge_handle(e, 0), h1 = mesh_.halfedge_handle(e, 1);
+    const Vec3 a = pos(mesh_.to_vertex_handle(h0)), b = pos(mesh_.to_vertex_handle(h1));
+    const Vec3 c = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0)));
+    const Vec3 d = pos(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1)));
+    const Vec3 n1 = (d - c).cross(a - c), n2 = (c - d).cross(b - d);  // faces (c, d, a), (d, c, b)
+    return 0.5 * n1.norm() > tiny && 0.5 * n2.norm() > tiny && n1.dot(n2) > 0;
   }
 
   int target_valence(VertexHandle v) const { return mesh_.is_boundary(v) ? 4 : 6; }

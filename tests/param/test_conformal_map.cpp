@@ -122,6 +122,13 @@ TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean val
     strict.fallback = "cmcf";
     CHECK_THROWS_AS(parameterize(m, strict, name), SolverError);
   }
+  // The disk's fallback (used where boundary-first flattening folds: CGAL's "negative" at 5k
+  // through the remesh stage, docs/results.md): a bijection with the boundary on the circle.
+  const Mesh& neg = test::remeshed("negative", 5000);
+  const Eigen::MatrixXd uv = mean_value_disk_map(neg);
+  const ConformalQuality q = conformal_quality(neg, uv, Domain::kDisk);
+  CHECK(q.flipped_triangles == 0);
+  CHECK(q.max_radius_error < 1e-12);
 }
 
 TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {

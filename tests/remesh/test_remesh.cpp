@@ -65,6 +65,21 @@ TEST_CASE("remesh: higher genus keeps its genus (elephant, genus 3)", "[remesh][
   check_acceptance("elephant", 5000);
 }
 
+TEST_CASE("remesh: CAD models with straight creases leave no zero-area face", "[remesh][real]") {
+  // Before the degenerate-face repair these four each had a face of zero area at these sizes,
+  // which conformal-map (like every stage) refuses.
+  for (const auto& [name, n] : std::vector<std::pair<std::string, int>>{
+           {"cube_poly", 5000}, {"fandisk_large", 1000}, {"prim", 5000}, {"spool", 1000}}) {
+    INFO(name << " at " << n);
+    const Mesh& m = test::remeshed(name, n);
+    const Eigen::MatrixXd V = vertex_matrix(m);
+    const double diag = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+    const double smallest = face_areas(m).minCoeff();
+    CHECK(smallest > 1e-12 * diag * diag);
+    CHECK(topology(m).genus == topology(read_mesh(test::mesh_path(name))).genus);
+  }
+}
+
 TEST_CASE("remesh: acceptance on CGAL real meshes at N = 5000", "[remesh][real]") {
   for (const char* name : {"cow", "bull", "camel", "homer", "armadillo", "hand", "triceratops",
                            "mushroom", "nefertiti"})
