@@ -22,6 +22,44 @@ def fmt(x, spec):
     return "—" if x is None else format(x, spec)
 
 
+def density_section(work, shapes):
+    """Remeshing by density scaling: every evaluate-density/SHAPE-mM.json, with m = 1 the round
+    trip itself; the vertex count against m times the remesh's, CD-L1, Hausdorff, the sheet."""
+    rows, sheets = [], []
+    for s in shapes:
+        remesh = load(os.path.join(work, "remesh", s + ".ply.manifest.json"))
+        items = []
+        d = os.path.join(work, "evaluate-density")
+        if os.path.isdir(d):
+            for f in sorted(os.listdir(d)):
+                if f.startswith(s + "-m") and f.endswith(".json") and ".manifest" not in f:
+                    items.append((float(f[len(s) + 2:-5]), f[:-5]))
+        if not items or remesh is None:
+            continue
+        items.append((1.0, None))
+        for m, tag in sorted(items):
+            ev = load(os.path.join(work, "evaluate-density" if tag else "evaluate",
+                                   (tag or s) + ".json"))
+            cvt = load(os.path.join(work, "cvt-density" if tag else "cvt",
+                                    (tag or s) + ".ply.manifest.json"))
+            if ev is None or cvt is None:
+                continue
+            target = m * remesh["quality"]["vertices"]
+            v = cvt["quality"]["vertices"]
+            rows.append("| {} | {:g} | {:.0f} | {} | {:+.1f} | {:.2f} | {:.2f} |".format(
+                s, m, target, v, 100 * (v / target - 1), 100 * ev["chamfer_l1"],
+                100 * ev["hausdorff"]))
+        if os.path.exists(os.path.join(work, "render", s + ".density.png")):
+            sheets.append("![{0} density scaling](../render/{0}.density.png)".format(s))
+    if not rows:
+        return []
+    return ["", "## remeshing by density scaling (cvt --density-scale m, then the round trip)", "",
+            "Vertex count against m times the remesh's; CD-L1 and Hausdorff against the remesh, "
+            "as above.", "",
+            "| shape | m | target V | CVT V | V off (%) | CD-L1 (%) | Hausdorff (%) |",
+            "|---|---|---|---|---|---|---|"] + rows + [""] + sheets
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", required=True)
@@ -131,6 +169,7 @@ def main():
     if pictures:
         lines += ["", "## pictures (input / round trip / vertex baseline; colour = h, one range per row)", ""]
         lines += ["![{0}](../render/{0}.png)".format(s) for s in pictures]
+    lines += density_section(a.work, a.shapes)
     tensors = [s for s in a.shapes
                if os.path.exists(os.path.join(a.work, "render", s + ".tensor.png"))]
     if tensors:

@@ -31,7 +31,7 @@ vars+=("WORK=$work")
 stages=(remesh:remesh/%.ply conformal-map:conformal-map/%.ply align:align/%.ply
   rasterize:rasterize-to-icosphere/%.h5 cvt:cvt/%.ply dirac-reconstruct:dirac-reconstruct/%.ply
   area-calibrate:area-calibrate/%.ply evaluate:evaluate/%.json
-  baseline:dirac-reconstruct-vertex/%.ply render:render/%.png)
+  baseline:dirac-reconstruct-vertex/%.ply render:render/%.png tensor-picture:render/%.tensor.png)
 
 # Shared stamps (parameters, binaries) are refreshed here once, so concurrent tasks only ever
 # write their own shape's stamps.

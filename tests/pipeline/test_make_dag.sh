@@ -125,4 +125,21 @@ make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw2" WORK="$T/work2" PARAMS
   [ -s "$T/work2/remesh/lh.pial.ply" ] && [ -s "$T/work2/remesh/g.ply" ] && [ -s "$T/work2/remesh/z.ply" ] &&
   ok || bad "FreeSurfer / GIFTI shapes: $(cat "$T/log2")"
 
+# The density-scaling application: m = 0.5 beside the round trip (m = 1), evaluated, a contact
+# sheet, and the report's table; the vertex count within 10 % of m times the remesh's.
+make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN" \
+  DENSITY_SHAPES=mushroom DENSITY_SCALES="0.5 1" density >"$T/log3" 2>&1 &&
+  python3 "$ROOT/pipelines/report.py" --work "$T/work" --out "$T/density.md" mushroom &&
+  [ -s "$T/work/render/mushroom.density.png" ] && [ -s "$T/work/evaluate-density/mushroom-m0.5.json" ] &&
+  [ ! -e "$T/work/cvt-density/mushroom-m1.ply" ] &&
+  grep -q "^| mushroom | 0.5 | 400 |" "$T/density.md" && grep -q "mushroom.density.png" "$T/density.md" &&
+  python3 - "$T/work" <<'PY' && ok || bad "density application: $(tail -5 "$T/log3")"
+import json, sys
+w = sys.argv[1]
+v = json.load(open(w + "/cvt-density/mushroom-m0.5.ply.manifest.json"))["quality"]["vertices"]
+assert abs(v / 400 - 1) < 0.1, v
+ev = json.load(open(w + "/evaluate-density/mushroom-m0.5.json"))
+assert ev["chamfer_l1"] < 0.05, ev
+PY
+
 report
