@@ -1,4 +1,4 @@
-"""Table of teeth_one.sh results: one row per tooth, then medians and worst cases against the
+"""Table of reconstruct_one.sh results: one row per tooth, then medians and worst cases against the
 targets of docs/results.md#teeth-and-other-disks. --assert-direct: exit 1 when a direct target is missed;
 --trip-bounds MEDIAN WORST: exit 1 when the round trip's CD-L1 exceeds these fractions.
 usage: teeth_table.py DIR [--assert-direct] [--trip-bounds MEDIAN WORST]"""
