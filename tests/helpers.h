@@ -10,6 +10,7 @@
 
 #include <map>
 
+#include "geometry/quaternion.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
 #include "param/parameterize.h"
@@ -63,6 +64,12 @@ inline Eigen::Matrix3d random_rotation(unsigned seed) {
   std::normal_distribution<double> n;
   Eigen::Quaterniond q(n(gen), n(gen), n(gen), n(gen));
   return q.normalized().toRotationMatrix();
+}
+
+/// A quaternion with standard normal components.
+inline Quaternion random_quaternion(std::mt19937& gen) {
+  std::normal_distribution<double> n;
+  return {n(gen), n(gen), n(gen), n(gen)};
 }
 
 }  // namespace bonnet::test

@@ -102,9 +102,9 @@ Eigen::VectorXcd arpack_smallest(const Eigen::VectorXd& m, const Eigen::VectorXc
   Eigen::VectorXd mr(2 * m.size());
   for (Eigen::Index i = 0; i < mr.size(); ++i) mr[i] = m[i / 2];
   int solves = 0;
-  auto [value, phi] = arpack_nearest(mr, to_real(start), shift, chol, {}, o.max_iterations,
-                                     o.tolerance, solves, what);
-  (void)value;
+  Eigen::VectorXd phi = arpack_nearest(mr, to_real(start), shift, chol, {}, o.max_iterations,
+                                       o.tolerance, solves, what)
+                            .second;
   phi /= std::sqrt(phi.dot(mr.cwiseProduct(phi)));
   std::vector<Eigen::VectorXd> line{phi};
   for (const Quaternion& unit :

@@ -85,6 +85,18 @@ double face_signed_area_2d(const Eigen::MatrixXd& P, int a, int b, int c) {
          ((P(b, 0) - P(a, 0)) * (P(c, 1) - P(a, 1)) - (P(b, 1) - P(a, 1)) * (P(c, 0) - P(a, 0)));
 }
 
+// Mirrors a planar map whose faces (`skip` excluded) have negative total signed area.
+void orient_plane(const Mesh& mesh, Eigen::MatrixXd& P, FaceHandle skip = FaceHandle()) {
+  double signed_area = 0;
+  for (auto f : mesh.faces()) {
+    if (f == skip) continue;
+    int k = 0, idx[3];
+    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
+    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
+  }
+  if (signed_area < 0) P.col(1) *= -1;
+}
+
 // Rescales and centers planar coordinates so that the vertices split evenly between the
 // inside and the outside of the unit circle (balanced hemispheres after projection).
 void balance_plane(Eigen::MatrixXd& P) {
@@ -168,14 +180,7 @@ Puncture choose_puncture(const Mesh& mesh) {
 // The plane map (puncture excluded) oriented positively, balanced, and taken to the sphere by
 // inverse stereographic projection; the puncture ends at the south pole.
 Eigen::MatrixXd plane_to_sphere(const Mesh& mesh, FaceHandle puncture, Eigen::MatrixXd P) {
-  double signed_area = 0;
-  for (auto f : mesh.faces()) {
-    if (f == puncture) continue;
-    int k = 0, idx[3];
-    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
-    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
-  }
-  if (signed_area < 0) P.col(1) *= -1;
+  orient_plane(mesh, P, puncture);
   balance_plane(P);
   Eigen::MatrixXd S(P.rows(), 3);
   for (Eigen::Index i = 0; i < P.rows(); ++i)
@@ -243,6 +248,18 @@ double mean_value_embedding(const Mesh& mesh, const std::vector<char>& fixed, Ei
   return (A * Y - rhs).norm() / std::max(rhs.norm(), 1e-300);
 }
 
+// `marked` vertices and every vertex within `rings` edges of one.
+std::vector<char> grow_by_rings(const Mesh& mesh, std::vector<char> marked, int rings) {
+  for (int r = 0; r < rings; ++r) {
+    std::vector<char> grown = marked;
+    for (auto v : mesh.vertices())
+      if (marked[v.idx()])
+        for (auto w : mesh.vv_range(v)) grown[w.idx()] = 1;
+    marked.swap(grown);
+  }
+  return marked;
+}
+
 // Faces that are flipped or too small to hold a reliable orientation in double precision.
 std::vector<char> bad_faces(const Mesh& mesh, const Eigen::MatrixXd& uv, Domain domain,
                             bool flipped_only = false) {
@@ -289,13 +306,7 @@ int relax_sphere_map(const Mesh& mesh, Eigen::MatrixXd& S, int max_sweeps) {
     for (auto f : mesh.faces())
       if (bad[f.idx()])
         for (auto v : mesh.fv_range(f)) near[v.idx()] = 1;
-    for (int ring = 0; ring < 2; ++ring) {
-      std::vector<char> grown = near;
-      for (auto v : mesh.vertices())
-        if (near[v.idx()])
-          for (auto w : mesh.vv_range(v)) grown[w.idx()] = 1;
-      near.swap(grown);
-    }
+    near = grow_by_rings(mesh, near, 2);
     for (int i = 0; i < n; ++i) {
       if (!near[i]) continue;
       const Eigen::Vector3d c = S.row(i).transpose();
@@ -366,14 +377,7 @@ int untangle(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, int max_rings
       }
     if (!any) return count_moved();
     // Grow by rings so that the rim sits where the map is well resolved; wider each round.
-    std::vector<char> region = seen;
-    for (int r = 0; r < std::min(2 + 2 * round, max_rings); ++r) {
-      std::vector<char> grown = region;
-      for (auto v : mesh.vertices())
-        if (region[v.idx()])
-          for (auto w : mesh.vv_range(v)) grown[w.idx()] = 1;
-      region = grown;
-    }
+    const std::vector<char> region = grow_by_rings(mesh, seen, std::min(2 + 2 * round, max_rings));
     // Free: region vertices whose neighbours are all in the region (the rim stays fixed);
     // mesh-boundary vertices stay on the circle.
     std::vector<char> free(n, 0);
@@ -494,6 +498,21 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
   return S;
 }
 
+namespace {
+
+// The mean value maps are bijections, so only faces that rounding actually flipped need the
+// untangler (not the tiny ones it would also re-place). Returns the vertices it moved; throws
+// naming `what` when flips remain.
+int untangle_flips(const Mesh& mesh, Eigen::MatrixXd& uv, Domain domain, const std::string& what) {
+  if (count_flips(mesh, uv, domain) == 0) return 0;
+  const int untangled = untangle(mesh, uv, domain, 12, true);
+  if (count_flips(mesh, uv, domain) > 0)
+    throw SolverError(what + ": flipped triangles remain after untangling");
+  return untangled;
+}
+
+}  // namespace
+
 Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOptions& options,
                                          ConformalSolveReport* report) {
   if (detect_domain(mesh, "") != Domain::kSphere)
@@ -528,12 +547,7 @@ Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOption
   // Relaxation inflates them; untangling, which also re-places tiny faces, then runs only
   // where a face is still flipped.
   const int sweeps = relax_sphere_map(mesh, S, 200);
-  int untangled = 0;
-  if (count_flips(mesh, S, Domain::kSphere) > 0) {
-    untangled = untangle(mesh, S, Domain::kSphere, 12, true);
-    if (count_flips(mesh, S, Domain::kSphere) > 0)
-      throw SolverError("sphere map (mean value): flipped triangles remain after untangling");
-  }
+  const int untangled = untangle_flips(mesh, S, Domain::kSphere, "sphere map (mean value)");
   if (report) {
     report->untangled_vertices = untangled;
     report->puncture_face = pu.face.idx();
@@ -565,21 +579,10 @@ Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, ConformalSolveReport* repo
     fixed[loop[i]] = 1;
   }
   const double res = mean_value_embedding(mesh, fixed, P, "disk map (mean value)");
-  double signed_area = 0;
-  for (auto f : mesh.faces()) {
-    int k = 0, idx[3];
-    for (auto v : mesh.fv_range(f)) idx[k++] = v.idx();
-    signed_area += face_signed_area_2d(P, idx[0], idx[1], idx[2]);
-  }
-  if (signed_area < 0) P.col(1) *= -1;
+  orient_plane(mesh, P);
   Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
   uv.leftCols(2) = P;
-  int untangled = 0;
-  if (count_flips(mesh, uv, Domain::kDisk) > 0) {
-    untangled = untangle(mesh, uv, Domain::kDisk, 12, true);
-    if (count_flips(mesh, uv, Domain::kDisk) > 0)
-      throw SolverError("disk map (mean value): flipped triangles remain after untangling");
-  }
+  const int untangled = untangle_flips(mesh, uv, Domain::kDisk, "disk map (mean value)");
   if (report) {
     report->max_residual = res;
     report->untangled_vertices = untangled;

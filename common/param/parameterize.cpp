@@ -61,11 +61,14 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
     throw TopologyError(file_message(path, "--domain " + o.domain + " requested but the mesh is " +
                                                describe_topology(topology(mesh))));
   }
+  // The method, then each fallback in turn (docs/design.md#conformal-maps). Sphere: FLASH's
+  // untangling can fail where the map folds whole limbs; cMCF, slower, often succeeds there
+  // (armadillo at 5k); the mean value map is a bijection by construction. Disk:
+  // boundary-first flattening can fold on disks with sharp corners (CGAL's "negative" at 5k),
+  // and then the mean value map, whatever the list, unless fallbacks are off.
+  std::vector<std::string> chain;
   if (p.domain == Domain::kSphere) {
-    // The method, then each fallback in turn: FLASH's untangling can fail where the map folds
-    // whole limbs; cMCF, slower, often succeeds there (armadillo at 5k); the mean value map is
-    // a bijection by construction (docs/design.md#conformal-maps).
-    std::vector<std::string> chain = {o.method};
+    chain = {o.method};
     if (o.fallback != "none") {
       std::stringstream list(o.fallback);
       for (std::string m; std::getline(list, m, ',');)
@@ -74,36 +77,30 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
     for (const std::string& m : chain)
       if (m != "flash" && m != "cmcf" && m != "mean-value")
         throw InvalidInputError("unknown sphere method '" + m + "' (flash, cmcf or mean-value)");
-    for (size_t k = 0; k < chain.size(); ++k) {
-      p.method = chain[k];
-      p.solve = {};
-      try {
-        if (chain[k] == "flash")
-          p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
-        else if (chain[k] == "cmcf")
-          p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
-        else
-          p.uv = mean_value_spherical_map(mesh, o.sphere, &p.solve);
-        break;
-      } catch (const SolverError& e) {
-        if (k + 1 == chain.size()) throw;
-        p.fallback_reason += (p.fallback_reason.empty() ? "" : "; ") + std::string(e.what());
-      }
-    }
   } else {
     if (o.method != "flash" && o.method != "bff")
       throw InvalidInputError("unknown disk method '" + o.method + "' (bff)");
-    p.method = "bff";
+    chain = {"bff"};
+    if (o.fallback != "none") chain.push_back("mean-value");
+  }
+  for (size_t k = 0; k < chain.size(); ++k) {
+    p.method = chain[k];
+    p.solve = {};
     try {
-      p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
+      if (chain[k] == "flash")
+        p.uv = spherical_conformal_map(mesh, o.sphere, &p.solve);
+      else if (chain[k] == "cmcf")
+        p.uv = cmcf_spherical_map(mesh, o.cmcf_steps, o.cmcf_step, &p.solve);
+      else if (chain[k] == "bff")
+        p.uv = disk_conformal_map(mesh, o.disk, &p.solve);
+      else if (p.domain == Domain::kSphere)
+        p.uv = mean_value_spherical_map(mesh, o.sphere, &p.solve);
+      else
+        p.uv = mean_value_disk_map(mesh, &p.solve);
+      break;
     } catch (const SolverError& e) {
-      // Boundary-first flattening's untangling can fail on disks with sharp corners (CGAL's
-      // "negative" at 5k); the mean value map cannot fold.
-      if (o.fallback == "none") throw;
-      p.fallback_reason = e.what();
-      p.method = "mean-value";
-      p.solve = {};
-      p.uv = mean_value_disk_map(mesh, &p.solve);
+      if (k + 1 == chain.size()) throw;
+      p.fallback_reason += (p.fallback_reason.empty() ? "" : "; ") + std::string(e.what());
     }
   }
   p.quality = conformal_quality(mesh, p.uv, p.domain);

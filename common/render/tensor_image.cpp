@@ -89,6 +89,17 @@ int channel_of(const Representation& rep, size_t i) {
   return static_cast<int>((i / block) % C);
 }
 
+// Each channel's stored minimum and maximum, in one pass.
+std::vector<std::pair<double, double>> channel_ranges(const Representation& rep) {
+  std::vector<std::pair<double, double>> r(rep.channels.size(), {INFINITY, -INFINITY});
+  for (size_t i = 0; i < rep.tensor.data.size(); ++i) {
+    auto& [lo, hi] = r[channel_of(rep, i)];
+    lo = std::min<double>(lo, rep.tensor.data[i]);
+    hi = std::max<double>(hi, rep.tensor.data[i]);
+  }
+  return r;
+}
+
 // The 98th percentile of |h| over the tensor's values (1 without an h channel).
 double h_percentile(const Representation& rep) {
   const auto it = std::find(rep.channels.begin(), rep.channels.end(), "h");
@@ -182,18 +193,15 @@ Image render_tensor(const Representation& rep, const std::string& caption, int p
   im.height = top + ph + 14 * ts;
   im.rgb.assign(3 * static_cast<size_t>(im.width) * im.height, 255);
   if (h_range) *h_range = 0;
+  const auto stored = channel_ranges(rep);
   for (int c = 0; c < C; ++c) {
     const std::string name = c < static_cast<int>(rep.channels.size()) ? rep.channels[c] : "?";
     const Eigen::VectorXd v = values.col(c);
     const bool diverging = name == "h";
     // Sequential channels span the tensor's own range (not the pixels'), so the bar's ends are
     // the stored extremes.
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t i = 0; i < rep.tensor.data.size(); ++i)
-      if (channel_of(rep, i) == c) {
-        lo = std::min<double>(lo, rep.tensor.data[i]);
-        hi = std::max<double>(hi, rep.tensor.data[i]);
-      }
+    auto [lo, hi] =
+        c < static_cast<int>(stored.size()) ? stored[c] : std::pair<double, double>(0, 1);
     if (diverging) {
       hi = range > 0 ? range : h_percentile(rep);
       lo = -hi;
@@ -244,10 +252,10 @@ TensorPicture render_tensor_file(const TensorPictureOptions& o, double range) {
     Representation rep = stack.grid;
     rep.tensor.data.assign(stack.data.data.begin() + k * item_size,
                            stack.data.data.begin() + (k + 1) * item_size);
-    for (size_t i = 0; i < item_size; ++i) {
-      const int c = channel_of(rep, i);
-      pic.channel_min[c] = std::min<double>(pic.channel_min[c], rep.tensor.data[i]);
-      pic.channel_max[c] = std::max<double>(pic.channel_max[c], rep.tensor.data[i]);
+    const auto ranges = channel_ranges(rep);
+    for (int c = 0; c < C; ++c) {
+      pic.channel_min[c] = std::min(pic.channel_min[c], ranges[c].first);
+      pic.channel_max[c] = std::max(pic.channel_max[c], ranges[c].second);
     }
     reps.push_back(std::move(rep));
     pic.names.push_back(stack.names[k]);

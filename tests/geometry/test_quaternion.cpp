@@ -2,16 +2,12 @@
 
 #include <random>
 
+#include "../helpers.h"
 #include "geometry/quaternion.h"
 
 using namespace bonnet;
 
-namespace {
-Quaternion random_quaternion(std::mt19937& g) {
-  std::normal_distribution<double> n;
-  return {n(g), n(g), n(g), n(g)};
-}
-}  // namespace
+using test::random_quaternion;
 
 TEST_CASE("quaternion: Hamilton product rules", "[geometry]") {
   const Quaternion i(0, 1, 0, 0), j(0, 0, 1, 0), k(0, 0, 0, 1);

@@ -3,20 +3,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "../helpers.h"
 #include "linalg/cholesky.h"
 #include "linalg/eigen.h"
 #include "linalg/quaternion_matrix.h"
 
 using namespace bonnet;
 
-namespace {
-
-Quaternion random_quaternion(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  return {g(rng), g(rng), g(rng), g(rng)};
-}
-
-}  // namespace
+using test::random_quaternion;
 
 TEST_CASE("quaternion matrix: the complex form multiplies like the real left-matrix form",
           "[linalg]") {
