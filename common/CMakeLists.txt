@@ -31,10 +31,12 @@ add_library(bonnet_common STATIC
   recon/cvt.cpp
   recon/area_calibration.cpp
   eval/metrics.cpp
+  eval/cluster.cpp
   render/font.cpp
   render/render.cpp
   render/sheet.cpp
   render/plot.cpp
+  render/latent_plot.cpp
   render/tensor_image.cpp
   raster/representation.cpp
 )

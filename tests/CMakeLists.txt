@@ -21,6 +21,7 @@ add_executable(bonnet_tests
   recon/test_reconstruction.cpp
   linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
+  eval/test_cluster.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2 ZLIB::ZLIB)
 target_precompile_headers(bonnet_tests PRIVATE ${BONNET_PRECOMPILED_HEADERS} <catch2/catch.hpp>)

@@ -65,7 +65,23 @@ std::string tick_label(double v) {
 
 }  // namespace
 
-Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+int PlotFrame::pixel_x(double x) const {
+  return left + static_cast<int>((x - x0) / (x1 - x0) * (right - left));
+}
+
+int PlotFrame::pixel_y(double y) const {
+  return bottom - static_cast<int>((y - y0) / (y1 - y0) * (bottom - top));
+}
+
+Eigen::Vector3i category_color(int k) {
+  static const int tab10[10][3] = {
+      {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+  const int* c = tab10[((k % 10) + 10) % 10];
+  return {c[0], c[1], c[2]};
+}
+
+Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o, PlotFrame* frame_out) {
   auto ty = [&](double y) { return o.log_y ? std::log10(y) : y; };
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : series)
@@ -87,13 +103,17 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   im.height = o.height;
   im.rgb.assign(3 * static_cast<size_t>(im.width) * im.height, 255);
   const Eigen::Vector3i black(0, 0, 0), grey(220, 220, 220);
-  const int left = 90, right = o.width - 20, top = 50, bottom = o.height - 60;
-  auto sx = [&](double x) {
-    return left + static_cast<int>((x - x0) / (x1 - x0) * (right - left));
-  };
-  auto sy = [&](double y) {
-    return bottom - static_cast<int>((y - y0) / (y1 - y0) * (bottom - top));
-  };
+  // A scatter plot keeps its legend right of the axes, where it hides no point.
+  size_t widest = 0;
+  bool scatter = !series.empty();
+  for (const auto& s : series) widest = std::max(widest, s.label.size()), scatter &= !s.line;
+  const int legend_width = static_cast<int>(widest) * 6 + 40;
+  const int left = 90, top = 50, bottom = o.height - 60;
+  const int right = o.width - 20 - (scatter ? legend_width : 0);
+  PlotFrame frame{x0, x1, y0, y1, left, right, top, bottom};
+  if (frame_out) *frame_out = frame;
+  auto sx = [&](double x) { return frame.pixel_x(x); };
+  auto sy = [&](double y) { return frame.pixel_y(y); };
 
   // Grid, ticks and labels.
   const double xs = tick_step(x0, x1, 8);
@@ -144,14 +164,25 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     }
   }
 
-  // Title, axis labels, legend (top right, inside the axes).
+  // Title and axis labels.
   draw_text(im, (o.width - static_cast<int>(o.title.size()) * 12) / 2, 15, o.title, 2, black);
   draw_text(im, (left + right - static_cast<int>(o.x_label.size()) * 6) / 2, bottom + 30, o.x_label,
             1, black);
   draw_text(im, 8, top - 16, o.y_label, 1, black);
+  // The legend: inside the axes on a white box (lines), or right of them (scatter).
+  const int legend_right = scatter ? o.width - 8 : right - 4;
+  if (!series.empty()) {
+    const int bx0 = legend_right - legend_width + 4, bx1 = legend_right;
+    const int by0 = top + 4, by1 = top + 12 + 14 * static_cast<int>(series.size());
+    for (int Y = by0; Y <= by1; ++Y)
+      for (int X = bx0; X <= bx1; ++X)
+        set_pixel(
+            im, X, Y,
+            Y == by0 || Y == by1 || X == bx0 || X == bx1 ? grey : Eigen::Vector3i(255, 255, 255));
+  }
   int ly = top + 10;
   for (const auto& s : series) {
-    const int lx = right - 10 - static_cast<int>(s.label.size()) * 6 - 24;
+    const int lx = legend_right - legend_width + 10;
     for (int k = 0; k < 16; ++k)
       set_pixel(im, lx + k, ly + 3, s.rgb), set_pixel(im, lx + k, ly + 4, s.rgb);
     draw_marker(im, lx + 8, ly + 3, s.rgb);

@@ -216,6 +216,32 @@ Image contact_sheet(const std::vector<Image>& images, int columns) {
   return sheet;
 }
 
+Image triangle_sheet(const std::vector<Image>& images) {
+  const int n = static_cast<int>(images.size());
+  int k = 0;
+  while ((k + 1) * (k + 2) / 2 < n) ++k;
+  if ((k + 1) * (k + 2) / 2 != n)
+    throw InvalidInputError("render: a triangle sheet needs 1, 3, 6, 10, ... pictures, got " +
+                            std::to_string(n));
+  const int w = images[0].width, h = images[0].height;
+  Image sheet;
+  sheet.width = w * (k + 1);
+  sheet.height = h * (k + 1);
+  sheet.rgb.assign(3 * static_cast<size_t>(sheet.width) * sheet.height, 255);
+  int at = 0;
+  for (int row = 0; row <= k; ++row)
+    for (int col = 0; col <= k - row; ++col, ++at) {
+      const Image& im = images[static_cast<size_t>(at)];
+      if (im.width != w || im.height != h)
+        throw InvalidInputError("render: pictures differ in size");
+      const int ox = col * w + row * w / 2, oy = row * h;  // each row half a picture in
+      for (int y = 0; y < h; ++y)
+        std::copy_n(&im.rgb[3 * static_cast<size_t>(y) * w], 3 * w,
+                    &sheet.rgb[3 * (static_cast<size_t>(oy + y) * sheet.width + ox)]);
+    }
+  return sheet;
+}
+
 void write_png(const std::string& path, const Image& im) {
   FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw IOError(path + ": cannot open for writing");

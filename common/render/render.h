@@ -60,6 +60,12 @@ Image render_mesh(const Eigen::MatrixXd& vertices, const Eigen::MatrixXi& faces,
 /// Tiles pictures (all of one size) in `columns` columns on a white background.
 Image contact_sheet(const std::vector<Image>& images, int columns);
 
+/// Tiles k(k+1)/2 pictures as a triangle: rows of k, k−1, ..., 1, each row shifted half a
+/// picture right (the order of `sample --mode interpolate` on three shapes: row i holds the
+/// mixes with weight i/(k−1) on the second shape, the apex is the second shape itself).
+/// Throws InvalidInputError for a count that is no triangle number.
+Image triangle_sheet(const std::vector<Image>& images);
+
 /// Writes an 8-bit RGB PNG directly at `path`. Throws IOError.
 void write_png(const std::string& path, const Image& image);
 

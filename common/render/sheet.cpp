@@ -54,7 +54,9 @@ Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& o)
     pictures.push_back(render_mesh(V, face_matrix(meshes[k]), values[k], v));
   }
   const int columns = o.columns > 0 ? o.columns : static_cast<int>(pictures.size());
-  sheet.image = pictures.size() == 1 ? pictures[0] : contact_sheet(pictures, columns);
+  sheet.image = o.layout == SheetLayout::kTriangle ? triangle_sheet(pictures)
+                : pictures.size() == 1             ? pictures[0]
+                                                   : contact_sheet(pictures, columns);
   sheet.range = view.range;
   return sheet;
 }

@@ -8,11 +8,16 @@
 
 namespace bonnet {
 
+enum class SheetLayout { kGrid, kTriangle };
+NLOHMANN_JSON_SERIALIZE_ENUM(SheetLayout,
+                             {{SheetLayout::kGrid, "grid"}, {SheetLayout::kTriangle, "triangle"}})
+
 struct SheetOptions {
   RenderOptions view;
   std::string size = "400x400";
   std::string captions;
   int columns = 0;
+  SheetLayout layout = SheetLayout::kGrid;
   std::string align_to;
 };
 
@@ -23,6 +28,9 @@ void for_each_option(SheetOptions& o, F&& f) {
   f("size", o.size, "WIDTHxHEIGHT of each picture");
   f("captions", o.captions, "comma-separated captions, one per mesh");
   f("columns", o.columns, "contact sheet columns (0: all in one row)");
+  f("layout", o.layout,
+    "grid (--columns) | triangle (k(k+1)/2 pictures: the order of sample --mode interpolate "
+    "on 3 shapes)");
   f("align-to", o.align_to, "reference mesh every input is rigidly aligned to first");
 }
 

@@ -6,8 +6,11 @@
 #include "../helpers.h"
 #include "core/enum_names.h"
 #include "core/errors.h"
+#include "io/hdf5.h"
 #include "mesh/primitives.h"
 #include "raster/icosphere_grid.h"
+#include "render/latent_plot.h"
+#include "render/plot.h"
 #include "render/render.h"
 #include "render/tensor_image.h"
 
@@ -193,4 +196,97 @@ TEST_CASE("render --tensor: an analytic field shows its known extremes", "[rende
       CHECK(lo.x() < -0.95);
     }
   }
+}
+
+TEST_CASE("render: a triangle sheet puts row i half a picture in", "[render]") {
+  std::vector<Image> pics;
+  for (int k = 0; k < 6; ++k) {
+    Image im;
+    im.width = 10;
+    im.height = 8;
+    im.rgb.assign(3 * 80, static_cast<uint8_t>(20 * k));
+    pics.push_back(im);
+  }
+  const Image t = triangle_sheet(pics);  // rows of 3, 2, 1
+  CHECK(t.width == 30);
+  CHECK(t.height == 24);
+  CHECK(t.pixel(25, 2) == Eigen::Vector3i(40, 40, 40));     // row 0, third
+  CHECK(t.pixel(2, 10) == Eigen::Vector3i(255, 255, 255));  // row 1 starts at x = 5
+  CHECK(t.pixel(7, 10) == Eigen::Vector3i(60, 60, 60));
+  CHECK(t.pixel(12, 20) == Eigen::Vector3i(100, 100, 100));  // the apex at x = 10
+  pics.pop_back();
+  CHECK_THROWS_AS(triangle_sheet(pics), InvalidInputError);
+}
+
+TEST_CASE("render: a scatter plot draws each point where its data put it, one colour per class",
+          "[render]") {
+  std::vector<PlotSeries> series(3);
+  const double pts[3][2][2] = {{{0, 0}, {1, 0.5}}, {{3, 1}, {2, 2}}, {{-1, 3}, {0.5, 2.5}}};
+  for (int c = 0; c < 3; ++c) {
+    series[c].label = "class " + std::to_string(c);
+    series[c].rgb = category_color(c);
+    series[c].line = false;
+    for (const auto& p : pts[c]) series[c].x.push_back(p[0]), series[c].y.push_back(p[1]);
+  }
+  PlotOptions o;
+  o.title = "scatter";
+  PlotFrame frame;
+  const Image im = plot(series, o, &frame);
+  std::set<std::array<int, 3>> colors;
+  for (int c = 0; c < 3; ++c) {
+    colors.insert({category_color(c)[0], category_color(c)[1], category_color(c)[2]});
+    for (const auto& p : pts[c])
+      CHECK(im.pixel(frame.pixel_x(p[0]), frame.pixel_y(p[1])) == category_color(c));
+  }
+  CHECK(colors.size() == 3);
+  // Nothing else inside the axes is drawn in a class colour (the legend is outside them).
+  int stray = 0;
+  for (int y = frame.top + 2; y < frame.bottom - 2; ++y)
+    for (int x = frame.left + 2; x < frame.right - 2; ++x) {
+      const Eigen::Vector3i px = im.pixel(x, y);
+      bool near = false;
+      for (int c = 0; c < 3; ++c)
+        for (const auto& p : pts[c])
+          near |= std::abs(x - frame.pixel_x(p[0])) <= 4 && std::abs(y - frame.pixel_y(p[1])) <= 4;
+      for (int c = 0; c < 3; ++c) stray += !near && px == category_color(c);
+    }
+  CHECK(stray == 0);
+}
+
+TEST_CASE("render --latent: classes from names, PCA points and the silhouette", "[render]") {
+  // Three classes of 4 codes in 5 dimensions, spread along the first two axes.
+  const std::vector<std::string> names = {"a_0", "a_1", "a_2", "a_3", "b-0", "b-1",
+                                          "b-2", "b-3", "c07", "c08", "c09", "c10"};
+  Tensor mu{{12, 5}, {}};
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 5; ++k)
+      mu.data.push_back(static_cast<float>((k == i / 4 ? 10.0 : 0.0) + 0.1 * ((i * 7 + k) % 5)));
+  const std::string path = test::scratch_dir("render_latent") + "/latent.h5";
+  {
+    H5File f = H5File::create(path);
+    f.write_tensor("mu", mu, false);
+    f.write_strings("names", names);
+  }
+  CHECK(class_from_name("four-lobed_07") == "four-lobed");
+  CHECK(class_from_name("cow") == "cow");
+  const LatentPicture pic = render_latent_files({path, path}, {"curvature"}, {}, 640, 520);
+  REQUIRE(pic.classes == std::vector<std::string>{"a", "b", "c"});
+  REQUIRE(pic.panels.size() == 2);
+  CHECK(pic.image.width == 1280);
+  const LatentPanel& p = pic.panels[0];
+  CHECK(p.title == "curvature");
+  CHECK(pic.panels[1].title == path);
+  CHECK(p.labels == std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2});
+  CHECK(p.silhouette > 0.9);
+  CHECK(p.silhouette_plane > 0.9);
+  CHECK(p.pc_variance[0] + p.pc_variance[1] > 0.9);
+  // A class map overrides the names; a name it lacks is an error naming the file.
+  std::map<std::string, std::string> map;
+  for (size_t i = 0; i < names.size(); ++i) map[names[i]] = i % 2 ? "odd" : "even";
+  const LatentPicture mixed = render_latent_files({path}, {}, map, 640, 520);
+  CHECK(mixed.classes == std::vector<std::string>{"even", "odd"});
+  CHECK(mixed.panels[0].silhouette < 0.1);
+  map.erase("c10");
+  CHECK_THROWS_WITH(render_latent_files({path}, {}, map, 640, 520),
+                    Catch::Contains("latent.h5") && Catch::Contains("c10"));
 }

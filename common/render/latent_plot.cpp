@@ -1,0 +1,161 @@
+#include "render/latent_plot.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "core/errors.h"
+#include "eval/cluster.h"
+#include "io/hdf5.h"
+#include "render/plot.h"
+
+namespace bonnet {
+
+std::string class_from_name(const std::string& name) {
+  size_t end = name.size();
+  while (end > 0 && (std::isdigit(static_cast<unsigned char>(name[end - 1])) ||
+                     name[end - 1] == '_' || name[end - 1] == '-'))
+    --end;
+  return end == 0 ? name : name.substr(0, end);
+}
+
+std::map<std::string, std::string> read_class_map(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInputError(file_message(path, "cannot open the class map"));
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return j.get<std::map<std::string, std::string>>();
+  } catch (const nlohmann::json::exception&) {
+    throw InvalidInputError(
+        file_message(path, "not a class map (expected {\"shape name\": \"class\", ...})"));
+  }
+}
+
+namespace {
+
+struct LatentFile {
+  std::vector<std::string> names;
+  Eigen::MatrixXd mu;  ///< N x Z
+};
+
+LatentFile read_latent(const std::string& path) {
+  LatentFile f;
+  {
+    const H5File h = H5File::open(path);
+    if (!h.has("mu") || !h.has("names"))
+      throw InvalidInputError(file_message(path,
+                                           "no /mu and /names: not a latent file of "
+                                           "bonnet-sample --mode encode"));
+    const Tensor mu = h.read_tensor("mu");
+    f.names = h.read_strings("names");
+    if (mu.shape.size() != 2 || mu.shape[0] != static_cast<int64_t>(f.names.size()))
+      throw InvalidInputError(file_message(path, "/mu is " + mu.shape_string() + " for " +
+                                                     std::to_string(f.names.size()) + " names"));
+    f.mu.resize(mu.shape[0], mu.shape[1]);
+    for (int64_t i = 0; i < mu.shape[0]; ++i)
+      for (int64_t k = 0; k < mu.shape[1]; ++k) {
+        const double v = mu.data[static_cast<size_t>(i * mu.shape[1] + k)];
+        if (!std::isfinite(v))
+          throw InvalidInputError(file_message(path, "non-finite latent mean"));
+        f.mu(i, k) = v;
+      }
+  }
+  if (f.mu.rows() < 3) throw InvalidInputError(file_message(path, "fewer than 3 latent means"));
+  return f;
+}
+
+}  // namespace
+
+LatentPicture render_latent_files(const std::vector<std::string>& paths,
+                                  const std::vector<std::string>& titles,
+                                  const std::map<std::string, std::string>& class_of, int width,
+                                  int height) {
+  if (paths.empty()) throw InvalidInputError("render: --latent needs a file");
+  std::vector<LatentFile> files;
+  std::set<std::string> all;
+  auto class_name = [&](const std::string& path, const std::string& n) {
+    if (class_of.empty()) return class_from_name(n);
+    const auto it = class_of.find(n);
+    if (it == class_of.end())
+      throw InvalidInputError(file_message(path, "shape '" + n + "' is not in the class map"));
+    return it->second;
+  };
+  for (const auto& p : paths) {
+    files.push_back(read_latent(p));
+    for (const auto& n : files.back().names) all.insert(class_name(p, n));
+  }
+  LatentPicture pic;
+  pic.classes.assign(all.begin(), all.end());
+
+  std::vector<Image> images;
+  for (size_t f = 0; f < files.size(); ++f) {
+    const LatentFile& lf = files[f];
+    LatentPanel panel;
+    panel.path = paths[f];
+    panel.names = lf.names;
+    for (const auto& n : lf.names)
+      panel.labels.push_back(static_cast<int>(
+          std::lower_bound(pic.classes.begin(), pic.classes.end(), class_name(paths[f], n)) -
+          pic.classes.begin()));
+    if (std::set<int>(panel.labels.begin(), panel.labels.end()).size() < 2)
+      throw InvalidInputError(file_message(paths[f], "all shapes are of one class"));
+    // PCA of the centred means; each component's sign puts its largest loading positive
+    // (the convention of sample --mode encode, so the picture matches latent.csv).
+    const Eigen::MatrixXd C = lf.mu.rowwise() - lf.mu.colwise().mean();
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(C.cols(), 2);
+    for (int k = 0; k < 2 && k < svd.matrixV().cols(); ++k) {
+      V.col(k) = svd.matrixV().col(k);
+      Eigen::Index arg;
+      V.col(k).cwiseAbs().maxCoeff(&arg);
+      if (V(arg, k) < 0) V.col(k) *= -1;
+      panel.pc_variance.push_back(sv.squaredNorm() > 0 ? sv[k] * sv[k] / sv.squaredNorm() : 0);
+    }
+    while (panel.pc_variance.size() < 2) panel.pc_variance.push_back(0);
+    const Eigen::MatrixXd P = C * V;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      panel.pc1.push_back(P(i, 0));
+      panel.pc2.push_back(P(i, 1));
+    }
+    panel.silhouette = silhouette_score(lf.mu, panel.labels);
+    panel.silhouette_plane = silhouette_score(P, panel.labels);
+
+    std::vector<PlotSeries> series;
+    for (size_t c = 0; c < pic.classes.size(); ++c) {
+      PlotSeries s;
+      s.label = pic.classes[c];
+      s.rgb = category_color(static_cast<int>(c));
+      s.line = false;
+      for (size_t i = 0; i < panel.labels.size(); ++i)
+        if (panel.labels[i] == static_cast<int>(c)) {
+          s.x.push_back(panel.pc1[i]);
+          s.y.push_back(panel.pc2[i]);
+        }
+      if (!s.x.empty()) series.push_back(std::move(s));
+    }
+    char buf[160];
+    panel.title = f < titles.size() && !titles[f].empty() ? titles[f] : paths[f];
+    std::snprintf(buf, sizeof(buf), "%s: silhouette %.2f", panel.title.c_str(), panel.silhouette);
+    PlotOptions o;
+    o.width = width;
+    o.height = height;
+    o.title = buf;
+    std::snprintf(buf, sizeof(buf), "PC1 (%.0f %% of the variance)", 100 * panel.pc_variance[0]);
+    o.x_label = buf;
+    std::snprintf(buf, sizeof(buf), "PC2 (%.0f %%)", 100 * panel.pc_variance[1]);
+    o.y_label = buf;
+    images.push_back(plot(series, o));
+    pic.panels.push_back(std::move(panel));
+  }
+  pic.image =
+      images.size() == 1 ? images[0] : contact_sheet(images, static_cast<int>(images.size()));
+  return pic;
+}
+
+}  // namespace bonnet

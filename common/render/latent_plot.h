@@ -1,0 +1,47 @@
+#pragma once
+// The latent clustering figure (`bonnet-render --latent`): the latent means of a dataset
+// (latent.h5 of `bonnet-sample --mode encode`) projected to their two principal components,
+// one colour per class, with the silhouette score of the classes in the full latent space
+// and in the plane. Several files (the curvature model and the coordinate baseline) become
+// panels side by side.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/render.h"
+
+namespace bonnet {
+
+/// The class of a shape named without a class map: the name less its trailing digits, '_'
+/// and '-' ("four-lobed_07" → "four-lobed", "cow" → "cow").
+std::string class_from_name(const std::string& name);
+
+struct LatentPanel {
+  std::string path, title;
+  std::vector<std::string> names;
+  std::vector<int> labels;          ///< index into LatentPicture::classes
+  std::vector<double> pc1, pc2;     ///< the points drawn
+  std::vector<double> pc_variance;  ///< share of the latent variance of PC1, PC2
+  double silhouette = 0;            ///< of the labels on the latent means (all dimensions)
+  double silhouette_plane = 0;      ///< on (PC1, PC2)
+};
+
+struct LatentPicture {
+  Image image;
+  std::vector<std::string> classes;  ///< sorted; colour k = category_color(k)
+  std::vector<LatentPanel> panels;
+};
+
+/// Reads each latent file (InvalidInputError naming it: not a latent file, fewer than 3
+/// points, a name missing from `class_of` when that is not empty, fewer than 2 classes) and
+/// draws one scatter panel per file, width x height each, titled `titles[k]` (default: the
+/// file name) with its silhouette score.
+LatentPicture render_latent_files(const std::vector<std::string>& paths,
+                                  const std::vector<std::string>& titles,
+                                  const std::map<std::string, std::string>& class_of, int width,
+                                  int height);
+
+/// A class map file: a JSON object {"shape name": "class", ...}. Throws InvalidInputError.
+std::map<std::string, std::string> read_class_map(const std::string& path);
+
+}  // namespace bonnet
