@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
-"""Writes the pipeline report (Markdown) from the stage manifests of a work directory.
+"""Writes the pipeline report from the stage manifests of a work directory: OUT.md (Markdown)
+and, beside it, OUT.html (the same page as HTML, openable from the work directory with no
+server; it checks in the browser that every picture loaded).
 
-usage: report.py --work WORK --out OUT.md SHAPE...
-Shapes whose manifests are missing are listed as failed.
+usage: report.py --work WORK --out OUT.md [--also OTHER_WORK ...] SHAPE...
+Shapes whose manifests are missing are listed as failed. --also adds the generative and
+latent applications of another work directory (e.g. the generated family's).
 """
 import argparse
+import html
 import json
 import os
+import re
 import sys
 
 
@@ -60,10 +65,110 @@ def density_section(work, shapes):
             "|---|---|---|---|---|---|---|"] + rows + [""] + sheets
 
 
+def generative_section(work, out_dir, title):
+    """The generative half and the latent applications of one work directory, where run:
+    random samples per model, latent interpolation, latent clustering with silhouettes."""
+    lines = []
+    render = os.path.join(work, "render")
+
+    def picture(name, alt):
+        path = os.path.join(render, name)
+        if os.path.exists(path):
+            lines.extend(["", "![{}]({})".format(alt, os.path.relpath(path, out_dir))])
+            return True
+        return False
+
+    sheets = sorted(f for f in os.listdir(render)) if os.path.isdir(render) else []
+    for f in sheets:
+        if f.startswith("samples-") and f.endswith(".png"):
+            model = f[len("samples-"):-4]
+            lines += ["", "### random samples of the {} model (sample --mode random, then "
+                      "cvt → dirac-reconstruct → area-calibrate)".format(model)]
+            picture(f, "random samples, " + model)
+    if os.path.exists(os.path.join(render, "latent-interpolation.png")):
+        lines += ["", "### latent interpolation among three shapes (linear on the edges, "
+                  "bilinear inside; corners are the shapes' own codes)"]
+        picture("latent-interpolation.png", "latent interpolation")
+    m = load(os.path.join(render, "latent-clusters.png.manifest.json"))
+    if m:
+        q = m["quality"]
+        lines += ["", "### latent clustering (latent means on their two principal components)",
+                  "", "Classes: " + ", ".join(q["classes"]) + ". Silhouette in [−1, 1] "
+                  "(1: tight, separate classes), on the latent means and on the plane drawn.",
+                  "", "| model | shapes | silhouette (latent) | silhouette (PC plane) "
+                  "| PC1 + PC2 variance (%) |", "|---|---|---|---|---|"]
+        for p in q["panels"]:
+            lines.append("| {} | {} | {:.3f} | {:.3f} | {:.0f} |".format(
+                p["title"], p["points"], p["silhouette"], p["silhouette_plane"],
+                100 * sum(p["pc_variance"])))
+        picture("latent-clusters.png", "latent clustering")
+    if not lines:
+        return []
+    return ["", "## " + title] + lines
+
+
+def markdown_to_html(lines, title):
+    """The subset of Markdown this report writes: headings, paragraphs, pipe tables, images
+    and **bold**. A script marks each picture that failed to load and counts them in
+    <body data-images=... data-broken=...>, so a headless browser can check the page."""
+    def inline(t):
+        t = html.escape(t, quote=False)
+        return re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", t)
+
+    out, table = [], None
+    for line in lines + [""]:
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if table is None:
+                table = ["<table>", "<tr>" + "".join("<th>%s</th>" % inline(c) for c in cells) + "</tr>"]
+            elif not all(re.fullmatch(r"-+", c) for c in cells):
+                table.append("<tr>" + "".join("<td>%s</td>" % inline(c) for c in cells) + "</tr>")
+            continue
+        if table is not None:
+            out += table + ["</table>"]
+            table = None
+        image = re.fullmatch(r"!\[(.*)\]\((.*)\)", line.strip())
+        heading = re.match(r"(#+) (.*)", line)
+        if image:
+            out.append('<figure><img src="{}" alt="{}"><figcaption>{}</figcaption></figure>'.format(
+                html.escape(image.group(2)), html.escape(image.group(1)), inline(image.group(1))))
+        elif heading:
+            n = len(heading.group(1))
+            out.append("<h%d>%s</h%d>" % (n, inline(heading.group(2)), n))
+        elif line.strip():
+            out.append("<p>%s</p>" % inline(line))
+    style = ("body{font-family:sans-serif;margin:2em;max-width:1400px}"
+             "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
+             "padding:2px 8px;text-align:right}th{background:#eee}td:first-child{text-align:left}"
+             "img{max-width:100%;border:1px solid #ddd}img.broken{outline:4px solid red}"
+             "figure{margin:1em 0}#image-check{color:#555}")
+    check = ("window.addEventListener('load',function(){var im=document.images,bad=[];"
+             "for(var i=0;i<im.length;i++)if(!(im[i].complete&&im[i].naturalWidth>0)){"
+             "bad.push(im[i].getAttribute('src'));im[i].className='broken';}"
+             "document.body.setAttribute('data-images',im.length);"
+             "document.body.setAttribute('data-broken',bad.join(' '));"
+             "document.getElementById('image-check').textContent=im.length+' pictures, '+"
+             "bad.length+' failed to load'+(bad.length?': '+bad.join(', '):'');});")
+    return "\n".join(['<!DOCTYPE html>', '<html lang="en"><head><meta charset="utf-8">',
+                      "<title>%s</title>" % html.escape(title), "<style>%s</style>" % style,
+                      "<script>%s</script>" % check, "</head><body>",
+                      '<p id="image-check">pictures not checked yet</p>'] + out +
+                     ["</body></html>", ""])
+
+
+def write_atomically(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--also", action="append", default=[],
+                    help="another work directory whose generative applications to include")
     ap.add_argument("shapes", nargs="+")
     a = ap.parse_args()
 
@@ -176,12 +281,16 @@ def main():
         lines += ["", "## representation tensors (h and log density; sphere: the icosahedron "
                   "net, disk: the square)", ""]
         lines += ["![{0} tensor](../render/{0}.tensor.png)".format(s) for s in tensors]
+    out_dir = os.path.dirname(os.path.abspath(a.out))
+    lines += generative_section(a.work, out_dir, "generative model and latent applications")
+    for other in a.also:
+        lines += generative_section(other, out_dir, "generative model and latent applications "
+                                    "(" + os.path.basename(os.path.normpath(other)) + ")")
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]
-    tmp = a.out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, a.out)
+    write_atomically(a.out, "\n".join(lines) + "\n")
+    write_atomically(os.path.splitext(a.out)[0] + ".html",
+                     markdown_to_html(lines, "Bonnet pipeline report"))
     return 0
 
 

@@ -76,6 +76,9 @@ if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
   set_tests_properties(stage_learn PROPERTIES LABELS fast)
+  add_test(NAME pipeline_applications COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_applications.sh
+           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(pipeline_applications PROPERTIES LABELS fast)
 endif()
 # A real one-node Slurm on localhost (needs slurm-wlm and munge); label slurm.
 add_test(NAME pipeline_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_slurm.sh
