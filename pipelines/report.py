@@ -66,8 +66,8 @@ def density_section(work, shapes):
 
 
 def generative_section(work, out_dir, title):
-    """The generative half and the latent applications of one work directory, where run:
-    random samples per model, latent interpolation, latent clustering with silhouettes."""
+    """The applications of one work directory, where run: interpolation in representation
+    space, random samples per model, latent interpolation, latent clustering."""
     lines = []
     render = os.path.join(work, "render")
 
@@ -85,6 +85,10 @@ def generative_section(work, out_dir, title):
             lines += ["", "### random samples of the {} model (sample --mode random, then "
                       "cvt → dirac-reconstruct → area-calibrate)".format(model)]
             picture(f, "random samples, " + model)
+    if os.path.exists(os.path.join(render, "interpolation.png")):
+        lines += ["", "### interpolation in representation space (two landmark-aligned shapes, "
+                  "their tensors blended, each blend rebuilt)"]
+        picture("interpolation.png", "interpolation in representation space")
     if os.path.exists(os.path.join(render, "latent-interpolation.png")):
         lines += ["", "### latent interpolation among three shapes (linear on the edges, "
                   "bilinear inside; corners are the shapes' own codes)"]
@@ -282,9 +286,9 @@ def main():
                   "net, disk: the square)", ""]
         lines += ["![{0} tensor](../render/{0}.tensor.png)".format(s) for s in tensors]
     out_dir = os.path.dirname(os.path.abspath(a.out))
-    lines += generative_section(a.work, out_dir, "generative model and latent applications")
+    lines += generative_section(a.work, out_dir, "applications")
     for other in a.also:
-        lines += generative_section(other, out_dir, "generative model and latent applications "
+        lines += generative_section(other, out_dir, "applications "
                                     "(" + os.path.basename(os.path.normpath(other)) + ")")
     if failed:
         lines += ["", "**Failed or missing:** " + ", ".join(sorted(failed))]

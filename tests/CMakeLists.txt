@@ -77,7 +77,7 @@ if(BONNET_WITH_LEARN)
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
   set_tests_properties(stage_learn PROPERTIES LABELS fast)
   add_test(NAME pipeline_applications COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_applications.sh
-           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
   set_tests_properties(pipeline_applications PROPERTIES LABELS fast)
 endif()
 # A real one-node Slurm on localhost (needs slurm-wlm and munge); label slurm.

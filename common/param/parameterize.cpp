@@ -241,18 +241,31 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
       throw InvalidInputError(file_message(
           o.landmarks, "the " + domain_name(domain) + " needs " + std::to_string(need) +
                            " landmarks, got " + std::to_string(l.size())));
+    const auto targets = sphere_landmark_targets();
+    auto place = [&] {
+      if (domain == Domain::kSphere)
+        align_sphere_landmarks(r.uv, {l[0], l[1], l[2]}, targets);
+      else
+        align_disk_landmarks(r.uv, l[0], l[1]);
+    };
+    place();
+    // As for the centring: a fold of a tiny flat triangle is repaired locally, and the
+    // landmarks placed again (the repair may move one of them a little).
+    int untangled = 0;
+    for (int round = 0; round < 3 && count_flips(surface, r.uv, domain) > flips_before; ++round) {
+      untangled += untangle(surface, r.uv, domain);
+      place();
+    }
     double err = 0;
     if (domain == Domain::kSphere) {
-      const auto targets = sphere_landmark_targets();
-      align_sphere_landmarks(r.uv, {l[0], l[1], l[2]}, targets);
       for (int k = 0; k < 3; ++k)
         err = std::max(err, (r.uv.row(l[k]).transpose() - targets[k]).norm());
     } else {
-      align_disk_landmarks(r.uv, l[0], l[1]);
       err = std::max(r.uv.row(l[0]).norm(), std::abs(r.uv(l[1], 1)));
     }
     rep["landmarks"] = l;
     rep["landmark_error"] = err;
+    rep["untangled_vertices"] = untangled;
   } else if (o.mode != "none") {
     throw InvalidInputError("unknown --mode '" + o.mode + "' (canonical, landmarks or none)");
   }

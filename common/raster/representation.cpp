@@ -405,4 +405,24 @@ void stack_representations(const std::vector<std::string>& inputs,
   write_grid_attributes(f, first);
 }
 
+Representation blend_representations(const Representation& a, const Representation& b, double t) {
+  auto grid = [](const Representation& r) {
+    std::string s = r.domain + " " + r.tensor.shape_string() + " (";
+    for (size_t i = 0; i < r.channels.size(); ++i) s += (i ? "," : "") + r.channels[i];
+    return s + ")";
+  };
+  if (a.domain != b.domain || a.level != b.level || a.patch != b.patch ||
+      a.channels != b.channels || a.tensor.shape != b.tensor.shape ||
+      std::abs(a.half_width - b.half_width) > 1e-12)
+    throw InvalidInputError("blend: tensors differ: " + grid(a) + " and " + grid(b));
+  Representation r = a;
+  for (size_t i = 0; i < r.tensor.data.size(); ++i)
+    r.tensor.data[i] = static_cast<float>((1 - t) * a.tensor.data[i] + t * b.tensor.data[i]);
+  r.surface_area = (1 - t) * a.surface_area + t * b.surface_area;
+  r.vertex_count = std::llround((1 - t) * static_cast<double>(a.vertex_count) +
+                                t * static_cast<double>(b.vertex_count));
+  r.provenance = nlohmann::json::object();
+  return r;
+}
+
 }  // namespace bonnet

@@ -104,6 +104,13 @@ void write_representation(const std::string& path, const Representation& rep);
 Representation read_representation(const std::string& path);
 
 /// A stacked training set (the output of bonnet-stack).
+/// Interpolation in representation space: (1 − t)·a + t·b channel by channel (h; log 𝔡,
+/// i.e. a geometric blend of the densities; or x, y, z), surface area and vertex count
+/// blended the same way (cvt realizes the blended density's own ∫𝔡 dA). Meaningful for
+/// tensors aligned alike (align --mode landmarks). Throws InvalidInputError when the grids or
+/// channels differ.
+Representation blend_representations(const Representation& a, const Representation& b, double t);
+
 struct RepresentationStack {
   Representation grid;  ///< domain, level, patch, channels; grid.tensor holds one item's shape
   Tensor data;          ///< [N, ...] (N = names.size())

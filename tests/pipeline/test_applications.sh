@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The paper's applications as make targets, on a small generated family (3 classes x 3, 600
-# vertices, L = 1, P = 8, a few epochs): random generation, latent interpolation (a triangle
-# of 10 meshes), latent clustering (both models, silhouettes), and the report as HTML, opened
-# in headless Chromium: every picture loads, the screenshot shows the page, and a broken
-# picture is caught.
-# usage: test_applications.sh REPO_ROOT BIN_DIR
+# The paper's applications as make targets at small sizes (600 vertices, L = 1, P = 8, a few
+# epochs): interpolation in representation space between the landmark-aligned cow and bull;
+# on a generated family (3 classes x 3) random generation, latent interpolation (a triangle
+# of 10 meshes), latent clustering (both models, silhouettes); and the report as HTML,
+# opened in headless Chromium: every picture loads, the screenshot shows the page, and a
+# broken picture is caught.
+# usage: test_applications.sh REPO_ROOT BIN_DIR MESH_DIR
 set -u
-ROOT=$1 BIN=$2
+ROOT=$1 BIN=$2 MESHES=$3
 . "$(dirname "$0")/../stages/lib.sh"
 export GLOG_minloglevel=2 PYTHONPATH="$(dirname "$0"):$(dirname "$0")/../stages"
 mkdir -p "$T/params"
@@ -22,11 +23,41 @@ edit("rasterize-to-icosphere", level=1, patch=8)
 edit("train-vae", epochs=4, latent=16, batch=3)
 edit("sample", count=3)
 PY
+
+# Interpolation in representation space: the landmarks land (1e-12), 5 blends at t = k/4
+# become valid genus-0 meshes, the sheet holds both inputs and the blends.
+# At 1000 vertices: at 600 the Möbius map that spreads the cow's landmarks folds the
+# map beyond repair (docs/notes.md).
+mkdir -p "$T/animals" "$T/aparams"
+cp "$MESHES/cow.off" "$MESHES/bull.off" "$T/animals/"
+cp "$T"/params/*.json "$T/aparams/"
+echo '{"target_vertices": 1000}' >"$T/aparams/remesh.json"
+out=$(make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/animals" WORK="$T/awork" PARAMS="$T/aparams" \
+  BIN="$BIN" -j2 interpolation 2>&1) || bad "make interpolation failed: $(echo "$out" | tail -5)"
+python3 - "$T/awork" <<'PY' && ok || bad "interpolation"
+import json, sys
+from plyutil import read_ply, signed_volume
+w = sys.argv[1]
+for s in ("cow", "bull"):
+    q = json.load(open(w + "/align-landmarks/%s.ply.manifest.json" % s))["quality"]
+    assert q["mode"] == "landmarks" and q["landmark_error"] < 1e-12 and q["flipped_after"] == 0, q
+b = json.load(open(w + "/interpolate/blend-cow-bull/blends.json"))["blends"]
+assert [x["t"] for x in b] == [0, 0.25, 0.5, 0.75, 1], b
+n = [x["vertex_count"] for x in b]
+assert all(abs(n[k] - (n[0] + k * (n[4] - n[0]) / 4)) <= 1 for k in range(5)), n
+for x in b:
+    V, F = read_ply(w + "/area-calibrate/samples-blend-cow-bull/%s.ply" % x["id"])
+    assert len(V) - 3 * len(F) // 2 + len(F) == 2 and signed_volume(V, F) > 0, x["id"]
+q = json.load(open(w + "/render/interpolation.png.manifest.json"))["quality"]
+assert q["meshes"] == 7 and q["width"] == 7 * 400, q
+PY
+
 run() {
   make -s -C "$ROOT" -f Makefile.pipeline DATASET=generated FAMILY_ARGS_FILE="$T/family.args" \
     WORK="$T/work" PARAMS="$T/params" BIN="$BIN" -j2 "$@" 2>&1
 }
-out=$(run generate latent-interpolation clustering report) || bad "make failed: $(echo "$out" | tail -5)"
+out=$(run generate latent-interpolation clustering report REPORT_ALSO="$T/awork") ||
+  bad "make failed: $(echo "$out" | tail -5)"
 W=$T/work
 
 # Latent interpolation: 10 mixes (4 per edge) as valid genus-0 meshes on a triangle sheet.
@@ -71,7 +102,8 @@ PY
 # The report: Markdown and HTML with the application sections.
 R=$W/report
 grep -q "latent clustering" "$R/index.md" && grep -q "latent-interpolation.png" "$R/index.md" &&
-  grep -q "samples-curvature.png" "$R/index.md" && grep -q "<table>" "$R/index.html" && ok ||
+  grep -q "samples-curvature.png" "$R/index.md" && grep -q "awork/render/interpolation.png" "$R/index.md" &&
+  grep -q "<table>" "$R/index.html" && ok ||
   bad "report sections"
 
 # A real browser: every picture loads, the screenshot shows the page.

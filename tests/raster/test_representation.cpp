@@ -265,3 +265,29 @@ TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][re
   CHECK(std::abs(W2 / W - 1) <= 0.2);  // measured 0.14: IDW smooths the face-to-face variation of h
   write_representation(test::scratch_dir("disk") + "/m.h5", rep);
 }
+
+TEST_CASE("blend: channels, area and count interpolate linearly; other grids are refused",
+          "[raster]") {
+  Representation a, b;
+  a.domain = b.domain = "disk";
+  a.patch = b.patch = 16;
+  a.tensor.shape = b.tensor.shape = {2, 16, 16};
+  for (int i = 0; i < 2 * 16 * 16; ++i) {
+    a.tensor.data.push_back(static_cast<float>(i % 7));
+    b.tensor.data.push_back(static_cast<float>(-2.0 * (i % 5)));
+  }
+  a.surface_area = 2, b.surface_area = 6;
+  a.vertex_count = 1000, b.vertex_count = 3000;
+  const Representation r = blend_representations(a, b, 0.25);
+  for (size_t i = 0; i < r.tensor.data.size(); ++i)
+    CHECK(r.tensor.data[i] == Approx(0.75 * a.tensor.data[i] + 0.25 * b.tensor.data[i]));
+  CHECK(r.surface_area == Approx(3));
+  CHECK(r.vertex_count == 1500);
+  CHECK(blend_representations(a, b, 0).tensor.data == a.tensor.data);
+  CHECK(blend_representations(a, b, 1).tensor.data == b.tensor.data);
+  b.channels = {"x", "y", "z"};
+  CHECK_THROWS_WITH(blend_representations(a, b, 0.5), Catch::Contains("tensors differ"));
+  b.channels = a.channels;
+  b.domain = "sphere";
+  CHECK_THROWS_AS(blend_representations(a, b, 0.5), InvalidInputError);
+}
