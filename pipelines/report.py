@@ -106,6 +106,25 @@ def generative_section(work, out_dir, title):
                 p["title"], p["points"], p["silhouette"], p["silhouette_plane"],
                 100 * sum(p["pc_variance"])))
         picture("latent-clusters.png", "latent clustering")
+    t = load(os.path.join(work, "transformed", "transformed-summary.json"))
+    if t:
+        lines += ["", "### transformed copies (one shape under random rotation, translation and "
+                  "scale; curvature VAE against the coordinate VAE)", "",
+                  "Held-out copies encoded, decoded and rebuilt; CD-L1 and Hausdorff after "
+                  "centring, RMS-radius scaling and rigid alignment, against each copy's input "
+                  "({} held out).".format(t["held_out"]), "",
+                  "| model | trained on | epochs | val recon, first → last epoch "
+                  "| CD-L1 mean (%) | CD-L1 median (%) | CD-L1 max (%) | Hausdorff mean (%) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for m, q in t["models"].items():
+            lines.append("| {} | {} | {} | {:.3f} → {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |".format(
+                m, q["trained_on"], q["epochs"], q["val_recon_first"], q["val_recon_last"],
+                100 * q["chamfer_l1_mean"], 100 * q["chamfer_l1_median"],
+                100 * q["chamfer_l1_max"], 100 * q["hausdorff_mean"]))
+        path = os.path.join(work, "transformed", "render", "transformed.png")
+        if os.path.exists(path):
+            lines += ["", "![transformed copies: input, curvature VAE, coordinate VAE]({})".format(
+                os.path.relpath(path, out_dir))]
     if not lines:
         return []
     return ["", "## " + title] + lines

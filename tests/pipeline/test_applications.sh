@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's applications as make targets at small sizes (600 vertices, L = 1, P = 8, a few
 # epochs): interpolation in representation space between the landmark-aligned cow and bull;
+# transformed copies of blobby (curvature VAE against the coordinate VAE);
 # on a generated family (3 classes x 3) random generation, latent interpolation (a triangle
 # of 10 meshes), latent clustering (both models, silhouettes); and the report as HTML,
 # opened in headless Chromium: every picture loads, the screenshot shows the page, and a
@@ -52,11 +53,37 @@ q = json.load(open(w + "/render/interpolation.png.manifest.json"))["quality"]
 assert q["meshes"] == 7 and q["width"] == 7 * 400, q
 PY
 
+# Transformed copies: 8 copies of blobby, 2 held out, both models; the summary and the sheet.
+mkdir -p "$T/blobby" "$T/no-overlay"
+cp "$MESHES/blobby.off" "$T/blobby/"
+out=$(make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/blobby" WORK="$T/twork" PARAMS="$T/params" \
+  BIN="$BIN" TRANSFORM_COUNT=8 TRANSFORM_VAL=2 TRANSFORM_PARAMS="$T/no-overlay" -j2 transformed 2>&1) ||
+  bad "make transformed failed: $(echo "$out" | tail -5)"
+python3 - "$T/twork/transformed" <<'PY' && ok || bad "transformed copies"
+import json, math, sys
+w = sys.argv[1]
+t = json.load(open(w + "/copies/transforms.json"))["copies"]
+assert len(t) == 8 and len({round(c["scale"], 9) for c in t.values()}) == 8, t
+for c in t.values():
+    R = c["rotation"]
+    assert all(abs(sum(R[i][k] * R[j][k] for k in range(3)) - (i == j)) < 1e-12 for i in range(3) for j in range(3))
+    assert 0.5 <= c["scale"] <= 2, c
+for n in ("copy_0001", "copy_0007"):
+    q = json.load(open(w + "/align/%s.ply.manifest.json" % n))["quality"]
+    assert q["registration"]["reference"].endswith("align/copy_0000.ply"), q
+s = json.load(open(w + "/transformed-summary.json"))
+assert s["held_out"] == 2 and set(s["models"]) == {"curvature", "coords"}, s
+for m in s["models"].values():
+    assert m["trained_on"] == 6 and 0 < m["chamfer_l1_mean"] < 1 and math.isfinite(m["hausdorff_mean"]), m
+q = json.load(open(w + "/render/transformed.png.manifest.json"))["quality"]
+assert q["meshes"] == 6 and q["width"] == 2 * 400 and q["height"] == 3 * 400, q
+PY
+
 run() {
   make -s -C "$ROOT" -f Makefile.pipeline DATASET=generated FAMILY_ARGS_FILE="$T/family.args" \
     WORK="$T/work" PARAMS="$T/params" BIN="$BIN" -j2 "$@" 2>&1
 }
-out=$(run generate latent-interpolation clustering report REPORT_ALSO="$T/awork") ||
+out=$(run generate latent-interpolation clustering report REPORT_ALSO="$T/awork $T/twork") ||
   bad "make failed: $(echo "$out" | tail -5)"
 W=$T/work
 
@@ -103,6 +130,7 @@ PY
 R=$W/report
 grep -q "latent clustering" "$R/index.md" && grep -q "latent-interpolation.png" "$R/index.md" &&
   grep -q "samples-curvature.png" "$R/index.md" && grep -q "awork/render/interpolation.png" "$R/index.md" &&
+  grep -q "^| coords | 6 |" "$R/index.md" &&
   grep -q "<table>" "$R/index.html" && ok ||
   bad "report sections"
 
