@@ -21,6 +21,7 @@ PACKAGES=(
   zlib1g-dev                # GIFTI GZipBase64Binary and .gii.gz
   libcgal-demo              # real test meshes (data.tar.gz)
   python3                   # small helper scripts (bench, report)
+  chromium                  # headless browser: the HTML report test opens the page
   slurm-wlm munge           # the localhost Slurm test of pipelines/slurm (ctest -L slurm)
 )
 

@@ -21,13 +21,15 @@ declare -A CMD=(
   [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
   [render]="$T/f.ply -o $T/p.png --size 64x64"
   [stack]="$T/x.h5 $T/x.h5 --names a,b -o $T/s.h5"
+  [interpolate]="$T/x.h5 $T/x.h5 -o $T/i --steps 2"
   [train-vae]="$T/s.h5 -o $T/m --epochs 1 --batch 2 --val-split 0"
   [sample]="$T/m -o $T/g --count 2"
 )
 ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
-  evaluate render stack train-vae sample"
+  evaluate render stack interpolate train-vae sample"
 # Flags of --help that are not parameters: common ones and a few stage switches.
-NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe"
+NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe
+  latent classes"
 
 for s in $ORDER; do
   exe=$BIN/bonnet-$s
@@ -40,7 +42,7 @@ for s in $ORDER; do
   $exe --help >"$T/$s.help" || bad "$s: --help"
   out=$(echo ${CMD[$s]} | sed -E 's/.*-o ([^ ]+).*/\1/')
   manifest=$out.manifest.json
-  [ -d "$out" ] && manifest=$(ls "$out"/*.manifest.json | grep -E "model.pt|samples.json" | head -1)
+  [ -d "$out" ] && manifest=$(ls "$out"/*.manifest.json | grep -E "model.pt|samples.json|blends.json" | head -1)
   python3 - "$s" "$P/$s.json" "$T/$s.defaults.json" "$T/$s.given.json" "$manifest" "$T/$s.help" \
     "$NOT_PARAMS" <<'PY' && ok || bad "$s: options disagree"
 import json, re, sys
