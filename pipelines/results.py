@@ -48,7 +48,8 @@ def main():
     a = ap.parse_args()
     report = os.path.join(a.work, "report", "index.md")
     lines = [l.rstrip("\n") for l in open(report)]
-    body = ["### " + l[3:] if l.startswith("## ") else l
+    # One heading level down (the report's sections become subsections of the results').
+    body = ["#" + l if l.startswith("##") else l
             for l in lines if not l.startswith("![") and not l.startswith("# ")]
     while body and not body[0].strip():
         body.pop(0)
