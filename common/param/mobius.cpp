@@ -1,8 +1,12 @@
 #include "param/mobius.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <nanoflann.hpp>
@@ -210,9 +214,12 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
                                   const Eigen::VectorXd& f, const Mesh& ref_mesh,
                                   const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
                                   double* score) {
-  // Reference sampled on 2562 directions; the moving function densely (10242) for k-NN.
+  // Reference sampled on 2562 directions (642 for the coarse search); the moving function
+  // densely (10242) for k-NN.
   const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
+  const Eigen::MatrixXd coarse_probes = vertex_matrix(icosphere(3));
   const Eigen::VectorXd g = sample_on_directions(ref_mesh, ref_S, ref_f, probes);
+  const Eigen::VectorXd coarse_g = sample_on_directions(ref_mesh, ref_S, ref_f, coarse_probes);
   using Matrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Matrix3 dense = vertex_matrix(icosphere(5));
   const Eigen::VectorXd h = sample_on_directions(mesh, S, f, dense);
@@ -221,31 +228,45 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   kd.index->buildIndex();
 
   // score(R): correlation of ref(d) with f(Rᵀd), i.e. of the reference with R·S.
-  Eigen::VectorXd v(probes.rows());
-  auto evaluate = [&](const Eigen::Matrix3d& R) {
-    for (Eigen::Index k = 0; k < probes.rows(); ++k) {
-      const Eigen::Vector3d q = R.transpose() * probes.row(k).transpose();
+  auto evaluate_on = [&](const Eigen::Matrix3d& R, const Eigen::MatrixXd& dirs,
+                         const Eigen::VectorXd& ref) {
+    Eigen::VectorXd v(dirs.rows());
+    for (Eigen::Index k = 0; k < dirs.rows(); ++k) {
+      const Eigen::Vector3d q = R.transpose() * dirs.row(k).transpose();
       KD::IndexType idx;
       double d2;
       kd.query(q.data(), 1, &idx, &d2);
       v[k] = h[static_cast<Eigen::Index>(idx)];
     }
-    return correlation(g, v);
+    return correlation(ref, v);
   };
+  auto evaluate = [&](const Eigen::Matrix3d& R) { return evaluate_on(R, probes, g); };
   std::mt19937 gen(12345);
   std::normal_distribution<double> n01;
   auto random_rotation = [&] {
     Eigen::Quaterniond q(n01(gen), n01(gen), n01(gen), n01(gen));
     return q.normalized().toRotationMatrix();
   };
-  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
-  double best_score = evaluate(best);
+  // Coarse search on the 642 directions (a quarter of the cost); its 16 best candidates are
+  // scored again on all 2562, so a coarse near-tie cannot pick the wrong basin.
+  std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
+  candidates.emplace_back(evaluate_on(Eigen::Matrix3d::Identity(), coarse_probes, coarse_g),
+                          Eigen::Matrix3d::Identity());
   for (int t = 0; t < 3000; ++t) {
     const Eigen::Matrix3d R = random_rotation();
-    const double s = evaluate(R);
+    candidates.emplace_back(evaluate_on(R, coarse_probes, coarse_g), R);
+  }
+  const size_t keep = std::min<size_t>(16, candidates.size());
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
+                    candidates.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  Eigen::Matrix3d best = candidates[0].second;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < keep; ++c) {
+    const double s = evaluate(candidates[c].second);
     if (s > best_score) {
       best_score = s;
-      best = R;
+      best = candidates[c].second;
     }
   }
   // Local refinement: random small rotations with a shrinking angle.

@@ -4,8 +4,10 @@
 
 #include "../helpers.h"
 #include "core/errors.h"
+#include "geometry/curvature.h"
 #include "mesh/primitives.h"
 #include "mesh/topology.h"
+#include "param/mobius.h"
 #include "param/parameterize.h"
 #include "remesh/remesh.h"
 
@@ -178,6 +180,21 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
   const Eigen::Matrix3d R = fit_rotation(a, b);
   const double err = ((a * R.transpose()) - b).rowwise().norm().maxCoeff();
   CHECK(err <= 1e-3);
+}
+
+TEST_CASE("rotation registration recovers a known rotation of the map", "[param][real]") {
+  const Mesh& m = test::remeshed("blobby", 2000);
+  const Eigen::MatrixXd S = test::aligned_parameterization(m, "blobby");
+  const Eigen::VectorXd h = mean_curvature_half_density(m);
+  for (unsigned seed : {3u, 8u}) {
+    const Eigen::Matrix3d R0 = test::random_rotation(seed);
+    double score = 0;
+    // The moving map is R0·S; the registration must rotate it back onto S.
+    const Eigen::Matrix3d R = register_rotation(m, S * R0.transpose(), h, m, S, h, &score);
+    const double angle = Eigen::AngleAxisd(R * R0).angle() * 180 / M_PI;
+    CHECK(angle < 2.0);
+    CHECK(score > 0.9);  // nearest-neighbour sampling of h keeps it below 1
+  }
 }
 
 TEST_CASE("landmark alignment puts the landmarks exactly in place", "[param]") {
