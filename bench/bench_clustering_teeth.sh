@@ -2,13 +2,15 @@
 # Latent clustering on the paper's disk data: the two tooth collections of
 # ../shared/data/teeth (pnas, hdm: different primates), encoded by the curvature VAE and the
 # coordinate VAE (make clustering, TRAIN_DOMAIN=disk, a class map by collection); prints
-# each model's silhouette scores and leaves the scatter plot in WORK/work/render.
-# usage: bench/bench_clustering_teeth.sh BIN_DIR [WORK_DIR] [EPOCHS]
+# each model's silhouette scores and leaves the scatter plot in WORK/work/render. Every
+# tooth's free disk rotation is registered to REFERENCE's (default B03; "none": not at all).
+# usage: bench/bench_clustering_teeth.sh BIN_DIR [WORK_DIR] [EPOCHS] [REFERENCE]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=$(cd "$1" && pwd)
 W=${2:-$ROOT/work/bench-clustering-teeth}
 EPOCHS=${3:-60}
+REFERENCE=${4:-B03}
 TEETH=${BONNET_TEETH_DIR:-$ROOT/../shared/data/teeth}
 [ -d "$TEETH/pnas" ] && [ -d "$TEETH/hdm" ] || { echo "bench_clustering_teeth: no teeth in $TEETH"; exit 77; }
 mkdir -p "$W/raw" "$W/params"
@@ -37,7 +39,8 @@ json.dump(j, open(sys.argv[1], "w"), indent=2)
 PY
 t0=$(date +%s)
 make -s -C "$ROOT" -f Makefile.pipeline -j"$(nproc)" BIN="$BIN" DATASET="$W/raw" WORK="$W/work" \
-  PARAMS="$W/params" TRAIN_DOMAIN=disk CLASSES="$W/classes.json" clustering
+  PARAMS="$W/params" TRAIN_DOMAIN=disk CLASSES="$W/classes.json" \
+  $([ "$REFERENCE" = none ] || echo "ALIGN_REFERENCE=$REFERENCE") clustering
 python3 - "$W/work/render/latent-clusters.png.manifest.json" "$(( $(date +%s) - t0 ))" <<'PY'
 import json, sys
 q = json.load(open(sys.argv[1]))["quality"]

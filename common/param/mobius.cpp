@@ -285,4 +285,35 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   return best;
 }
 
+double register_disk_rotation(const Mesh& mesh, const Eigen::MatrixXd& D, const Eigen::VectorXd& f,
+                              const Mesh& ref_mesh, const Eigen::MatrixXd& ref_D,
+                              const Eigen::VectorXd& ref_f, double* score) {
+  constexpr int kRings = 32, kAngles = 720;
+  // Ring k at the radius splitting the disk into equal-area annuli (and inside 0.98, where
+  // both maps have triangles), so every grid point stands for the same area.
+  Eigen::MatrixXd grid(kRings * kAngles, 3);
+  for (int k = 0; k < kRings; ++k) {
+    const double r = 0.98 * std::sqrt((k + 0.5) / kRings);
+    for (int a = 0; a < kAngles; ++a) {
+      const double t = 2 * M_PI * a / kAngles;
+      grid.row(k * kAngles + a) << r * std::cos(t), r * std::sin(t), 0;
+    }
+  }
+  const Eigen::VectorXd g = sample_on_directions(ref_mesh, ref_D, ref_f, grid);
+  const Eigen::VectorXd h = sample_on_directions(mesh, D, f, grid);
+  // R(θ)·D shows at angle a the value f had at a − j (θ = j steps).
+  Eigen::VectorXd v(grid.rows());
+  int best_j = 0;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < kAngles; ++j) {
+    for (int k = 0; k < kRings; ++k)
+      for (int a = 0; a < kAngles; ++a)
+        v[k * kAngles + a] = h[k * kAngles + (a - j + kAngles) % kAngles];
+    const double s = correlation(g, v);
+    if (s > best) best = s, best_j = j;
+  }
+  if (score) *score = best;
+  return 2 * M_PI * best_j / kAngles;
+}
+
 }  // namespace bonnet

@@ -60,4 +60,13 @@ Eigen::Matrix3d register_rotation(const Mesh& connectivity, const Eigen::MatrixX
                                   const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
                                   double* score = nullptr);
 
+/// The disk's analogue: the angle θ (radians) for D -> R(θ)·D, the rotation about the centre
+/// that canonical disk alignment leaves free, maximizing the same correlation. Both functions
+/// are sampled on an area-uniform polar grid (32 rings × 720 angles), where a rotation by a
+/// multiple of 0.5° is an exact cyclic shift, so every such angle is scored.
+double register_disk_rotation(const Mesh& connectivity, const Eigen::MatrixXd& D,
+                              const Eigen::VectorXd& f, const Mesh& ref_connectivity,
+                              const Eigen::MatrixXd& ref_D, const Eigen::VectorXd& ref_f,
+                              double* score = nullptr);
+
 }  // namespace bonnet

@@ -214,22 +214,31 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
                         {"final_mu", c.final_mu},
                         {"untangled_vertices", untangled}};
     if (!o.reference.empty()) {
-      if (domain != Domain::kSphere)
-        throw InvalidInputError("--reference is only supported for the sphere");
       MeshFields fields;
       const Mesh ref = read_mesh(o.reference, &fields);
       const ScalarField* h = fields.find_face("h");
       if (!h)
         throw InvalidInputError(
             file_message(o.reference, "no per-face field 'h' (write it with bonnet-align)"));
-      for (auto v : ref.vertices())
-        if (std::abs(ref.point(v).norm() - 1) > 1e-6)
-          throw InvalidInputError(file_message(o.reference, "is not a spherical parameterization"));
+      for (auto v : ref.vertices()) {
+        const auto& p = ref.point(v);
+        if (domain == Domain::kSphere ? std::abs(p.norm() - 1) > 1e-6
+                                      : std::abs(p[2]) > 1e-9 || p.norm() > 1 + 1e-9)
+          throw InvalidInputError(
+              file_message(o.reference, "is not a " + domain_name(domain) + " parameterization"));
+      }
       double score = 0;
-      const Eigen::Matrix3d R =
-          register_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref), h->vector(), &score);
-      r.uv = (r.uv * R.transpose()).eval();
-      r.uv.rowwise().normalize();
+      if (domain == Domain::kSphere) {
+        const Eigen::Matrix3d R =
+            register_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref), h->vector(), &score);
+        r.uv = (r.uv * R.transpose()).eval();
+        r.uv.rowwise().normalize();
+      } else {
+        const double t = register_disk_rotation(surface, r.uv, r.h, ref, vertex_matrix(ref),
+                                                h->vector(), &score);
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        r.uv = (r.uv * R.transpose()).eval();
+      }
       rep["registration"] = {{"reference", o.reference}, {"correlation", score}};
     }
   } else if (o.mode == "landmarks") {

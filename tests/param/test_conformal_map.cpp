@@ -197,6 +197,22 @@ TEST_CASE("rotation registration recovers a known rotation of the map", "[param]
   }
 }
 
+TEST_CASE("disk rotation registration recovers a known rotation", "[param][real]") {
+  const Mesh& m = test::remeshed("mushroom", 2000);
+  const Eigen::MatrixXd D = test::aligned_parameterization(m, "mushroom");
+  const Eigen::VectorXd h = mean_curvature_half_density(m);
+  for (double deg : {37.0, 200.0}) {
+    const Eigen::Matrix3d R0 =
+        Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    double score = 0;
+    const double t = register_disk_rotation(m, D * R0.transpose(), h, m, D, h, &score);
+    // t must undo the rotation: t + deg = 0 (mod 360), to the grid's 0.5°.
+    const double off = std::remainder(t * 180 / M_PI + deg, 360.0);
+    CHECK(std::abs(off) <= 1.0);
+    CHECK(score > 0.9);
+  }
+}
+
 TEST_CASE("landmark alignment puts the landmarks exactly in place", "[param]") {
   const Mesh m = icosphere(3);
   Parameterization p = parameterize(m, {}, "sphere");

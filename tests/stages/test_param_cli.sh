@@ -52,5 +52,12 @@ echo '{"vertices": [100, 900]}' >"$T/ld.json"
 "$BIN/bonnet-align" "$T/m.param.ply" --surface "$T/m.ply" -o "$T/m.al.ply" --mode landmarks --landmarks "$T/ld.json" --quiet && ok || bad "disk landmarks"
 [ "$(json "$T/m.al.ply.manifest.json" 'm["quality"]["landmark_error"] <= 1e-9')" = True ] && ok || bad "disk landmark error"
 expect_exit 3 "requested but the mesh is" "$BIN/bonnet-conformal-map" "$T/m.ply" -o "$T/y.ply" --domain sphere
+# Disk rotation registration against the canonical alignment of the same disk: correlation ~1;
+# a sphere map is refused as a disk's reference.
+"$BIN/bonnet-align" "$T/m.param.ply" --surface "$T/m.ply" -o "$T/m.can.ply" --quiet &&
+  "$BIN/bonnet-align" "$T/m.param.ply" --surface "$T/m.ply" -o "$T/m.reg.ply" --reference "$T/m.can.ply" --quiet &&
+  [ "$(json "$T/m.reg.ply.manifest.json" 'm["quality"]["registration"]["correlation"] > 0.95')" = True ] &&
+  ok || bad "disk registration"
+expect_exit 3 "is not a disk parameterization" "$BIN/bonnet-align" "$T/m.param.ply" --surface "$T/m.ply" -o "$T/x.ply" --reference "$T/hand.al.ply"
 
 report
