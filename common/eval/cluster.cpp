@@ -5,6 +5,8 @@
 #include <set>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "core/errors.h"
 
 namespace bonnet {
@@ -37,6 +39,25 @@ double silhouette_score(const Eigen::MatrixXd& X, const std::vector<int>& labels
     total += m > 0 ? (b - a) / m : 0.0;
   }
   return total / static_cast<double>(n);
+}
+
+PcaPlane pca_plane(const Eigen::MatrixXd& X) {
+  const Eigen::MatrixXd C = X.rowwise() - X.colwise().mean();
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const double total = sv.squaredNorm();
+  PcaPlane out;
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(X.cols(), 2);
+  for (int k = 0; k < 2; ++k) {
+    out.variance.push_back(k < sv.size() && total > 0 ? sv[k] * sv[k] / total : 0.0);
+    if (k >= svd.matrixV().cols()) continue;
+    V.col(k) = svd.matrixV().col(k);
+    Eigen::Index arg;
+    V.col(k).cwiseAbs().maxCoeff(&arg);
+    if (V(arg, k) < 0) V.col(k) *= -1;
+  }
+  out.points = C * V;
+  return out;
 }
 
 }  // namespace bonnet

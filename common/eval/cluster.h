@@ -14,4 +14,14 @@ namespace bonnet {
 /// than two classes or a label count that differs from N.
 double silhouette_score(const Eigen::MatrixXd& X, const std::vector<int>& labels);
 
+/// The rows of X (N x D) projected onto their two leading principal components.
+struct PcaPlane {
+  Eigen::MatrixXd points;        ///< N x 2 (the centred rows times the components)
+  std::vector<double> variance;  ///< share of the total variance of PC1, PC2 (0 if absent)
+};
+
+/// PCA of the centred rows by SVD. Sign convention: each component's largest |loading| is
+/// positive, so a projection does not flip between runs or tools.
+PcaPlane pca_plane(const Eigen::MatrixXd& X);
+
 }  // namespace bonnet

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "core/errors.h"
+#include "eval/cluster.h"
 #include "io/hdf5.h"
 #include "io/sha256.h"
 #include "learn/network.h"
@@ -91,22 +92,9 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
       for (int64_t k = 0; k < Z; ++k) M(i, k) = res.mu.back()[static_cast<size_t>(k)];
     }
     res.names = in.names;
-    // PCA: the centred codes' two leading right singular vectors.
-    const Eigen::MatrixXd C = M.rowwise() - M.colwise().mean();
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    const double total = sv.squaredNorm();
-    for (int k = 0; k < 2; ++k)
-      res.pc_variance.push_back(k < sv.size() && total > 0 ? sv[k] * sv[k] / total : 0.0);
-    // The two components; sign convention: the largest |loading| of each is positive.
-    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(Z, 2);
-    for (int k = 0; k < 2 && k < svd.matrixV().cols(); ++k) {
-      V.col(k) = svd.matrixV().col(k);
-      Eigen::Index arg;
-      V.col(k).cwiseAbs().maxCoeff(&arg);
-      if (V(arg, k) < 0) V.col(k) *= -1;
-    }
-    const Eigen::MatrixXd P = C * V;
+    const PcaPlane plane = pca_plane(M);
+    res.pc_variance = plane.variance;
+    const Eigen::MatrixXd& P = plane.points;
     for (int64_t i = 0; i < N; ++i) res.pc.push_back({P(i, 0), P(i, 1)});
     return res;
   }

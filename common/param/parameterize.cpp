@@ -187,6 +187,24 @@ Domain check_parameterization(const Mesh& param, const Mesh& surface, const std:
   return d;
 }
 
+namespace {
+
+// Applying a Möbius map to the vertices of flat triangles can fold a tiny, nearly degenerate
+// one: repair it locally, then apply the normalization again (`normalize`: the repair moves
+// the map a little), at most 3 rounds. Returns the vertices untangled.
+template <class Normalize>
+int repair_folds(const Mesh& surface, Eigen::MatrixXd& uv, Domain domain, int flips_before,
+                 Normalize&& normalize) {
+  int untangled = 0;
+  for (int round = 0; round < 3 && count_flips(surface, uv, domain) > flips_before; ++round) {
+    untangled += untangle(surface, uv, domain);
+    normalize();
+  }
+  return untangled;
+}
+
+}  // namespace
+
 AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domain domain,
                                    const AlignOptions& o) {
   AlignResult r;
@@ -202,13 +220,7 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
     };
     CenteringReport c = center();
     const double initial_mu = c.initial_mu;
-    // Applying a Möbius map to the vertices of flat triangles can fold a tiny, nearly
-    // degenerate one; repair locally and centre again (the repair moves μ a little).
-    int untangled = 0;
-    for (int round = 0; round < 3 && count_flips(surface, r.uv, domain) > flips_before; ++round) {
-      untangled += untangle(surface, r.uv, domain);
-      c = center();
-    }
+    const int untangled = repair_folds(surface, r.uv, domain, flips_before, [&] { c = center(); });
     rep["centering"] = {{"iterations", c.iterations},
                         {"initial_mu", initial_mu},
                         {"final_mu", c.final_mu},
@@ -258,13 +270,7 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
         align_disk_landmarks(r.uv, l[0], l[1]);
     };
     place();
-    // As for the centring: a fold of a tiny flat triangle is repaired locally, and the
-    // landmarks placed again (the repair may move one of them a little).
-    int untangled = 0;
-    for (int round = 0; round < 3 && count_flips(surface, r.uv, domain) > flips_before; ++round) {
-      untangled += untangle(surface, r.uv, domain);
-      place();
-    }
+    const int untangled = repair_folds(surface, r.uv, domain, flips_before, place);
     double err = 0;
     if (domain == Domain::kSphere) {
       for (int k = 0; k < 3; ++k)

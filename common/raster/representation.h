@@ -111,6 +111,17 @@ Representation read_representation(const std::string& path);
 /// channels differ.
 Representation blend_representations(const Representation& a, const Representation& b, double t);
 
+/// The `interpolate` stage: blends at t = i/(steps − 1), i = 0 … steps − 1.
+struct InterpolateOptions {
+  int steps = 5;
+};
+
+/// The flags of InterpolateOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(InterpolateOptions& o, F&& f) {
+  f("steps", o.steps, "blends, both shapes included (>= 2)");
+}
+
 struct RepresentationStack {
   Representation grid;  ///< domain, level, patch, channels; grid.tensor holds one item's shape
   Tensor data;          ///< [N, ...] (N = names.size())

@@ -7,8 +7,6 @@
 #include <fstream>
 #include <set>
 
-#include <Eigen/Dense>
-
 #include "core/errors.h"
 #include "eval/cluster.h"
 #include "io/hdf5.h"
@@ -104,21 +102,10 @@ LatentPicture render_latent_files(const std::vector<std::string>& paths,
           pic.classes.begin()));
     if (std::set<int>(panel.labels.begin(), panel.labels.end()).size() < 2)
       throw InvalidInputError(file_message(paths[f], "all shapes are of one class"));
-    // PCA of the centred means; each component's sign puts its largest loading positive
-    // (the convention of sample --mode encode, so the picture matches latent.csv).
-    const Eigen::MatrixXd C = lf.mu.rowwise() - lf.mu.colwise().mean();
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(C.cols(), 2);
-    for (int k = 0; k < 2 && k < svd.matrixV().cols(); ++k) {
-      V.col(k) = svd.matrixV().col(k);
-      Eigen::Index arg;
-      V.col(k).cwiseAbs().maxCoeff(&arg);
-      if (V(arg, k) < 0) V.col(k) *= -1;
-      panel.pc_variance.push_back(sv.squaredNorm() > 0 ? sv[k] * sv[k] / sv.squaredNorm() : 0);
-    }
-    while (panel.pc_variance.size() < 2) panel.pc_variance.push_back(0);
-    const Eigen::MatrixXd P = C * V;
+    // The projection of sample --mode encode (pca_plane), so the picture matches latent.csv.
+    const PcaPlane plane = pca_plane(lf.mu);
+    const Eigen::MatrixXd& P = plane.points;
+    panel.pc_variance = plane.variance;
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
       panel.pc1.push_back(P(i, 0));
       panel.pc2.push_back(P(i, 1));

@@ -10,16 +10,6 @@
 #include "cli/stage_app.h"
 #include "raster/representation.h"
 
-namespace {
-struct InterpolateOptions {
-  int steps = 5;
-};
-template <class F>
-void for_each_option(InterpolateOptions& o, F&& f) {
-  f("steps", o.steps, "blends, both shapes included (>= 2)");
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("interpolate",
