@@ -14,8 +14,21 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-double rms_radius(const Eigen::MatrixXd& X) {
-  return std::sqrt(X.rowwise().squaredNorm().mean());
+// ∫ x xᵀ dA / ∫ dA over the triangles (X centred), exact per triangle:
+// ∫_T x xᵀ dA = A/12 (s sᵀ + a aᵀ + b bᵀ + c cᵀ), s = a + b + c. Surface integrals rather
+// than vertex sums, so that the scale and the PCA frame do not depend on how the surface is
+// tessellated (a cvt mesh has other vertex densities than the remesh it is compared with).
+Eigen::Matrix3d surface_second_moment(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  double area = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Vec3 a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    const Vec3 s = a + b + c;
+    M += A / 12 * (s * s.transpose() + a * a.transpose() + b * b.transpose() + c * c.transpose());
+    area += A;
+  }
+  return M / area;
 }
 
 // Rotation R (no reflection) minimizing Σ |R x_i − y_i|².
@@ -27,8 +40,8 @@ Eigen::Matrix3d best_rotation(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
-Eigen::Matrix3d pca_frame(const Eigen::MatrixXd& X) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(X.transpose() * X);
+Eigen::Matrix3d pca_frame(const Eigen::Matrix3d& second_moment) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(second_moment);
   Eigen::Matrix3d E = es.eigenvectors();
   if (E.determinant() < 0) E.col(0) *= -1;
   return E;
@@ -58,6 +71,33 @@ Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::M
   return R;
 }
 
+// Point-to-plane ICP (rotation only: both shapes are centred) of points P onto the surface
+// (tree, unit face normals N), from R until the update is below 1e-12 rad or `iterations`.
+// Point-to-point ICP converges linearly and slowly near the optimum: a cvt mesh embedded on
+// the very surface it is compared with measured 0.12 % CD-L1 after 30 iterations and 0.04 %
+// after 200; point to plane converges in a few.
+Eigen::Matrix3d icp_point_to_plane(const TriangleTree& tree, const Eigen::MatrixXd& N,
+                                   const Eigen::MatrixXd& P, Eigen::Matrix3d R, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Vec3 Jtr = Vec3::Zero();
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Vec3 p = R * P.row(i).transpose();
+      const auto hit = tree.closest(p);
+      const Vec3 n = N.row(hit.face).transpose();
+      const Vec3 j = p.cross(n);
+      JtJ += j * j.transpose();
+      Jtr += j * (p - hit.point).dot(n);
+    }
+    const Vec3 w = -JtJ.ldlt().solve(Jtr);
+    if (!w.allFinite()) break;
+    const double angle = w.norm();
+    if (angle > 0) R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * R;
+    if (angle < 1e-12) break;
+  }
+  return R;
+}
+
 struct Aligned {
   Eigen::MatrixXd B;  // B's vertices in A's frame (A centred)
   Eigen::MatrixXd A;  // A's vertices, centred
@@ -69,7 +109,10 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   Aligned r;
   r.A = vertex_matrix(a).rowwise() - area_weighted_centroid(a);
   Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_weighted_centroid(b);
-  r.scale = rms_radius(r.A) / rms_radius(B);
+  const Eigen::Matrix3d MA = surface_second_moment(r.A, face_matrix(a));
+  Eigen::Matrix3d MB = surface_second_moment(B, face_matrix(b));
+  r.scale = std::sqrt(MA.trace() / MB.trace());  // RMS radii of the surfaces
+  MB *= r.scale * r.scale;
   B *= r.scale;
   r.same = a.n_vertices() == b.n_vertices() && a.n_faces() == b.n_faces() &&
            face_matrix(a) == face_matrix(b);
@@ -82,7 +125,7 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   const Eigen::Index stride = std::max<Eigen::Index>(1, B.rows() / 1500);
   Eigen::MatrixXd S((B.rows() + stride - 1) / stride, 3);
   for (Eigen::Index i = 0, k = 0; i < B.rows(); i += stride) S.row(k++) = B.row(i);
-  const Eigen::Matrix3d FA = pca_frame(r.A), FB = pca_frame(B);
+  const Eigen::Matrix3d FA = pca_frame(MA), FB = pca_frame(MB);
   Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
   double best_err = INFINITY;
   // The 24 proper signed permutations.
@@ -100,7 +143,8 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
         best = R;
       }
     }
-  best = icp(tree, S, best, o.icp_iterations, nullptr);
+  Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, face_matrix(a)));
+  best = icp_point_to_plane(tree, N, S, best, o.icp_iterations);
   r.B = B * best.transpose();
   return r;
 }

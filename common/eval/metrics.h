@@ -20,7 +20,8 @@ struct EvalOptions {
 template <class F>
 void for_each_option(EvalOptions& o, F&& f) {
   f("samples", o.samples, "about this many surface samples per mesh");
-  f("icp-iterations", o.icp_iterations, "ICP iterations after the rotation search");
+  f("icp-iterations", o.icp_iterations,
+    "cap on the point-to-plane ICP iterations after the rotation search");
 }
 
 struct ShapeMetrics {

@@ -215,6 +215,34 @@ Eigen::VectorXcd ones(Eigen::Index n) {
 // What a step moves toward. On a disk the constant part of ρ is the cap's bending and stays
 // (removing it, as on closed surfaces, left a hemisphere flat); and since h and the conformal
 // class leave a disk's shape free (docs/design.md#disks), its target face areas pin |φ|.
+// `rounds` of area-weighted averaging of H = h/√A over each face and its edge neighbours,
+// returned as a half-density again.
+Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds) {
+  if (rounds <= 0) return h;
+  const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
+  Eigen::VectorXd x = h.cwiseQuotient(sq);
+  for (int r = 0; r < rounds; ++r) {
+    Eigen::VectorXd y(x.size());
+    for (auto f : mesh.faces()) {
+      const int i = f.idx();
+      double s = A[i] * x[i], w = A[i];
+      for (auto g : mesh.ff_range(f)) {
+        s += A[g.idx()] * x[g.idx()];
+        w += A[g.idx()];
+      }
+      y[i] = s / w;
+    }
+    x = y;
+  }
+  return x.cwiseProduct(sq);
+}
+
+// The flow's curvature error: r.W/W of h against h*, both smoothed the same way on `mesh`.
+double flow_error(const Mesh& mesh, const Eigen::VectorXd& target_h, int rounds) {
+  return relative_willmore(smooth_half_density(mesh, mean_curvature_half_density(mesh), rounds),
+                           smooth_half_density(mesh, target_h, rounds));
+}
+
 struct StepTarget {
   const Eigen::VectorXd& h;
   bool closed = true;
@@ -258,7 +286,10 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
   Eigen::MatrixXd edges;
   if (o.op == SpinOperator::kFace) {
     const int F = static_cast<int>(mesh.n_faces());
-    Eigen::VectorXd rho = t * (target.h - h).cwiseProduct(A.cwiseSqrt());
+    const int k = std::max(0, o.curvature_smoothing);
+    Eigen::VectorXd rho =
+        t * (smooth_half_density(mesh, target.h, k) - smooth_half_density(mesh, h, k))
+                .cwiseProduct(A.cwiseSqrt());
     if (target.closed) rho -= (rho.sum() / A.sum()) * A;
     double max_edge = 0;
     for (auto e : mesh.edges()) max_edge = std::max(max_edge, mesh.calc_edge_length(e));
@@ -382,7 +413,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const double area = o.target_area > 0 ? o.target_area : domain_areas.sum();
   normalize_area(mesh, area);
   DiracResult result;
-  double rw = relative_willmore(mesh, target_h);
+  const int smoothing = std::max(0, o.curvature_smoothing);
+  double rw = flow_error(mesh, target_h, smoothing);
   result.initial_relative_willmore = rw;
   Solvers solvers;
   // The flow runs until r.W/W stops improving. A step that raises r.W is retried with t/2; when
@@ -420,7 +452,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     Mesh next = mesh;
     set_vertex_matrix(next, spin_step(mesh, target, t, c, o, solvers, rep));
     normalize_area(next, area);
-    const double rw_next = relative_willmore(next, target_h);
+    const double rw_next = flow_error(next, target_h, smoothing);
     rep.relative_willmore = rw_next;
     rep.accepted = std::isfinite(rw_next) && (rw_next < rw || !o.undo_worse_steps);
     rep.seconds = seconds_since(t0);

@@ -67,8 +67,12 @@ struct DiracOptions {
   /// empty for equal areas: a face is compressed where its share of the domain is under 1 %
   /// of its share of these.
   Eigen::VectorXd target_face_areas;
-  double density_weight = 1;     ///< disks: w of the target-area pin on |φ| (0: off)
-  int density_iterations = 3;    ///< disks: alternations of the pin per step
+  double density_weight = 1;   ///< disks: w of the target-area pin on |φ| (0: off)
+  int density_iterations = 3;  ///< disks: alternations of the pin per step
+  /// Rounds of area-weighted face averaging of h and h* before the flow compares them
+  /// (docs/design.md#smoothed-comparison); -1 (the stage's default): 1 where the target comes
+  /// from a tensor, 0 for a target surface of the same tessellation. The library takes -1 as 0.
+  int curvature_smoothing = -1;
   bool undo_worse_steps = true;  ///< false: keep every step even if r.W rises (experiments)
 };
 
@@ -97,6 +101,9 @@ void for_each_option(DiracOptions& o, F&& f) {
     "eigen solve cap per step (solves; ARPACK: restarts)");
   f("density-weight", o.density_weight,
     "face operator, disks with target areas: weight w of the pin of |phi| to the areas (0: off)");
+  f("curvature-smoothing", o.curvature_smoothing,
+    "rounds of area-weighted face averaging of h and h* before they are compared (-1: 1 for a "
+    "target from a tensor, 0 for --target-surface)");
   f("density-iterations", o.density_iterations,
     "face operator, disks: alternations of the area pin per step");
   f("surface-area", o.target_area,
@@ -125,7 +132,12 @@ struct DiracTarget {
   /// empty; their sum is the total area the result gets (unless given).
   Eigen::VectorXd face_areas;
   std::vector<std::string> files;  ///< the files read besides the domain
+  /// h is of this very tessellation (--target-surface), not looked up from a tensor.
+  bool own_tessellation = false;
 };
+
+/// `requested` unless it is -1: then 0 for a target of the domain's own tessellation, else 1.
+int curvature_smoothing_for(const DiracTarget& target, int requested);
 
 /// Reads the target for `domain` (read from `domain_path` with its face `fields`). Throws
 /// InvalidInputError naming the file: face counts or connectivity differ, no h anywhere,

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     const DiracTarget target = resolve_dirac_target(domain, fields, input, target_files);
     for (const auto& f : target.files) run.add_input(f);
     opt.target_face_areas = target.face_areas;
+    opt.curvature_smoothing = curvature_smoothing_for(target, opt.curvature_smoothing);
     if (opt.target_area <= 0) opt.target_area = target.face_areas.sum();  // 0 when empty
 
     const DiracResult r = dirac_reconstruct(

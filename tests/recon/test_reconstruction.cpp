@@ -141,6 +141,39 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]"
   CHECK(evaluate_shapes(hand, mirror).chamfer_l1 > 0.01);
 }
 
+TEST_CASE("evaluate: the same surface tessellated unevenly evaluates as the same", "[recon]") {
+  // Every face in one half of the hand split 1-to-3 at its centroid, twice: the surface is
+  // exactly the same, the vertex distribution is not. With vertex-based RMS radius and PCA,
+  // and 30 point-to-point ICP iterations, this pair measured 0.35 % CD-L1 and a cvt mesh
+  // placed on the very surface it came from 0.41 % (Hausdorff 6.9 %).
+  const Mesh hand = test::remeshed("hand", 800);
+  Eigen::MatrixXd V = vertex_matrix(hand);
+  Eigen::MatrixXi F = face_matrix(hand);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<Eigen::RowVector3i> faces;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Eigen::RowVector3d c = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+      if (c.x() < V.col(0).mean()) {
+        faces.push_back(F.row(f));
+        continue;
+      }
+      const int n = static_cast<int>(V.rows());
+      V.conservativeResize(n + 1, 3);
+      V.row(n) = c;
+      for (int k = 0; k < 3; ++k) faces.push_back({F(f, k), F(f, (k + 1) % 3), n});
+    }
+    F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t f = 0; f < faces.size(); ++f) F.row(static_cast<Eigen::Index>(f)) = faces[f];
+  }
+  const Mesh uneven =
+      test::transformed(mesh_from_matrices(V, F), test::random_rotation(7), {0.3, -1, 2}, 1.7);
+  const ShapeMetrics m = evaluate_shapes(hand, uneven);
+  CHECK_FALSE(m.same_connectivity);
+  CHECK(m.scale == Approx(1 / 1.7).epsilon(1e-9));
+  CHECK(m.chamfer_l1 < 1e-9);  // measured 2e-16; the old alignment gave 0.35 %
+  CHECK(m.hausdorff < 1e-8);
+}
+
 TEST_CASE("reconstruction from the parameterization with the original h (CGAL meshes, 5k)",
           "[recon][real]") {
   // Measured (README table): after the face flow + prescribed calibration CD-L1 is
@@ -205,6 +238,37 @@ TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets ho
   const ShapeMetrics m = evaluate_shapes(surface, final_mesh);
   CHECK(m.hausdorff < 0.01);
   CHECK(m.chamfer_l1 < 0.005);
+}
+
+TEST_CASE("round trip (blobby, 5k): comparing smoothed h brings the result closer",
+          "[recon][real]") {
+  // The cvt mesh's h comes from the tensor, not from a surface with that tessellation: placed
+  // exactly on mushroom's surface, a cvt mesh's own h differs from the tensor's by r.W/W 0.14,
+  // and one round of face averaging of both brings that to 0.05. Comparing averaged h lets
+  // the flow stop chasing the face-to-face part (docs/design.md#smoothed-comparison).
+  // Measured CD-L1 0.212 % unsmoothed, 0.104 % smoothed (at 2k: 0.224 / 0.229 %, no gain).
+  const Mesh& surface = test::remeshed("blobby", 5000);
+  const Eigen::MatrixXd S = test::aligned_parameterization(surface, "blobby");
+  const Representation rep = rasterize_sphere(surface, S, {});
+  const CvtResult cvt = cvt_from_representation(rep, {});
+  double cd[2];
+  for (const int k : {0, 1}) {
+    DiracOptions o;
+    o.curvature_smoothing = k;
+    o.target_face_areas = cvt.target_area;
+    o.target_area = cvt.target_area.sum();
+    const DiracResult r = dirac_reconstruct(cvt.mesh, cvt.target_h, o);
+    REQUIRE(r.vertices.allFinite());
+    AreaCalibrationOptions co;
+    co.target_face_areas = cvt.target_area;
+    const AreaCalibrationResult c =
+        calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(cvt.mesh)), co);
+    cd[k] =
+        evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(cvt.mesh))).chamfer_l1;
+  }
+  WARN("blobby 5k round trip CD-L1: unsmoothed " << cd[0] << ", smoothed " << cd[1]);
+  CHECK(cd[1] < 0.8 * cd[0]);
+  CHECK(cd[1] < 0.0015);
 }
 
 TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps keep converging",
