@@ -95,6 +95,7 @@ class Remesher {
       flip_delaunay();
     }
     repair_degenerate();
+    remove_ears();
     mesh_.garbage_collection();
     return mesh_;
   }
@@ -374,6 +375,40 @@ class Remesher {
         }
       }
       if (!any || !changed) return;
+    }
+  }
+
+  // An ear is a face with two boundary edges. Its three corners are consecutive boundary
+  // vertices, so a disk map, which puts the boundary on the circle, makes it a sliver
+  // (tooth x03: angles 0.04°, 179.9°, 0.08°, 1.3e-5 of the mean area), where the spin flow's
+  // h = H/√A blows up at the first step and every step is rejected. Flips the ear's interior
+  // edge, so the middle boundary vertex gets an interior neighbour; where the flip is not
+  // possible, splits that edge at its midpoint (one vertex more).
+  void remove_ears() {
+    const double tiny = 1e-12 * diagonal_ * diagonal_;
+    for (auto f : mesh_.faces()) {
+      if (mesh_.status(f).deleted()) continue;
+      EdgeHandle inner;
+      int boundary_edges = 0;
+      for (auto h : mesh_.fh_range(f)) {
+        const EdgeHandle e = mesh_.edge_handle(h);
+        if (mesh_.is_boundary(e))
+          ++boundary_edges;
+        else
+          inner = e;
+      }
+      if (boundary_edges != 2 || !inner.is_valid()) continue;
+      const auto h0 = mesh_.halfedge_handle(inner, 0), h1 = mesh_.halfedge_handle(inner, 1);
+      const auto c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
+      const auto d = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h1));
+      const auto other = mesh_.face_handle(h0) == f ? d : c;  // the far corner across `inner`
+      if (!mesh_.is_boundary(other) && mesh_.is_flip_ok(inner) &&
+          flip_makes_proper_faces(inner, tiny)) {
+        mesh_.flip(inner);
+      } else {
+        const auto a = mesh_.to_vertex_handle(h0), b = mesh_.to_vertex_handle(h1);
+        mesh_.split(inner, mesh_.point(a) * 0.5 + mesh_.point(b) * 0.5);
+      }
     }
   }
 

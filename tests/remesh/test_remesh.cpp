@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include "../helpers.h"
 #include "geometry/curvature.h"
 #include "mesh/primitives.h"
@@ -84,4 +87,41 @@ TEST_CASE("remesh: acceptance on CGAL real meshes at N = 5000", "[remesh][real]"
   for (const char* name : {"cow", "bull", "camel", "homer", "armadillo", "hand", "triceratops",
                            "mushroom", "nefertiti"})
     check_acceptance(name, 5000);
+}
+
+namespace {
+int count_ears(const Mesh& m) {
+  int ears = 0;
+  for (auto f : m.faces()) {
+    int boundary_edges = 0;
+    for (auto e : m.fe_range(f)) boundary_edges += m.is_boundary(e) ? 1 : 0;
+    ears += boundary_edges >= 2 ? 1 : 0;
+  }
+  return ears;
+}
+}  // namespace
+
+TEST_CASE("remesh: disks leave no ear (a face with two boundary edges)", "[remesh][real]") {
+  // An ear's corners are consecutive boundary vertices, which the disk map puts on the
+  // circle: a sliver (tooth x03: 0.04°, 179.9°, 0.08°) where the flow's h blows up. Before the
+  // ear removal these four teeth had one or two at 5k (4 of 16 looked at), and x03's direct
+  // reconstruction was 5.8 % CD-L1 (0.59 % now).
+  std::vector<std::pair<std::string, int>> cases = {{test::mesh_path("mushroom"), 1000},
+                                                    {test::mesh_path("nefertiti"), 3000}};
+  const char* env = std::getenv("BONNET_TEETH");
+  const std::string teeth = std::string(env ? env : BONNET_TEETH_DIR) + "/pnas/";
+  if (std::filesystem::is_directory(teeth))
+    for (const char* name : {"x03", "V09", "j14", "k17"})
+      cases.push_back({teeth + name + ".off", 5000});
+  else
+    WARN("no teeth at " << teeth << " (set BONNET_TEETH to the teeth folder): only CGAL disks");
+  for (const auto& [path, target] : cases) {
+    INFO(path << " at " << target);
+    RemeshOptions opt;
+    opt.target_vertices = target;
+    const Mesh out = remesh(read_mesh(path), opt);
+    CHECK(count_ears(out) == 0);
+    CHECK(topology(out).boundary_loops == 1);
+    CHECK(std::abs(static_cast<int>(out.n_vertices()) - target) <= 0.05 * target);
+  }
 }
