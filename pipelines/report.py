@@ -287,7 +287,8 @@ def main():
         "",
         "CD-L1 and Hausdorff after centring, RMS-radius scaling and rigid alignment (PCA + ICP), "
         "relative to the remeshed input's bounding-box diagonal. r.W/W is the flow's, against "
-        "the CVT mesh's target h.",
+        "the CVT mesh's target h, both after one round of face averaging "
+        "(docs/design.md#smoothed-comparison).",
         "",
         "| shape | CVT V | CVT min angle (°) | r.W/W | steps | std log(A/A*) | CD-L1 (%) "
         "| Hausdorff (%) | time (s) |",

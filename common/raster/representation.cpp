@@ -48,15 +48,39 @@ Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
   return out;
 }
 
-// log 𝔡 per vertex of the parameterization uv.
+// log 𝔡 per vertex of the parameterization uv: 𝔡_v = (a_v / ā) / A_v with a_v and A_v the
+// barycentric vertex areas on the surface and on the domain (docs/design.md#representation).
+// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area it still
+// carries the surface's area element, which the area calibration imposes (a folded surface's
+// remesh has std log(A/Ā) 0.10, and its round trip was 1.3 % CD-L1 with areas from 1/A_v,
+// 0.18 % with the true areas).
 Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
   Mesh domain = surface;
   set_vertex_matrix(domain, uv);
+  Eigen::VectorXd log_density;
   try {
-    return log_vertex_density(domain);
+    log_density = log_vertex_density(domain);
   } catch (const InvalidInputError& e) {
     throw InvalidInputError(std::string("rasterize: the domain has a ") + e.what());
   }
+  const Eigen::VectorXd a = vertex_areas(surface);
+  const double mean = a.mean();
+  for (Eigen::Index v = 0; v < a.size(); ++v) {
+    if (!(a[v] > 0))
+      throw InvalidInputError("rasterize: zero surface area at vertex " + std::to_string(v));
+    log_density[v] += std::log(a[v] / mean);
+  }
+  return log_density;
+}
+
+// h_f √(Ā/A_f) = H_f √Ā / A_f per face: the half-density the face would have at the mean
+// face area (docs/design.md#representation). It goes with the area-based 𝔡: a cvt mesh's
+// faces have (nearly) equal surface areas, so the tensor's h must not carry the remesh's
+// own face-area variation.
+Eigen::VectorXd equal_area_half_density(const Mesh& surface) {
+  const Eigen::VectorXd A = face_areas(surface);
+  return mean_curvature_half_density(surface).cwiseProduct(
+      (A.mean() * A.cwiseInverse()).cwiseSqrt());
 }
 
 // Normalized (sphere) or plain (disk) face barycentres of a parameterization.
@@ -96,7 +120,7 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
       g.push_back(idw(vert_pts, X.col(c), grid_points, o.knn, o.idw_power));
     return g;
   }
-  return {idw(face_points(surface, uv, sphere), mean_curvature_half_density(surface), grid_points,
+  return {idw(face_points(surface, uv, sphere), equal_area_half_density(surface), grid_points,
               o.knn, o.idw_power),
           idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
 }
