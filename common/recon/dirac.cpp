@@ -212,9 +212,6 @@ Eigen::VectorXcd ones(Eigen::Index n) {
   return y;
 }
 
-// What a step moves toward. On a disk the constant part of ρ is the cap's bending and stays
-// (removing it, as on closed surfaces, left a hemisphere flat); and since h and the conformal
-// class leave a disk's shape free (docs/design.md#disks), its target face areas pin |φ|.
 // `rounds` of area-weighted averaging of H = h/√A over each face and its edge neighbours,
 // returned as a half-density again.
 Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds) {
@@ -243,6 +240,9 @@ double flow_error(const Mesh& mesh, const Eigen::VectorXd& target_h, int rounds)
                            smooth_half_density(mesh, target_h, rounds));
 }
 
+// What a step moves toward. On a disk the constant part of ρ is the cap's bending and stays
+// (removing it, as on closed surfaces, left a hemisphere flat); and since h and the conformal
+// class leave a disk's shape free (docs/design.md#disks), its target face areas pin |φ|.
 struct StepTarget {
   const Eigen::VectorXd& h;
   bool closed = true;

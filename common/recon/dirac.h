@@ -5,9 +5,11 @@
 // Face operator (default; Ye et al. 2018, regularized as in the paper): one quaternion φ_i per
 // face. For the half-edge e_ij of face i shared with face j, E_ij = 2H_ij + e_ij, and
 // (D_f φ)_i = ½ Σ_j E_ij φ_j − H_i φ_i. A step prescribes ρ_i = t (h*_i − h_i) √A_i (mean
-// removed), D̂ = D_f − diag(ρ), and takes the eigenvector of the smallest eigenvalue of
-// (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with dual-edge weights, M = diag(A) ⊗ I₄,
-// by inverse iteration through one CHOLMOD factorization. New edges ẽ_ij = Im(conj(φ_i) E_ij φ_j).
+// removed on closed domains; h and h* after `curvature_smoothing` rounds of face averaging,
+// docs/design.md#smoothed-comparison), D̂ = D_f − diag(ρ), and takes the eigenvector
+// of the smallest eigenvalue of (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with
+// dual-edge weights, M = diag(A) ⊗ I₄, by inverse iteration through one CHOLMOD
+// factorization. New edges ẽ_ij = Im(conj(φ_i) E_ij φ_j).
 //
 // Vertex operator (the baseline; Crane, Pinkall, Schröder 2011): one quaternion per vertex,
 // per face E(a,b) += −e_a e_b/(4A) + ρ/6 (e_b − e_a) + A ρ²/9 with ρ = t (h* − h)/√A the change
