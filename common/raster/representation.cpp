@@ -50,10 +50,10 @@ Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
 
 // log 𝔡 per vertex of the parameterization uv: 𝔡_v = (a_v / ā) / A_v with a_v and A_v the
 // barycentric vertex areas on the surface and on the domain (docs/design.md#representation).
-// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area it still
-// carries the surface's area element, which the area calibration imposes (a folded surface's
-// remesh has std log(A/Ā) 0.10, and its round trip was 1.3 % CD-L1 with areas from 1/A_v,
-// 0.18 % with the true areas).
+// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area (a folded
+// surface's has std log(A/Ā) 0.10) it still carries the surface's area element, which cvt
+// turns into the target areas the calibration imposes, and on a disk's rim it does not
+// double as 1/A_v does (a boundary vertex's A_v is half a cell, and so is its a_v).
 Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
   Mesh domain = surface;
   set_vertex_matrix(domain, uv);
@@ -71,16 +71,6 @@ Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& u
     log_density[v] += std::log(a[v] / mean);
   }
   return log_density;
-}
-
-// h_f √(Ā/A_f) = H_f √Ā / A_f per face: the half-density the face would have at the mean
-// face area (docs/design.md#representation). It goes with the area-based 𝔡: a cvt mesh's
-// faces have (nearly) equal surface areas, so the tensor's h must not carry the remesh's
-// own face-area variation.
-Eigen::VectorXd equal_area_half_density(const Mesh& surface) {
-  const Eigen::VectorXd A = face_areas(surface);
-  return mean_curvature_half_density(surface).cwiseProduct(
-      (A.mean() * A.cwiseInverse()).cwiseSqrt());
 }
 
 // Normalized (sphere) or plain (disk) face barycentres of a parameterization.
@@ -120,7 +110,7 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
       g.push_back(idw(vert_pts, X.col(c), grid_points, o.knn, o.idw_power));
     return g;
   }
-  return {idw(face_points(surface, uv, sphere), equal_area_half_density(surface), grid_points,
+  return {idw(face_points(surface, uv, sphere), mean_curvature_half_density(surface), grid_points,
               o.knn, o.idw_power),
           idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
 }

@@ -12,6 +12,7 @@
 #include "recon/area_calibration.h"
 #include "recon/cvt.h"
 #include "recon/dirac.h"
+#include "remesh/remesh.h"
 
 using namespace bonnet;
 
@@ -25,8 +26,12 @@ Mesh ellipsoid(int level = 4) {
   return m;
 }
 
+// The pipeline rasterizes equal-area remeshes (the stretched icosphere's faces differ by
+// 2.8x, and h, a half-density, would not carry over to cvt's equal-area faces).
 Representation ellipsoid_representation() {
-  const Mesh m = ellipsoid();
+  RemeshOptions o;
+  o.target_vertices = 2562;
+  const Mesh m = remesh(ellipsoid(), o);
   return rasterize_sphere(m, test::aligned_parameterization(m, "ellipsoid"), {});
 }
 }  // namespace
@@ -52,7 +57,9 @@ TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
   CHECK(r.fraction_min_angle_ge_25 > 0.97);  // measured 1.0 on real tensors after 10 iterations
   CHECK(r.target_area.sum() == Approx(rep.surface_area));
   // The target h carries the shape's Willmore energy (≈ the ellipsoid's own).
-  const double W = mean_curvature_half_density(ellipsoid()).squaredNorm();
+  RemeshOptions ro;
+  ro.target_vertices = 2562;
+  const double W = mean_curvature_half_density(remesh(ellipsoid(), ro)).squaredNorm();
   CHECK(r.target_h.squaredNorm() == Approx(W).epsilon(0.1));
   // Deterministic given the seed; another seed gives other points.
   CHECK(vertex_matrix(cvt_from_representation(rep, o).mesh) == vertex_matrix(r.mesh));
