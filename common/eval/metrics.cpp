@@ -109,18 +109,18 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   Aligned r;
   r.A = vertex_matrix(a).rowwise() - area_weighted_centroid(a);
   Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_weighted_centroid(b);
-  const Eigen::Matrix3d MA = surface_second_moment(r.A, face_matrix(a));
-  Eigen::Matrix3d MB = surface_second_moment(B, face_matrix(b));
+  const Eigen::MatrixXi Fa = face_matrix(a), Fb = face_matrix(b);
+  const Eigen::Matrix3d MA = surface_second_moment(r.A, Fa);
+  Eigen::Matrix3d MB = surface_second_moment(B, Fb);
   r.scale = std::sqrt(MA.trace() / MB.trace());  // RMS radii of the surfaces
   MB *= r.scale * r.scale;
   B *= r.scale;
-  r.same = a.n_vertices() == b.n_vertices() && a.n_faces() == b.n_faces() &&
-           face_matrix(a) == face_matrix(b);
+  r.same = a.n_vertices() == b.n_vertices() && Fa.rows() == Fb.rows() && Fa == Fb;
   if (r.same) {
     r.B = B * best_rotation(B, r.A).transpose();
     return r;
   }
-  const TriangleTree tree(r.A, face_matrix(a));
+  const TriangleTree tree(r.A, Fa);
   // A subsample of B's vertices drives the rotation search.
   const Eigen::Index stride = std::max<Eigen::Index>(1, B.rows() / 1500);
   Eigen::MatrixXd S((B.rows() + stride - 1) / stride, 3);
@@ -143,7 +143,8 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
         best = R;
       }
     }
-  Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, face_matrix(a)));
+  // Normals of the centred copy: those of `a` differ by rounding, enough to move the ICP's end.
+  const Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, Fa));
   best = icp_point_to_plane(tree, N, S, best, o.icp_iterations);
   r.B = B * best.transpose();
   return r;

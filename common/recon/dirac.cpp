@@ -247,6 +247,7 @@ struct StepTarget {
   const Eigen::VectorXd& h;
   bool closed = true;
   Eigen::VectorXd areas;  ///< #F: pin |φ| to these (disks, face operator, w > 0), else empty
+  int smoothing = 0;      ///< rounds of face averaging of h and h* before ρ (>= 0)
 };
 
 // On a disk: the φ near `phi` whose modulus makes the face areas t of the way to the target,
@@ -286,7 +287,7 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
   Eigen::MatrixXd edges;
   if (o.op == SpinOperator::kFace) {
     const int F = static_cast<int>(mesh.n_faces());
-    const int k = std::max(0, o.curvature_smoothing);
+    const int k = target.smoothing;
     Eigen::VectorXd rho =
         t * (smooth_half_density(mesh, target.h, k) - smooth_half_density(mesh, h, k))
                 .cwiseProduct(A.cwiseSqrt());
@@ -413,7 +414,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const double area = o.target_area > 0 ? o.target_area : domain_areas.sum();
   normalize_area(mesh, area);
   DiracResult result;
-  const int smoothing = std::max(0, o.curvature_smoothing);
+  const int smoothing = result.curvature_smoothing = std::max(0, o.curvature_smoothing);
   double rw = flow_error(mesh, target_h, smoothing);
   result.initial_relative_willmore = rw;
   Solvers solvers;
@@ -428,7 +429,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   Eigen::VectorXd compression = domain_share;
   if (has_target_areas)
     compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
-  StepTarget target{target_h, topology(domain).boundary_loops == 0, {}};
+  StepTarget target{target_h, topology(domain).boundary_loops == 0, {}, smoothing};
   if (!target.closed && has_target_areas && o.density_weight > 0 && o.op == SpinOperator::kFace)
     target.areas = o.target_face_areas;
   const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
@@ -478,6 +479,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const Eigen::VectorXd& a = domain_share;
   const Eigen::VectorXd err = (mean_curvature_half_density(mesh) - target_h).array().square();
   const double W = target_h.squaredNorm();
+  result.final_face_relative_willmore = err.sum() / W;
   int compressed = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i)
     if (a[i] < 0.01) {

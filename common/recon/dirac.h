@@ -164,8 +164,10 @@ struct DiracStepReport {
 struct DiracResult {
   Eigen::MatrixXd vertices;  ///< #V x 3, same connectivity as the domain
   double initial_relative_willmore = 0;
-  double final_relative_willmore = 0;
-  std::vector<DiracStepReport> steps;  ///< every attempt, accepted or not, in order
+  double final_relative_willmore = 0;       ///< the flow's error (after curvature_smoothing rounds)
+  double final_face_relative_willmore = 0;  ///< the same without the averaging
+  int curvature_smoothing = 0;              ///< rounds used (-1 resolved to 0)
+  std::vector<DiracStepReport> steps;       ///< every attempt, accepted or not, in order
   /// Where the remaining r.W sits. Faces whose domain area is under 1 % of the mean are the
   /// conformally compressed regions (limbs, ears, horns: down to 1e-23 of the mean on cow),
   /// which a few flow steps cannot inflate; the paper names this limitation.

@@ -104,26 +104,25 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
                      {"solve_seconds", s.solve_seconds},
                      {"poisson_seconds", s.poisson_seconds},
                      {"density_seconds", s.density_seconds}});
-  return {
-      {"operator", enum_name(options.op)},
-      {"eigensolver", enum_name(options.eigensolver)},
-      {"willmore_target", target_h.squaredNorm()},
-      {"relative_willmore_initial", r.initial_relative_willmore},
-      {"relative_willmore", r.final_relative_willmore},
-      {"relative_willmore_note",
-       "r.W/W = sum_i (h_i - h*_i)^2 / sum_i h*_i^2, per face, after curvature_smoothing "
-       "rounds of face averaging of both (the flow's error); relative_willmore_faces: "
-       "without the averaging"},
-      {"curvature_smoothing", std::max(0, options.curvature_smoothing)},
-      {"relative_willmore_faces", relative_willmore(mean_curvature_half_density(out), target_h)},
-      {"compressed_face_fraction", r.compressed_face_fraction},
-      {"compressed_relative_willmore", r.compressed_relative_willmore},
-      {"min_domain_area_ratio", r.min_domain_area_ratio},
-      {"compressed_note",
-       "faces whose domain area is under 1% of the mean (conformally compressed limbs) and "
-       "their part of the final r.W/W"},
-      {"surface_area", face_areas(out).sum()},
-      {"steps", steps}};
+  return {{"operator", enum_name(options.op)},
+          {"eigensolver", enum_name(options.eigensolver)},
+          {"willmore_target", target_h.squaredNorm()},
+          {"relative_willmore_initial", r.initial_relative_willmore},
+          {"relative_willmore", r.final_relative_willmore},
+          {"relative_willmore_note",
+           "r.W/W = sum_i (h_i - h*_i)^2 / sum_i h*_i^2, per face, after curvature_smoothing "
+           "rounds of face averaging of both (the flow's error); relative_willmore_faces: "
+           "without the averaging"},
+          {"curvature_smoothing", r.curvature_smoothing},
+          {"relative_willmore_faces", r.final_face_relative_willmore},
+          {"compressed_face_fraction", r.compressed_face_fraction},
+          {"compressed_relative_willmore", r.compressed_relative_willmore},
+          {"min_domain_area_ratio", r.min_domain_area_ratio},
+          {"compressed_note",
+           "faces whose domain area is under 1% of the mean (conformally compressed limbs) and "
+           "their part of the final r.W/W"},
+          {"surface_area", face_areas(out).sum()},
+          {"steps", steps}};
 }
 
 }  // namespace bonnet

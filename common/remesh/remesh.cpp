@@ -351,7 +351,7 @@ class Remesher {
   // gives two proper faces, else collapse its shortest edge. Every later stage refuses such
   // faces.
   void repair_degenerate() {
-    const double tiny = 1e-12 * diagonal_ * diagonal_;
+    const double tiny = tiny_area();
     for (int round = 0; round < 10; ++round) {
       bool any = false, changed = false;
       for (auto f : mesh_.faces()) {
@@ -385,7 +385,7 @@ class Remesher {
   // edge, so the middle boundary vertex gets an interior neighbour; where the flip is not
   // possible, splits that edge at its midpoint (one vertex more).
   void remove_ears() {
-    const double tiny = 1e-12 * diagonal_ * diagonal_;
+    const double tiny = tiny_area();
     for (auto f : mesh_.faces()) {
       if (mesh_.status(f).deleted()) continue;
       EdgeHandle inner;
@@ -411,6 +411,9 @@ class Remesher {
       }
     }
   }
+
+  // A face area that counts as zero (relative to the input's size).
+  double tiny_area() const { return 1e-12 * diagonal_ * diagonal_; }
 
   bool flip_makes_proper_faces(EdgeHandle e, double tiny) const {
     const auto h0 = mesh_.halfedge_handle(e, 0), h1 = mesh_.halfedge_handle(e, 1);
