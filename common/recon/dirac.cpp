@@ -212,28 +212,6 @@ Eigen::VectorXcd ones(Eigen::Index n) {
   return y;
 }
 
-// `rounds` of area-weighted averaging of H = h/√A over each face and its edge neighbours,
-// returned as a half-density again.
-Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds) {
-  if (rounds <= 0) return h;
-  const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
-  Eigen::VectorXd x = h.cwiseQuotient(sq);
-  for (int r = 0; r < rounds; ++r) {
-    Eigen::VectorXd y(x.size());
-    for (auto f : mesh.faces()) {
-      const int i = f.idx();
-      double s = A[i] * x[i], w = A[i];
-      for (auto g : mesh.ff_range(f)) {
-        s += A[g.idx()] * x[g.idx()];
-        w += A[g.idx()];
-      }
-      y[i] = s / w;
-    }
-    x = y;
-  }
-  return x.cwiseProduct(sq);
-}
-
 // The flow's curvature error: r.W/W of h against h*, both smoothed the same way on `mesh`.
 double flow_error(const Mesh& mesh, const Eigen::VectorXd& target_h, int rounds) {
   return relative_willmore(smooth_half_density(mesh, mean_curvature_half_density(mesh), rounds),
@@ -287,9 +265,13 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
   Eigen::MatrixXd edges;
   if (o.op == SpinOperator::kFace) {
     const int F = static_cast<int>(mesh.n_faces());
+    // ρ is the gradient of the smoothed error ½|S(h* − h)|², SᵀS(h* − h). S alone has
+    // eigenvalues down to about −½ (a face against its neighbours), and a step along S(h* − h)
+    // grows those modes by 1 + t/2 (docs/design.md#smoothed-comparison).
     const int k = target.smoothing;
     Eigen::VectorXd rho =
-        t * (smooth_half_density(mesh, target.h, k) - smooth_half_density(mesh, h, k))
+        t * smooth_half_density_transpose(
+                mesh, smooth_half_density(mesh, target.h, k) - smooth_half_density(mesh, h, k), k)
                 .cwiseProduct(A.cwiseSqrt());
     if (target.closed) rho -= (rho.sum() / A.sum()) * A;
     double max_edge = 0;
@@ -391,6 +373,47 @@ Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& 
 
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
   return relative_willmore(mean_curvature_half_density(mesh), target_h);
+}
+
+Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds) {
+  if (rounds <= 0) return h;
+  const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
+  Eigen::VectorXd x = h.cwiseQuotient(sq);
+  for (int r = 0; r < rounds; ++r) {
+    Eigen::VectorXd y(x.size());
+    for (auto f : mesh.faces()) {
+      const int i = f.idx();
+      double s = A[i] * x[i], w = A[i];
+      for (auto g : mesh.ff_range(f)) {
+        s += A[g.idx()] * x[g.idx()];
+        w += A[g.idx()];
+      }
+      y[i] = s / w;
+    }
+    x = y;
+  }
+  return x.cwiseProduct(sq);
+}
+
+// One round is S = diag(√A/w) N diag(√A), N the face-and-neighbours incidence and w_i the area
+// of face i and its neighbours, so Sᵀ = diag(√A) N diag(√A/w).
+Eigen::VectorXd smooth_half_density_transpose(const Mesh& mesh, const Eigen::VectorXd& z,
+                                              int rounds) {
+  if (rounds <= 0) return z;
+  const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
+  Eigen::VectorXd w = A;
+  for (auto f : mesh.faces())
+    for (auto g : mesh.ff_range(f)) w[f.idx()] += A[g.idx()];
+  Eigen::VectorXd x = z;
+  for (int r = 0; r < rounds; ++r) {
+    const Eigen::VectorXd u = x.cwiseProduct(sq).cwiseQuotient(w);
+    for (auto f : mesh.faces()) {
+      double s = u[f.idx()];
+      for (auto g : mesh.ff_range(f)) s += u[g.idx()];
+      x[f.idx()] = sq[f.idx()] * s;
+    }
+  }
+  return x;
 }
 
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,

@@ -5,9 +5,9 @@
 // Face operator (default; Ye et al. 2018, regularized as in the paper): one quaternion φ_i per
 // face. For the half-edge e_ij of face i shared with face j, E_ij = 2H_ij + e_ij, and
 // (D_f φ)_i = ½ Σ_j E_ij φ_j − H_i φ_i. A step prescribes ρ_i = t (h*_i − h_i) √A_i (mean
-// removed on closed domains; h and h* after `curvature_smoothing` rounds of face averaging,
-// docs/design.md#smoothed-comparison), D̂ = D_f − diag(ρ), and takes the eigenvector
-// of the smallest eigenvalue of (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with
+// removed on closed domains; with `curvature_smoothing` rounds S of face averaging,
+// t (SᵀS(h* − h))_i √A_i, docs/design.md#smoothed-comparison), D̂ = D_f − diag(ρ), and takes the
+// eigenvector of the smallest eigenvalue of (D̂ᵀD̂ + c R) φ = λ M φ, R the face-graph Laplacian with
 // dual-edge weights, M = diag(A) ⊗ I₄, by inverse iteration through one CHOLMOD
 // factorization. New edges ẽ_ij = Im(conj(φ_i) E_ij φ_j).
 //
@@ -53,7 +53,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Eigensolver, {{Eigensolver::kInverseIteration, "inv
 
 struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
-  int steps = 30;
+  int steps = 60;
   double tolerance = 1e-3;
   double step_length = 0.5;
   int max_halvings = 2;
@@ -188,6 +188,15 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
 
 /// r.W / W between a mesh's half-density and a target.
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h);
+
+/// S^rounds h: `rounds` of area-weighted averaging of H = h/√A over each face and its edge
+/// neighbours, back to a half-density by √A (#F; docs/design.md#smoothed-comparison).
+Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds);
+
+/// (Sᵀ)^rounds z, the transpose of smooth_half_density (#F): a flow step along
+/// SᵀS(h* − h) descends the smoothed error ½|S(h* − h)|².
+Eigen::VectorXd smooth_half_density_transpose(const Mesh& mesh, const Eigen::VectorXd& z,
+                                              int rounds);
 
 /// One progress line for a step.
 std::string describe(const DiracStepReport& step);

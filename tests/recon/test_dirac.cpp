@@ -131,3 +131,31 @@ TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains
                                                  << unpinned);
   CHECK(pinned < unpinned);
 }
+
+TEST_CASE("dirac: the smoothed comparison's step follows its gradient", "[recon]") {
+  // The flow's smoothed error is |S(h* − h)|². S has eigenvalues down to about −½ (a face
+  // against its three neighbours), so a step along S(h* − h) grows those modes; a step along
+  // SᵀS(h* − h) cannot (docs/design.md#smoothed-comparison).
+  const Mesh m = ellipsoid();  // uneven face areas: S is not symmetric
+  const auto F = static_cast<Eigen::Index>(m.n_faces());
+  std::mt19937 gen(7);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd x(F), z(F);
+  for (Eigen::Index i = 0; i < F; ++i) x[i] = n01(gen), z[i] = n01(gen);
+  for (int rounds : {1, 2}) {
+    const double lhs = smooth_half_density(m, x, rounds).dot(z);
+    const double rhs = x.dot(smooth_half_density_transpose(m, z, rounds));
+    CHECK(std::abs(lhs - rhs) < 1e-10 * std::abs(lhs));
+  }
+  CHECK(smooth_half_density_transpose(m, z, 0) == z);
+  // Power iteration on I − S: its largest eigenvalue is 1 − λ_min(S).
+  Eigen::VectorXd v = x.normalized();
+  double mu = 0;
+  for (int it = 0; it < 300; ++it) {
+    const Eigen::VectorXd w = v - smooth_half_density(m, v, 1);
+    mu = v.dot(w);
+    v = w.normalized();
+  }
+  WARN("smallest eigenvalue of one round of smoothing ≈ " << 1 - mu);
+  CHECK(1 - mu < -0.3);
+}

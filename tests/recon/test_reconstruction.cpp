@@ -253,7 +253,7 @@ TEST_CASE("round trip (blobby, 5k): comparing smoothed h brings the result close
   // exactly on mushroom's surface, a cvt mesh's own h differs from the tensor's by r.W/W 0.14,
   // and one round of face averaging of both brings that to 0.05. Comparing averaged h lets
   // the flow stop chasing the face-to-face part (docs/design.md#smoothed-comparison).
-  // Measured CD-L1 0.212 % unsmoothed, 0.104 % smoothed (at 2k: 0.224 / 0.229 %, no gain).
+  // Measured CD-L1 0.221 % unsmoothed, 0.108 % smoothed (at 2k: 0.224 / 0.229 %, no gain).
   const Mesh& surface = test::remeshed("blobby", 5000);
   const Eigen::MatrixXd S = test::aligned_parameterization(surface, "blobby");
   const Representation rep = rasterize_sphere(surface, S, {});

@@ -2,9 +2,8 @@
 # Fidelity on the paper's own disk data: N teeth (spread over the pnas and hdm collections) at
 # 5k vertices, directly from the disk map with the original h and through the 256² tensor
 # (reconstruct_one.sh). Asserts the direct targets (median CD-L1 <= 0.5 %, worst <= 1 %, median
-# r.W/W <= 0.01) and the round trip at its measured level (median <= 1.3 %, worst <= 3.5 %;
-# measured 0.99 % / 2.39 %: the worst <= 2 % is missed, docs/results.md). Skips
-# (exit 77) without the data.
+# r.W/W <= 0.01) and the round trip's (median <= 1 %, worst <= 2 %; measured 0.80 % / 1.51 %,
+# docs/results.md). Skips (exit 77) without the data.
 # usage: test_teeth.sh BIN_DIR TEETH_DIR [N]
 set -u
 BIN=$1 TEETH=$2 N=${3:-10}
@@ -16,5 +15,5 @@ total=$(echo "$all" | wc -l)
 # Every k-th tooth, so that both collections are in.
 echo "$all" | awk -v k=$(( total / N )) -v n="$N" 'NR % k == 1 && c++ < n' |
   OPENBLAS_NUM_THREADS=1 xargs -P 2 -n 1 "$here/reconstruct_one.sh" "$BIN" "$T" || bad "a tooth failed"
-python3 "$here/teeth_table.py" "$T" --assert-direct --trip-bounds 0.013 0.035 && ok || bad "targets missed"
+python3 "$here/teeth_table.py" "$T" --assert-direct --trip-bounds 0.01 0.02 && ok || bad "targets missed"
 report
