@@ -375,35 +375,43 @@ double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
   return relative_willmore(mean_curvature_half_density(mesh), target_h);
 }
 
+namespace {
+
+// One round of the averaging is S = diag(√A/w) N diag(√A) on half-densities, N the
+// face-and-neighbours incidence and w_i the area of face i and its edge neighbours (this).
+Eigen::VectorXd neighbourhood_areas(const Mesh& mesh, const Eigen::VectorXd& A) {
+  Eigen::VectorXd w = A;
+  for (auto f : mesh.faces())
+    for (auto g : mesh.ff_range(f)) w[f.idx()] += A[g.idx()];
+  return w;
+}
+
+}  // namespace
+
 Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, int rounds) {
   if (rounds <= 0) return h;
   const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
+  const Eigen::VectorXd w = neighbourhood_areas(mesh, A);
   Eigen::VectorXd x = h.cwiseQuotient(sq);
   for (int r = 0; r < rounds; ++r) {
     Eigen::VectorXd y(x.size());
     for (auto f : mesh.faces()) {
       const int i = f.idx();
-      double s = A[i] * x[i], w = A[i];
-      for (auto g : mesh.ff_range(f)) {
-        s += A[g.idx()] * x[g.idx()];
-        w += A[g.idx()];
-      }
-      y[i] = s / w;
+      double s = A[i] * x[i];
+      for (auto g : mesh.ff_range(f)) s += A[g.idx()] * x[g.idx()];
+      y[i] = s / w[i];
     }
     x = y;
   }
   return x.cwiseProduct(sq);
 }
 
-// One round is S = diag(√A/w) N diag(√A), N the face-and-neighbours incidence and w_i the area
-// of face i and its neighbours, so Sᵀ = diag(√A) N diag(√A/w).
+// Sᵀ = diag(√A) N diag(√A/w), with S as in neighbourhood_areas.
 Eigen::VectorXd smooth_half_density_transpose(const Mesh& mesh, const Eigen::VectorXd& z,
                                               int rounds) {
   if (rounds <= 0) return z;
   const Eigen::VectorXd A = face_areas(mesh), sq = A.cwiseSqrt();
-  Eigen::VectorXd w = A;
-  for (auto f : mesh.faces())
-    for (auto g : mesh.ff_range(f)) w[f.idx()] += A[g.idx()];
+  const Eigen::VectorXd w = neighbourhood_areas(mesh, A);
   Eigen::VectorXd x = z;
   for (int r = 0; r < rounds; ++r) {
     const Eigen::VectorXd u = x.cwiseProduct(sq).cwiseQuotient(w);
