@@ -22,6 +22,7 @@ add_executable(bonnet_tests
   linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
   eval/test_cluster.cpp
+  eval/test_metrics.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2 ZLIB::ZLIB)
 target_precompile_headers(bonnet_tests PRIVATE ${BONNET_PRECOMPILED_HEADERS} <catch2/catch.hpp>)
@@ -59,7 +60,7 @@ set_tests_properties(stage_raster PROPERTIES LABELS fast)
 add_test(NAME stage_recon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_recon_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_recon PROPERTIES LABELS fast)
-# Folded limb-free surfaces at 10k: direct reconstruction targets (label real).
+# Folded limb-free surfaces at 10k: direct and round-trip reconstruction targets (label real).
 add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
          ${CMAKE_BINARY_DIR}/bin 3)
 set_tests_properties(folded_surfaces PROPERTIES LABELS real)

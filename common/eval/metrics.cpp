@@ -1,8 +1,12 @@
 #include "eval/metrics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
+#include <nanoflann.hpp>
 
 #include "geometry/curvature.h"
 #include "geometry/quality.h"
@@ -98,6 +102,90 @@ Eigen::Matrix3d icp_point_to_plane(const TriangleTree& tree, const Eigen::Matrix
   return R;
 }
 
+// n rotations spread uniformly over SO(3): the super-Fibonacci spiral on the unit quaternions
+// (Alexa, "Super-Fibonacci spirals", CVPR 2022). Deterministic, no seed.
+std::vector<Eigen::Matrix3d> uniform_rotations(int n) {
+  const double phi = std::sqrt(2.0), psi = 1.533751168755204288118041;  // ψ⁴ = ψ + 4
+  std::vector<Eigen::Matrix3d> out;
+  out.reserve(static_cast<size_t>(std::max(0, n)));
+  for (int i = 0; i < n; ++i) {
+    const double s = i + 0.5, r = std::sqrt(s / n), R = std::sqrt(1 - s / n);
+    const double alpha = 2 * M_PI * s / phi, beta = 2 * M_PI * s / psi;
+    out.push_back(Eigen::Quaterniond(r * std::sin(alpha), r * std::cos(alpha), R * std::sin(beta),
+                                     R * std::cos(beta))
+                      .normalized()
+                      .toRotationMatrix());
+  }
+  return out;
+}
+
+// Every `count`-th row of P, about `count` of them.
+Eigen::MatrixXd subsample(const Eigen::MatrixXd& P, Eigen::Index count) {
+  const Eigen::Index stride =
+      std::max<Eigen::Index>(1, P.rows() / std::max<Eigen::Index>(1, count));
+  Eigen::MatrixXd S((P.rows() + stride - 1) / stride, 3);
+  for (Eigen::Index i = 0, k = 0; i < P.rows(); i += stride) S.row(k++) = P.row(i);
+  return S;
+}
+
+// The coarse stages of the rotation search: each of `count` uniform rotations refined by two
+// ICP iterations of ~200 of B's points, the best 64 by four more of ~300 points, against A's
+// face planes (a k-d tree of the face centroids, then the distance to that face's plane: no
+// sampling floor, and cheap); returns the `keep` best. Why a grid at all: a folded near-sphere
+// has PCA eigenvalues within 2–4 % of each other, so its frames are arbitrary, and ICP from a
+// wrong start stops in a fold-scale local minimum (the sulcal round trips measured 1.33 %
+// CD-L1 instead of 0.48 %). There ICP came back from 15° but rarely from 20°; 2400 rotations
+// leave none much farther than 8° from one of them. With 100 points in the first stage the
+// right start was ranked out on one of three rotations of a finer folded test shape.
+std::vector<Eigen::Matrix3d> coarse_rotations(const Eigen::MatrixXd& A, const Eigen::MatrixXi& Fa,
+                                              const Eigen::MatrixXd& B, int count, int keep) {
+  using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  using KDTree = nanoflann::KDTreeEigenMatrixAdaptor<Points>;
+  const Eigen::MatrixXd normals = face_normals(mesh_from_matrices(A, Fa));
+  Points centroids(Fa.rows(), 3);
+  for (Eigen::Index f = 0; f < Fa.rows(); ++f)
+    centroids.row(f) = (A.row(Fa(f, 0)) + A.row(Fa(f, 1)) + A.row(Fa(f, 2))) / 3.0;
+  KDTree tree(3, std::cref(centroids), 10);
+  tree.index->buildIndex();
+  // `iterations` ICP steps of P from each rotation; the `best` by final mean squared distance.
+  auto stage = [&](std::vector<Eigen::Matrix3d> rotations, const Eigen::MatrixXd& P, int iterations,
+                   int best) {
+    Eigen::MatrixXd Q(P.rows(), 3);
+    auto project = [&](const Eigen::Matrix3d& R) {  // Q: P's feet on the nearest face planes
+      double sum = 0;
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        const Vec3 p = R * P.row(i).transpose();
+        KDTree::IndexType f;
+        double d2;
+        nanoflann::KNNResultSet<double, KDTree::IndexType> nearest(1);
+        nearest.init(&f, &d2);
+        tree.index->findNeighbors(nearest, p.data(), nanoflann::SearchParams(0, 0.5f));
+        const Vec3 n = normals.row(f).transpose();
+        const double d = (p - centroids.row(f).transpose()).dot(n);
+        Q.row(i) = (p - d * n).transpose();
+        sum += d * d;
+      }
+      return sum / static_cast<double>(P.rows());
+    };
+    std::vector<std::pair<double, size_t>> scored;
+    for (size_t c = 0; c < rotations.size(); ++c) {
+      for (int it = 0; it < iterations; ++it) {
+        project(rotations[c]);
+        rotations[c] = best_rotation(P, Q);
+      }
+      scored.push_back({project(rotations[c]), c});
+    }
+    const size_t n = std::min<size_t>(static_cast<size_t>(best), scored.size());
+    std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(n),
+                      scored.end());
+    std::vector<Eigen::Matrix3d> out;
+    for (size_t k = 0; k < n; ++k) out.push_back(rotations[scored[k].second]);
+    return out;
+  };
+  return stage(stage(uniform_rotations(count), subsample(B, 200), 2, 64), subsample(B, 300), 4,
+               keep);
+}
+
 struct Aligned {
   Eigen::MatrixXd B;  // B's vertices in A's frame (A centred)
   Eigen::MatrixXd A;  // A's vertices, centred
@@ -122,30 +210,61 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   }
   const TriangleTree tree(r.A, Fa);
   // A subsample of B's vertices drives the rotation search.
-  const Eigen::Index stride = std::max<Eigen::Index>(1, B.rows() / 1500);
-  Eigen::MatrixXd S((B.rows() + stride - 1) / stride, 3);
-  for (Eigen::Index i = 0, k = 0; i < B.rows(); i += stride) S.row(k++) = B.row(i);
+  const Eigen::MatrixXd S = subsample(B, 1500);
+  // Candidates: the 24 proper signed permutations between the PCA frames, and the best of a
+  // uniform grid (coarse_rotations says why); each gets 4 point-to-point ICP iterations.
+  std::vector<Eigen::Matrix3d> candidates;
   const Eigen::Matrix3d FA = pca_frame(MA), FB = pca_frame(MB);
-  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
-  double best_err = INFINITY;
-  // The 24 proper signed permutations.
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   for (const auto& p : perms)
     for (int signs = 0; signs < 8; ++signs) {
       Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
       for (int k = 0; k < 3; ++k) P(p[k], k) = (signs >> k & 1) ? -1 : 1;
-      if (P.determinant() < 0) continue;
-      const Eigen::Matrix3d R0 = FA * P * FB.transpose();
-      double err;
-      const Eigen::Matrix3d R = icp(tree, S, R0, 4, &err);
-      if (err < best_err) {
-        best_err = err;
-        best = R;
-      }
+      if (P.determinant() > 0) candidates.push_back(FA * P * FB.transpose());
     }
+  if (o.rotation_samples > 0)
+    for (const auto& R : coarse_rotations(r.A, Fa, B, o.rotation_samples, 8))
+      candidates.push_back(R);
+  std::vector<std::pair<double, Eigen::Matrix3d>> starts;
+  for (const auto& R0 : candidates) {
+    double err;
+    const Eigen::Matrix3d R = icp(tree, S, R0, 4, &err);
+    starts.push_back({err, R});
+  }
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  // The 4 best distinct starts go to convergence (point to plane), and the one with the lowest
+  // mean distance both ways (what CD-L1 measures) wins: ICP minimizes B's squared distances to
+  // A alone, and on a result far from A that preferred an alignment with a higher CD-L1
+  // (camel's round trip 4.64 % with the PCA starts, 4.90 % with the grid's best by ICP error).
   // Normals of the centred copy: those of `a` differ by rounding, enough to move the ICP's end.
   const Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, Fa));
-  best = icp_point_to_plane(tree, N, S, best, o.icp_iterations);
+  const TriangleTree tree_b(B, Fb);
+  const Eigen::MatrixXd SA = subsample(r.A, 1500);
+  auto mean_distance = [](const TriangleTree& t, const Eigen::MatrixXd& P) {
+    double sum = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      sum += std::sqrt(t.closest(P.row(i).transpose()).squared_distance);
+    return sum / static_cast<double>(P.rows());
+  };
+  std::vector<Eigen::Matrix3d> taken;
+  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
+  double best_score = INFINITY;
+  for (const auto& start : starts) {
+    if (taken.size() == 4) break;
+    bool distinct = true;  // more than 2° from every start taken
+    for (const auto& T : taken)
+      distinct = distinct && Eigen::AngleAxisd(start.second * T.transpose()).angle() > 0.035;
+    if (!distinct) continue;
+    taken.push_back(start.second);
+    const Eigen::Matrix3d R = icp_point_to_plane(tree, N, S, start.second, o.icp_iterations);
+    // B's points rotated onto A, and A's points rotated back into B's frame (x·R = Rᵀx).
+    const double score = mean_distance(tree, S * R.transpose()) + mean_distance(tree_b, SA * R);
+    if (score < best_score) {
+      best_score = score;
+      best = R;
+    }
+  }
   r.B = B * best.transpose();
   return r;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Reconstruction metrics (docs/design.md#metrics), always after alignment: both shapes are centred
 // (area-weighted), B is scaled to A's RMS radius, and B is rotated onto A — by Procrustes on
-// the vertices when the connectivity matches, otherwise by the best of the 24 axis-aligned
-// rotations between the PCA frames followed by ICP. No reflections: a mirrored result is an
+// the vertices when the connectivity matches, otherwise by ICP from the 24 axis-aligned
+// rotations between the PCA frames and the best of a uniform grid of rotations, keeping the
+// result with the lowest mean distance both ways. No reflections: a mirrored result is an
 // orientation bug and must show as a large distance. Distances are relative to A's (the
 // reference's) bounding-box diagonal.
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@ namespace bonnet {
 struct EvalOptions {
   int samples = 20000;
   int icp_iterations = 30;
+  int rotation_samples = 2400;  ///< uniform rotations searched besides the PCA frames' 24
 };
 
 /// The flags of EvalOptions with their help: the one place they are described.
@@ -22,6 +24,8 @@ void for_each_option(EvalOptions& o, F&& f) {
   f("samples", o.samples, "about this many surface samples per mesh");
   f("icp-iterations", o.icp_iterations,
     "cap on the point-to-plane ICP iterations after the rotation search");
+  f("rotation-samples", o.rotation_samples,
+    "uniform rotations tried besides the 24 of the PCA frames (0: PCA frames only)");
 }
 
 struct ShapeMetrics {

@@ -362,11 +362,13 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
     return res;
   }
   const Eigen::MatrixXd vals = values_at(rep, fc);
-  const double nominal_faces = 2.0 * static_cast<double>(rep.vertex_count);
-  const double h_scale = std::sqrt(nominal_faces / static_cast<double>(F));
-  res.target_h = vals.col(0) * h_scale;
   const Eigen::VectorXd w = vals.col(1).array().exp().matrix().cwiseProduct(fa);
   res.target_area = w * (rep.surface_area / w.sum());
+  // h is a half-density: the tensor's, from an equal-area remesh, is at its mean face area
+  // Ā = surface area / 2V, and each face takes it to its own target area, h_f = value·√(A*_f/Ā)
+  // (docs/design.md#cvt). Cvt's faces are not equal (std log of the target areas ≈ 0.2).
+  const double mean_area = rep.surface_area / (2.0 * static_cast<double>(rep.vertex_count));
+  res.target_h = vals.col(0).cwiseProduct((res.target_area / mean_area).cwiseSqrt());
   return res;
 }
 

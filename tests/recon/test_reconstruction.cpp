@@ -79,6 +79,34 @@ TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
   CHECK_THROWS_AS(cvt_from_representation(rep, o), InvalidInputError);
 }
 
+TEST_CASE("cvt: the target h is a half-density of each face's own area", "[recon]") {
+  // On a round sphere H is 1 everywhere, so h_f² / A*_f should be the same on every cvt face
+  // whatever its size (cvt's faces are not equal: std log A* ≈ 0.17 here). What is left is the
+  // tensor's own variation (the remesh's faces and their discrete h).
+  RemeshOptions o;  // equal-area, as the pipeline rasterizes
+  o.target_vertices = 2562;
+  const Mesh sphere = remesh(icosphere(5), o);
+  const Representation rep =
+      rasterize_sphere(sphere, test::aligned_parameterization(sphere, "sphere"), {});
+  const CvtResult r = cvt_from_representation(rep, {});
+  const Eigen::ArrayXd a = r.target_area.array();
+  const auto stdev = [](const Eigen::ArrayXd& x) {
+    return std::sqrt((x - x.mean()).square().mean());
+  };
+  const Eigen::ArrayXd ratio = (r.target_h.array().square() / a).log();
+  // The same with one global factor √(2V/F) instead (until 2026-12-17).
+  const Eigen::ArrayXd value2 = r.target_h.array().square() * rep.surface_area /
+                                (2.0 * static_cast<double>(rep.vertex_count)) / a;
+  const Eigen::ArrayXd global =
+      (value2 * (2.0 * static_cast<double>(rep.vertex_count) / static_cast<double>(a.size())) / a)
+          .log();
+  INFO("std log A* " << stdev(a.log()) << ", std log h²/A* " << stdev(ratio)
+                     << ", with the global factor " << stdev(global));
+  CHECK(stdev(ratio) < 0.12);                                // measured 0.092
+  CHECK(stdev(global) > 0.15);                               // measured 0.19
+  CHECK(std::exp(ratio.mean()) == Approx(1).epsilon(0.03));  // H² = 1
+}
+
 TEST_CASE("area calibration: identity and kernel", "[recon]") {
   const Mesh m = ellipsoid(3);
   // u = 0: constants are in the kernel of K.
@@ -124,61 +152,6 @@ TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") 
   const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
   const ShapeMetrics e = evaluate_shapes(m, mesh_from_matrices(r.vertices, face_matrix(m)));
   CHECK(e.hausdorff < 1e-6);
-}
-
-TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[recon]") {
-  const Mesh hand = test::remeshed("hand", 800);
-  const Mesh moved = test::transformed(hand, test::random_rotation(3), {1, 2, 3}, 2.5);
-  const ShapeMetrics same = evaluate_shapes(hand, moved);
-  CHECK(same.same_connectivity);
-  CHECK(same.chamfer_l1 < 1e-9);
-  CHECK(same.relative_willmore < 1e-12);
-  // Different connectivity: PCA + ICP finds the rotation.
-  const Mesh other =
-      test::transformed(test::remeshed("hand", 600), test::random_rotation(5), {0, 1, 0}, 0.5);
-  const ShapeMetrics diff = evaluate_shapes(hand, other);
-  CHECK_FALSE(diff.same_connectivity);
-  CHECK(diff.chamfer_l1 < 0.005);
-  // A mirror image is not aligned away.
-  Mesh mirror = hand;
-  for (auto v : mirror.vertices()) {
-    auto p = mirror.point(v);
-    mirror.set_point(v, {-p[0], p[1], p[2]});
-  }
-  CHECK(evaluate_shapes(hand, mirror).chamfer_l1 > 0.01);
-}
-
-TEST_CASE("evaluate: the same surface tessellated unevenly evaluates as the same", "[recon]") {
-  // Every face in one half of the hand split 1-to-3 at its centroid, twice: the surface is
-  // exactly the same, the vertex distribution is not. With vertex-based RMS radius and PCA,
-  // and 30 point-to-point ICP iterations, this pair measured 0.35 % CD-L1 and a cvt mesh
-  // placed on the very surface it came from 0.41 % (Hausdorff 6.9 %).
-  const Mesh hand = test::remeshed("hand", 800);
-  Eigen::MatrixXd V = vertex_matrix(hand);
-  Eigen::MatrixXi F = face_matrix(hand);
-  for (int round = 0; round < 2; ++round) {
-    std::vector<Eigen::RowVector3i> faces;
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const Eigen::RowVector3d c = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
-      if (c.x() < V.col(0).mean()) {
-        faces.push_back(F.row(f));
-        continue;
-      }
-      const int n = static_cast<int>(V.rows());
-      V.conservativeResize(n + 1, 3);
-      V.row(n) = c;
-      for (int k = 0; k < 3; ++k) faces.push_back({F(f, k), F(f, (k + 1) % 3), n});
-    }
-    F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-    for (size_t f = 0; f < faces.size(); ++f) F.row(static_cast<Eigen::Index>(f)) = faces[f];
-  }
-  const Mesh uneven =
-      test::transformed(mesh_from_matrices(V, F), test::random_rotation(7), {0.3, -1, 2}, 1.7);
-  const ShapeMetrics m = evaluate_shapes(hand, uneven);
-  CHECK_FALSE(m.same_connectivity);
-  CHECK(m.scale == Approx(1 / 1.7).epsilon(1e-9));
-  CHECK(m.chamfer_l1 < 1e-9);  // measured 2e-16; the old alignment gave 0.35 %
-  CHECK(m.hausdorff < 1e-8);
 }
 
 TEST_CASE("reconstruction from the parameterization with the original h (CGAL meshes, 5k)",

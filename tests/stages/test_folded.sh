@@ -2,18 +2,19 @@
 # Fidelity on folded, limb-free genus-0 surfaces (the generated "sulcal" class: a sphere
 # displaced by band-limited noise of degrees 10..24, 10k vertices): reconstruction directly
 # from the aligned parameterization with the original h (asserted: r.W/W <= 0.01, CD-L1 <=
-# 0.25 % after calibration), and with --round-trip also the full round trip through the
-# L = 2, P = 32 tensor (measured only: it misses its targets, docs/results.md). Each member
-# goes through reconstruct_one.sh. Prints a table.
-# usage: test_folded.sh BIN_DIR [MEMBERS] [--round-trip]
+# 0.25 % after calibration), and the full round trip through the L = 2, P = 32 tensor
+# (asserted: CD-L1 <= 0.75 %, the target, and Hausdorff <= 5 %, its measured level:
+# 2.5-4.0 %, so the 3 % is missed on two of three; docs/results.md). Each member goes
+# through reconstruct_one.sh. Prints a table. --direct-only skips the round trip.
+# usage: test_folded.sh BIN_DIR [MEMBERS] [--direct-only]
 set -u
-BIN=$1 N=${2:-3} TRIP=${3:-}
+BIN=$1 N=${2:-3} ONLY=${3:-}
 here=$(dirname "$0")
 . "$here/lib.sh"
 "$BIN/bonnet-generate-family" -o "$T/raw" --classes sulcal --per-class "$N" --level 6 \
   --sulcal-amplitude 0.09 2>/dev/null || bad "generate"
-direct=1
-[ "$TRIP" = --round-trip ] && direct=0
+direct=0
+[ "$ONLY" = --direct-only ] && direct=1
 printf "%-11s %7s %9s %9s %9s | %9s %9s %8s\n" shape "W" "r.W/W" "CD-L1 %" "time s" \
   "trip CD %" "trip H %" "trip s"
 for f in "$T"/raw/*.off; do
@@ -29,7 +30,10 @@ if "trip_chamfer_l1" in r:
                                   r["trip_seconds"])
 print("%-11s %7.0f %9.4f %9.3f %9.1f | %s" % (r["shape"], r["willmore_target"],
       r["relative_willmore"], 100 * r["chamfer_l1"], r["seconds"], trip))
-sys.exit(0 if r["relative_willmore"] <= 0.01 and r["chamfer_l1"] <= 0.0025 else 1)
+ok = r["relative_willmore"] <= 0.01 and r["chamfer_l1"] <= 0.0025
+if "trip_chamfer_l1" in r:
+    ok = ok and r["trip_chamfer_l1"] <= 0.0075 and r["trip_hausdorff"] <= 0.05
+sys.exit(0 if ok else 1)
 PY
 done
 report
