@@ -285,7 +285,8 @@ def main():
         "",
         "## round trip (rasterize → cvt → dirac-reconstruct → area-calibrate), against the remesh",
         "",
-        "CD-L1 and Hausdorff after centring, RMS-radius scaling and rigid alignment (PCA + ICP), "
+        "CD-L1 and Hausdorff after centring, RMS-radius scaling and rigid alignment (ICP from "
+        "the PCA frames and a grid of rotations), "
         "relative to the remeshed input's bounding-box diagonal. r.W/W is the flow's, against "
         "the CVT mesh's target h, both after one round of face averaging "
         "(docs/design.md#smoothed-comparison).",

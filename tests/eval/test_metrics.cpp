@@ -72,7 +72,7 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[eval]")
   CHECK(same.same_connectivity);
   CHECK(same.chamfer_l1 < 1e-9);
   CHECK(same.relative_willmore < 1e-12);
-  // Different connectivity: PCA + ICP finds the rotation.
+  // Different connectivity: the rotation search and ICP find the rotation.
   const Mesh other =
       test::transformed(test::remeshed("hand", 600), test::random_rotation(5), {0, 1, 0}, 0.5);
   const ShapeMetrics diff = evaluate_shapes(hand, other);
