@@ -134,9 +134,9 @@ Eigen::MatrixXd subsample(const Eigen::MatrixXd& P, Eigen::Index count) {
 // sampling floor, and cheap); returns the `keep` best. Why a grid at all: a folded near-sphere
 // has PCA eigenvalues within 2–4 % of each other, so its frames are arbitrary, and ICP from a
 // wrong start stops in a fold-scale local minimum (the sulcal round trips measured 1.33 %
-// CD-L1 instead of 0.48 %). There ICP came back from 15° but rarely from 20°; 2400 rotations
-// leave none much farther than 8° from one of them. With 100 points in the first stage the
-// right start was ranked out on one of three rotations of a finer folded test shape.
+// CD-L1 instead of 0.48 %). There ICP came back from 15° but rarely from 20°; every rotation is
+// within 16° of one of the 2400 (9° on average, measured). With 100 points in the first stage
+// the right start was ranked out on one of three rotations of a finer folded test shape.
 std::vector<Eigen::Matrix3d> coarse_rotations(const Eigen::MatrixXd& A, const Eigen::MatrixXi& Fa,
                                               const Eigen::MatrixXd& B, int count, int keep) {
   using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
