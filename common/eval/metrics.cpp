@@ -62,6 +62,23 @@ double closest_all(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Ma
   return s / static_cast<double>(P.rows());
 }
 
+// Distances of points P to the surface `tree`: mean, mean squared, maximum.
+struct Directed {
+  double mean = 0, mean2 = 0, max = 0;
+};
+Directed directed(const TriangleTree& t, const Eigen::MatrixXd& P) {
+  Directed d;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const double d2 = t.closest(P.row(i).transpose()).squared_distance;
+    d.mean += std::sqrt(d2);
+    d.mean2 += d2;
+    d.max = std::max(d.max, std::sqrt(d2));
+  }
+  d.mean /= static_cast<double>(P.rows());
+  d.mean2 /= static_cast<double>(P.rows());
+  return d;
+}
+
 // ICP of points P (moved by R) onto surface `tree`; returns the refined R and, in `error`,
 // the final mean squared distance.
 Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::Matrix3d R,
@@ -138,10 +155,10 @@ Eigen::MatrixXd subsample(const Eigen::MatrixXd& P, Eigen::Index count) {
 // within 16° of one of the 2400 (9° on average, measured). With 100 points in the first stage
 // the right start was ranked out on one of three rotations of a finer folded test shape.
 std::vector<Eigen::Matrix3d> coarse_rotations(const Eigen::MatrixXd& A, const Eigen::MatrixXi& Fa,
+                                              const Eigen::MatrixXd& normals,
                                               const Eigen::MatrixXd& B, int count, int keep) {
   using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   using KDTree = nanoflann::KDTreeEigenMatrixAdaptor<Points>;
-  const Eigen::MatrixXd normals = face_normals(mesh_from_matrices(A, Fa));
   Points centroids(Fa.rows(), 3);
   for (Eigen::Index f = 0; f < Fa.rows(); ++f)
     centroids.row(f) = (A.row(Fa(f, 0)) + A.row(Fa(f, 1)) + A.row(Fa(f, 2))) / 3.0;
@@ -211,6 +228,8 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   const TriangleTree tree(r.A, Fa);
   // A subsample of B's vertices drives the rotation search.
   const Eigen::MatrixXd S = subsample(B, 1500);
+  // Normals of the centred copy: those of `a` differ by rounding, enough to move the ICP's end.
+  const Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, Fa));
   // Candidates: the 24 proper signed permutations between the PCA frames, and the best of a
   // uniform grid (coarse_rotations says why); each gets 4 point-to-point ICP iterations.
   std::vector<Eigen::Matrix3d> candidates;
@@ -223,7 +242,7 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
       if (P.determinant() > 0) candidates.push_back(FA * P * FB.transpose());
     }
   if (o.rotation_samples > 0)
-    for (const auto& R : coarse_rotations(r.A, Fa, B, o.rotation_samples, 8))
+    for (const auto& R : coarse_rotations(r.A, Fa, N, B, o.rotation_samples, 8))
       candidates.push_back(R);
   std::vector<std::pair<double, Eigen::Matrix3d>> starts;
   for (const auto& R0 : candidates) {
@@ -237,16 +256,8 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
   // mean distance both ways (what CD-L1 measures) wins: ICP minimizes B's squared distances to
   // A alone, and on a result far from A that preferred an alignment with a higher CD-L1
   // (camel's round trip 4.64 % with the PCA starts, 4.90 % with the grid's best by ICP error).
-  // Normals of the centred copy: those of `a` differ by rounding, enough to move the ICP's end.
-  const Eigen::MatrixXd N = face_normals(mesh_from_matrices(r.A, Fa));
   const TriangleTree tree_b(B, Fb);
   const Eigen::MatrixXd SA = subsample(r.A, 1500);
-  auto mean_distance = [](const TriangleTree& t, const Eigen::MatrixXd& P) {
-    double sum = 0;
-    for (Eigen::Index i = 0; i < P.rows(); ++i)
-      sum += std::sqrt(t.closest(P.row(i).transpose()).squared_distance);
-    return sum / static_cast<double>(P.rows());
-  };
   std::vector<Eigen::Matrix3d> taken;
   Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
   double best_score = INFINITY;
@@ -259,7 +270,7 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
     taken.push_back(start.second);
     const Eigen::Matrix3d R = icp_point_to_plane(tree, N, S, start.second, o.icp_iterations);
     // B's points rotated onto A, and A's points rotated back into B's frame (x·R = Rᵀx).
-    const double score = mean_distance(tree, S * R.transpose()) + mean_distance(tree_b, SA * R);
+    const double score = directed(tree, S * R.transpose()).mean + directed(tree_b, SA * R).mean;
     if (score < best_score) {
       best_score = score;
       best = R;
@@ -287,24 +298,10 @@ ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& o)
   const double spacing = std::sqrt(face_areas(A).sum() / o.samples);
   const Eigen::MatrixXd SA = sample_surface(A, spacing), SB = sample_surface(B, spacing);
   const TriangleTree ta(A), tb(B);
-  auto directed = [](const TriangleTree& t, const Eigen::MatrixXd& P, double& mean, double& mean2,
-                     double& mx) {
-    mean = mean2 = mx = 0;
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      const double d2 = t.closest(P.row(i).transpose()).squared_distance;
-      mean += std::sqrt(d2);
-      mean2 += d2;
-      mx = std::max(mx, std::sqrt(d2));
-    }
-    mean /= static_cast<double>(P.rows());
-    mean2 /= static_cast<double>(P.rows());
-  };
-  double m1, m2, x1, n1, n2, x2;
-  directed(tb, SA, m1, n1, x1);
-  directed(ta, SB, m2, n2, x2);
-  m.chamfer_l1 = 0.5 * (m1 + m2) / diag;
-  m.chamfer_l2 = 0.5 * (n1 + n2) / (diag * diag);
-  m.hausdorff = std::max(x1, x2) / diag;
+  const Directed ab = directed(tb, SA), ba = directed(ta, SB);
+  m.chamfer_l1 = 0.5 * (ab.mean + ba.mean) / diag;
+  m.chamfer_l2 = 0.5 * (ab.mean2 + ba.mean2) / (diag * diag);
+  m.hausdorff = std::max(ab.max, ba.max) / diag;
   if (al.same) {
     const Eigen::VectorXd ha = mean_curvature_half_density(a), hb = mean_curvature_half_density(b);
     m.willmore_difference = (ha - hb).squaredNorm();
