@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <nanoflann.hpp>
 
+#include "core/errors.h"
 #include "geometry/curvature.h"
 #include "geometry/quality.h"
 #include "geometry/triangle_tree.h"
@@ -211,6 +212,9 @@ struct Aligned {
 };
 
 Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
+  if (o.samples < 1 || o.icp_iterations < 0 || o.rotation_samples < 0)
+    throw InvalidInputError(
+        "evaluate: samples >= 1, icp iterations >= 0 and rotation samples >= 0 are required");
   Aligned r;
   r.A = vertex_matrix(a).rowwise() - area_weighted_centroid(a);
   Eigen::MatrixXd B = vertex_matrix(b).rowwise() - area_weighted_centroid(b);

@@ -432,12 +432,13 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
                             " values for " + std::to_string(F) + " faces");
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
-  if (o.steps < 0 || !(o.step_length > 0) || o.max_inverse_iterations < 1 || o.max_halvings < 0 ||
-      !(o.regularization >= 0) || !(o.tolerance >= 0) || !(o.density_weight >= 0) ||
-      o.density_iterations < 0)
+  if (o.steps < 0 || !(o.step_length > 0 || o.step_length == -1) || o.max_inverse_iterations < 1 ||
+      o.max_halvings < 0 || !(o.regularization >= 0) || !(o.tolerance >= 0) ||
+      !(o.density_weight >= 0) || o.density_iterations < 0)
     throw InvalidInputError(
-        "dirac: steps >= 0, step length > 0, halvings >= 0, regularization >= 0, tolerance >= 0, "
-        "density weight >= 0, density iterations >= 0 and iterations >= 1 are required");
+        "dirac: steps >= 0, step length > 0 (or -1), halvings >= 0, regularization >= 0, "
+        "tolerance >= 0, density weight >= 0, density iterations >= 0 and iterations >= 1 are "
+        "required");
 
   Mesh mesh = domain;
   const Eigen::VectorXd domain_areas = face_areas(domain);
@@ -446,6 +447,10 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   normalize_area(mesh, area);
   DiracResult result;
   const int smoothing = result.curvature_smoothing = std::max(0, o.curvature_smoothing);
+  // Unsmoothed, ρ carries the face-to-face part of the error at full weight, where SᵀS damps
+  // it; a step of 0.5 there moves the metric too far on disks and folds (docs/notes.md).
+  const double full_step = result.step_length =
+      o.step_length > 0 ? o.step_length : (smoothing == 0 ? 0.25 : 0.5);
   double rw = flow_error(mesh, target_h, smoothing);
   result.initial_relative_willmore = rw;
   Solvers solvers;
@@ -465,14 +470,14 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     target.areas = o.target_face_areas;
   const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
                          o.limb_free_below * static_cast<double>(F);
-  double t = o.step_length, c = limb_free ? o.limb_free_regularization : o.regularization;
+  double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {
     if (o.op != SpinOperator::kFace || !limb_free || !(c > 0) ||
         4 * c > o.max_regularization * (1 + 1e-12))
       return false;
     c *= 4;
-    t = o.step_length;
+    t = full_step;
     halvings = 0;
     return true;
   };
@@ -496,7 +501,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
       rw = rw_next;
       ++accepted;
       halvings = 0;
-      t = std::min(o.step_length, 2 * t);  // after a shortened step, try the full one again
+      t = std::min(full_step, 2 * t);  // after a shortened step, try the full one again
       if (gain < o.tolerance && !stiffen()) break;  // converged
     } else if (halvings < o.max_halvings) {
       t *= 0.5;  // overshoot: retry the step shorter

@@ -55,7 +55,10 @@ struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
   int steps = 60;
   double tolerance = 1e-3;
-  double step_length = 0.5;
+  /// t, the fraction of (h* − h) one step prescribes; -1: 0.25 where h and h* are compared
+  /// unsmoothed (a target of the domain's own tessellation), 0.5 after the face averaging
+  /// (docs/design.md#spin-flow).
+  double step_length = -1;
   int max_halvings = 2;
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
@@ -85,7 +88,9 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("steps", o.steps, "at most this many accepted flow steps");
   f("tolerance", o.tolerance,
     "converged when an accepted step lowers r.W/W by less than this fraction");
-  f("step-length", o.step_length, "t, the fraction of (h* - h) one step prescribes");
+  f("step-length", o.step_length,
+    "t, the fraction of (h* - h) one step prescribes (-1: 0.25 when h and h* are compared "
+    "unsmoothed, 0.5 after the averaging)");
   f("max-halvings", o.max_halvings, "retries with t/2 when a step raises r.W");
   f("regularization", o.regularization,
     "face operator: c / max|e| on domains with compressed limbs (kept fixed)");
@@ -167,6 +172,7 @@ struct DiracResult {
   double final_relative_willmore = 0;       ///< the flow's error (after curvature_smoothing rounds)
   double final_face_relative_willmore = 0;  ///< the same without the averaging
   int curvature_smoothing = 0;              ///< rounds used (-1 resolved to 0)
+  double step_length = 0;                   ///< the full step t used (-1 resolved)
   std::vector<DiracStepReport> steps;       ///< every attempt, accepted or not, in order
   /// Where the remaining r.W sits. Faces whose domain area is under 1 % of the mean are the
   /// conformally compressed regions (limbs, ears, horns: down to 1e-23 of the mean on cow),

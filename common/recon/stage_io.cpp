@@ -114,6 +114,7 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
            "rounds of face averaging of both (the flow's error); relative_willmore_faces: "
            "without the averaging"},
           {"curvature_smoothing", r.curvature_smoothing},
+          {"step_length", r.step_length},
           {"relative_willmore_faces", r.final_face_relative_willmore},
           {"compressed_face_fraction", r.compressed_face_fraction},
           {"compressed_relative_willmore", r.compressed_relative_willmore},

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "../helpers.h"
+#include "core/errors.h"
 #include "eval/metrics.h"
 #include "mesh/primitives.h"
 #include "mesh/topology.h"
@@ -118,4 +119,13 @@ TEST_CASE("evaluate: the same surface tessellated unevenly evaluates as the same
   CHECK(m.scale == Approx(1 / 1.7).epsilon(1e-9));
   CHECK(m.chamfer_l1 < 1e-9);  // measured 2e-16; the old alignment gave 0.35 %
   CHECK(m.hausdorff < 1e-8);
+}
+
+TEST_CASE("evaluate: options out of range are refused", "[eval]") {
+  const Mesh m = icosphere(2);
+  for (int k = 0; k < 3; ++k) {
+    EvalOptions o;
+    (k == 0 ? o.samples : k == 1 ? o.icp_iterations : o.rotation_samples) = -1;
+    CHECK_THROWS_AS(evaluate_shapes(m, m, o), InvalidInputError);
+  }
 }

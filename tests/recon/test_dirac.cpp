@@ -94,6 +94,25 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
   CHECK(face_areas(mesh_from_matrices(r.vertices, face_matrix(m))).sum() == Approx(o.target_area));
 }
 
+TEST_CASE("dirac: the default step is 0.25 unsmoothed and 0.5 after the averaging", "[recon]") {
+  // Unsmoothed, ρ carries the face-to-face part of the error at full weight and a step of 0.5
+  // moved the metric too far: on the worst tooth directly from its disk map CD-L1 1.23 % at
+  // 0.5, 0.58 % at 0.25 (docs/notes.md).
+  const Mesh m = ellipsoid();
+  for (const int k : {0, 1}) {
+    DiracOptions o;
+    o.steps = 1;
+    o.curvature_smoothing = k;
+    const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
+    CHECK(r.step_length == (k == 0 ? 0.25 : 0.5));
+    REQUIRE(!r.steps.empty());
+    CHECK(r.steps[0].step_length == r.step_length);
+  }
+  DiracOptions o;
+  o.step_length = -2;
+  CHECK_THROWS_AS(dirac_reconstruct(m, mean_curvature_half_density(m), o), InvalidInputError);
+}
+
 TEST_CASE("dirac: bad input", "[recon]") {
   const Mesh m = icosphere(2);
   CHECK_THROWS(dirac_reconstruct(m, Eigen::VectorXd::Zero(3), {}));

@@ -172,6 +172,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
       o.op = k == 0 ? SpinOperator::kFace : SpinOperator::kVertex;
       o.target_area = face_areas(surface).sum();
       o.steps = 5;  // both operators on the same budget of five steps, as measured
+      o.step_length = 0.5;
       const DiracResult r = dirac_reconstruct(domain, h, o);
       REQUIRE(r.vertices.allFinite());
       CHECK(r.final_relative_willmore < r.initial_relative_willmore);
@@ -273,6 +274,32 @@ TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps ke
       evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface)));
   WARN("mushroom 2000: r.W/W " << r.final_relative_willmore << ", CD-L1 " << e.chamfer_l1);
   CHECK(e.chamfer_l1 < 0.03);  // measured 0.95 % at 5000 vertices
+}
+
+TEST_CASE("direct flow on a disk with compressed parts (lion-head): the shorter step holds",
+          "[recon][real]") {
+  // Compared unsmoothed, a step of 0.5 moved the metric too far: the flow reached the same
+  // r.W/W (0.026 / 0.028) but the calibrated lion-head measured CD-L1 1.20 % against 0.34 %
+  // at the default 0.25 (the stage's runs; docs/notes.md, 2026-12-17 (night)).
+  const Mesh& surface = test::remeshed("lion-head", 5000);
+  const Eigen::MatrixXd uv = test::aligned_parameterization(surface, "lion-head");
+  const Mesh domain = mesh_from_matrices(uv, face_matrix(surface));
+  double cd[2];
+  for (const int k : {0, 1}) {
+    DiracOptions o;
+    o.step_length = k == 0 ? -1 : 0.5;
+    o.target_area = face_areas(surface).sum();
+    o.target_face_areas = face_areas(surface);
+    const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface), o);
+    REQUIRE(r.vertices.allFinite());
+    const AreaCalibrationResult c =
+        calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
+    cd[k] =
+        evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface))).chamfer_l1;
+  }
+  WARN("lion-head 5k direct CD-L1: t = 0.25 " << cd[0] << ", t = 0.5 " << cd[1]);
+  CHECK(cd[0] < 0.006);
+  CHECK(cd[0] < 0.6 * cd[1]);
 }
 
 TEST_CASE("cvt: a disk domain mesh keeps its boundary free of slivers", "[recon]") {
