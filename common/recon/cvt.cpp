@@ -132,9 +132,15 @@ Vec3 circumcentre_2d(const Vec3& a, const Vec3& b, const Vec3& c) {
           (a2 * (c.x() - b.x()) + b2 * (a.x() - c.x()) + c2 * (b.x() - a.x())) / d, 0.0};
 }
 
-// One Lloyd iteration: new sites (first n rows of P are the sites; on the disk the rest are
-// their reflections). Returns the moved sites.
-Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sites, double m) {
+// One Lloyd iteration with the weight 𝔡^exponent: new sites (first n rows of P are the sites;
+// on the disk the rest are their reflections). Returns the moved sites. A CVT's point density
+// goes as the square root of its weight in 2D, so exponent 2 keeps the density 𝔡 the seeding
+// drew; with 𝔡 itself (the paper's formula, the default) the iterations move points out of
+// small compressed spots (sulcal_001, where its map compresses to 3-10 % of the surface's
+// share: 0.50 of the remesh's vertices after 10 iterations, 0.34 after 40; with 𝔡² 0.73 and
+// 0.78, the tensor holding 0.81). The round trips did not get better (docs/design.md#cvt).
+Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sites,
+                           double exponent) {
   const int n = static_cast<int>(sites.rows());
   const bool sphere = is_sphere(rep);
   Eigen::MatrixXd P = sites;
@@ -163,8 +169,9 @@ Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sit
     const Vec3 a = P.row(T(t, 0)), b = P.row(T(t, 1)), c = P.row(T(t, 2));
     C.row(t) = sphere ? Vec3((b - a).cross(c - a).normalized()) : circumcentre_2d(a, b, c);
   }
-  const Eigen::VectorXd dP = m * log_density_at(rep, P.topRows(n)).array().exp();
-  const Eigen::VectorXd dC = m * log_density_at(rep, C).array().exp();
+  // The weights' scale cancels in the centroids, so --density-scale does not enter.
+  const Eigen::VectorXd dP = (exponent * log_density_at(rep, P.topRows(n)).array()).exp();
+  const Eigen::VectorXd dC = (exponent * log_density_at(rep, C).array()).exp();
   auto density = [&](int i) { return dP[origin[i]]; };  // a reflection has its site's density
   Accumulator acc{Eigen::MatrixXd::Zero(n, 3), Eigen::VectorXd::Zero(n)};
   for (Eigen::Index t = 0; t < T.rows(); ++t) {
@@ -283,8 +290,11 @@ Eigen::MatrixXi planar_delaunay(const Eigen::MatrixXd& points) {
 }
 
 CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o) {
-  if (o.iterations < 0 || !(o.density_scale > 0) || !(o.tolerance >= 0))
-    throw InvalidInputError("cvt: iterations >= 0, density scale > 0 and tolerance >= 0 required");
+  if (o.iterations < 0 || !(o.density_scale > 0) || !(o.tolerance >= 0) ||
+      !(o.lloyd_exponent >= 0 && o.lloyd_exponent <= 4))
+    throw InvalidInputError(
+        "cvt: iterations >= 0, density scale > 0, tolerance >= 0 and Lloyd exponent in [0, 4] "
+        "required");
   const bool sphere = is_sphere(rep);
   const double m = o.density_scale;
 
@@ -324,7 +334,7 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   const double spacing = std::sqrt((sphere ? 4 * M_PI : M_PI) / n);
 
   for (int it = 0; it < o.iterations; ++it) {
-    const Eigen::MatrixXd next = lloyd_step(rep, P, m);
+    const Eigen::MatrixXd next = lloyd_step(rep, P, o.lloyd_exponent);
     res.last_move = (next - P).rowwise().norm().mean() / spacing;
     P = next;
     res.iterations = it + 1;

@@ -4,12 +4,14 @@
 //
 // Points are sampled with n_i = m·𝔡_i·Ã_i per face of a fine integration mesh of the domain
 // (icosphere level 5 on the sphere, a 96-ring disk), then moved by density-weighted Lloyd
-// iterations. Voronoi cells come from the Delaunay triangulation: the convex hull of the points
-// (Qhull) on the sphere; on the disk the lower hull of the lifted points, with the points near
-// the boundary reflected across the unit circle so boundary cells stay bounded. A cell is split
-// into triangles (site, circumcentre, next circumcentre); each has weighted area
-// (𝔡₁+𝔡₂+𝔡₃)/3·A and centroid ((2𝔡₁+𝔡₂+𝔡₃)v₁ + …)/(4Σ𝔡). The output mesh is the Delaunay
-// triangulation of the final points with, per face, the target h looked up at its centroid
+// iterations (weight 𝔡, or 𝔡² with --lloyd-exponent 2: a CVT's point density goes as the
+// square root of its weight in 2D, so 𝔡 itself drains the points the seeding put into small
+// spots of high 𝔡; docs/design.md#cvt). Voronoi cells come from the Delaunay triangulation: the
+// convex hull of the points (Qhull) on the sphere; on the disk the lower hull of the lifted points,
+// with the points near the boundary reflected across the unit circle so boundary cells stay
+// bounded. A cell is split into triangles (site, circumcentre, next circumcentre); each has
+// weighted area (𝔡₁+𝔡₂+𝔡₃)/3·A and centroid ((2𝔡₁+𝔡₂+𝔡₃)v₁ + …)/(4Σ𝔡). The output mesh is the
+// Delaunay triangulation of the final points with, per face, the target h looked up at its centroid
 // (scaled by 1/√m for --density-scale m) and the face's share of the surface area.
 //
 // A coordinate-baseline tensor (channels x, y, z) has no density: its CVT is uniform with the
@@ -28,7 +30,8 @@ struct CvtOptions {
   int iterations = 10;
   double tolerance = 1e-4;
   double density_scale = 1.0;
-  uint64_t seed = 0;  ///< sampling seed (the stage's --seed)
+  double lloyd_exponent = 1.0;  ///< Lloyd weights by 𝔡^this (docs/design.md#cvt)
+  uint64_t seed = 0;            ///< sampling seed (the stage's --seed)
   int64_t min_points = 100;
   int64_t max_points = 1000000;
 };
@@ -39,6 +42,9 @@ void for_each_option(CvtOptions& o, F&& f) {
   f("iterations", o.iterations, "Lloyd iteration cap");
   f("tolerance", o.tolerance, "stop when the mean site move / mean spacing is below this");
   f("density-scale", o.density_scale, "m: multiplies the density, divides h by sqrt(m)");
+  f("lloyd-exponent", o.lloyd_exponent,
+    "Lloyd weights by density^this (in [0, 4]): 1 is the paper's formula; 2 keeps the point "
+    "density the seeding drew (a CVT's points go as the square root of its weight)");
   f("min-points", o.min_points, "fewer expected points is an invalid input");
   f("max-points", o.max_points, "more expected points is an invalid input");
 }

@@ -107,6 +107,52 @@ TEST_CASE("cvt: the target h is a half-density of each face's own area", "[recon
   CHECK(std::exp(ratio.mean()) == Approx(1).epsilon(0.03));  // H² = 1
 }
 
+TEST_CASE("cvt: the points follow the density where the map compresses", "[recon]") {
+  // A sphere with six narrow bumps: the conformal map compresses their tops (as it does a
+  // folded surface's pits and crests) to small spots of high 𝔡. The cvt mesh should have as
+  // many points there as the remesh had vertices with --lloyd-exponent 2. Lloyd weighted by
+  // 𝔡 itself (the default, the paper's formula) moves points out of such spots: a CVT's point
+  // density goes as the square root of its weight.
+  const Eigen::Vector3d tips[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  Mesh bumpy = icosphere(6);
+  for (auto v : bumpy.vertices()) {
+    const Eigen::Vector3d p = to_eigen(bumpy.point(v)).normalized();
+    double r = 1;
+    for (const auto& t : tips) r += 0.5 * std::exp(-(p - t).squaredNorm() / 0.04);
+    bumpy.set_point(v, to_openmesh(r * p));
+  }
+  RemeshOptions ro;
+  ro.target_vertices = 2562;
+  const Mesh surface = remesh(bumpy, ro);
+  const Eigen::MatrixXd S = test::aligned_parameterization(surface, "bumpy");
+  const Representation rep = rasterize_sphere(surface, S, {});
+  // The remesh's vertices on the bumps' tops, and the cvt points whose nearest remesh vertex
+  // (in the domain) is one of them.
+  const Eigen::VectorXd radius = vertex_matrix(surface).rowwise().norm();
+  const auto on_tops = [&](const Eigen::MatrixXd& X) {
+    int count = 0;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      Eigen::Index nearest;
+      (S.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff(&nearest);
+      count += radius[nearest] > 1.3 ? 1 : 0;
+    }
+    return static_cast<double>(count);
+  };
+  const double remesh_count = (radius.array() > 1.3).count();
+  CvtOptions o;
+  const double plain = on_tops(vertex_matrix(cvt_from_representation(rep, o).mesh));
+  o.lloyd_exponent = 2;
+  const double squared = on_tops(vertex_matrix(cvt_from_representation(rep, o).mesh));
+  INFO("remesh " << remesh_count << ", cvt " << squared << ", weighted by the density itself "
+                 << plain);
+  CHECK(remesh_count > 150);                             // measured 193
+  CHECK(squared == Approx(remesh_count).epsilon(0.08));  // 188
+  CHECK(plain < 0.88 * remesh_count);                    // 157
+  o.lloyd_exponent = -1;
+  CHECK_THROWS_AS(cvt_from_representation(rep, o), InvalidInputError);
+}
+
 TEST_CASE("area calibration: identity and kernel", "[recon]") {
   const Mesh m = ellipsoid(3);
   // u = 0: constants are in the kernel of K.
