@@ -5,7 +5,9 @@
 # unless DIRECT_ONLY=1, the full round trip through its tensor (rasterize, cvt,
 # dirac-reconstruct, area-calibrate). Writes OUT/NAME.json with the figures (W, r.W/W, steps,
 # CD-L1 and Hausdorff against the remesh, relative to its bounding-box diagonal, seconds of
-# reconstruction + calibration).
+# reconstruction + calibration). RASTER_ARGS and CVT_ARGS add flags to the round trip's
+# rasterize and cvt, e.g. RASTER_ARGS="--patch 64" CVT_ARGS="--lloyd-exponent 2
+# --iterations 40" (docs/results.md#lloyds-weight-and-the-round-trips-seed-noise).
 # usage: reconstruct_one.sh BIN_DIR OUT_DIR MESH.off [VERTICES]
 set -u
 BIN=$1 OUT=$2 f=$3 V=${4:-5000}
@@ -18,8 +20,8 @@ run "$BIN/bonnet-dirac-reconstruct" "$d.a.ply" --target-surface "$d.r.ply" -o "$
 run "$BIN/bonnet-area-calibrate" "$d.d.ply" -o "$d.f.ply"
 run "$BIN/bonnet-evaluate" "$d.r.ply" "$d.f.ply" -o "$d.e.json"
 if [ "${DIRECT_ONLY:-0}" != 1 ]; then
-  run "$BIN/bonnet-rasterize-to-icosphere" "$d.r.ply" "$d.a.ply" -o "$d.h5"
-  run "$BIN/bonnet-cvt" "$d.h5" -o "$d.v.ply"
+  run "$BIN/bonnet-rasterize-to-icosphere" "$d.r.ply" "$d.a.ply" -o "$d.h5" ${RASTER_ARGS:-}
+  run "$BIN/bonnet-cvt" "$d.h5" -o "$d.v.ply" ${CVT_ARGS:-}
   run "$BIN/bonnet-dirac-reconstruct" "$d.v.ply" -o "$d.vd.ply"
   run "$BIN/bonnet-area-calibrate" "$d.vd.ply" -o "$d.vf.ply"
   run "$BIN/bonnet-evaluate" "$d.r.ply" "$d.vf.ply" -o "$d.ve.json"
