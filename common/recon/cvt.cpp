@@ -135,10 +135,8 @@ Vec3 circumcentre_2d(const Vec3& a, const Vec3& b, const Vec3& c) {
 // One Lloyd iteration with the weight 𝔡^exponent: new sites (first n rows of P are the sites;
 // on the disk the rest are their reflections). Returns the moved sites. A CVT's point density
 // goes as the square root of its weight in 2D, so exponent 2 keeps the density 𝔡 the seeding
-// drew; with 𝔡 itself (the paper's formula, the default) the iterations move points out of
-// small compressed spots (sulcal_001, where its map compresses to 3-10 % of the surface's
-// share: 0.50 of the remesh's vertices after 10 iterations, 0.34 after 40; with 𝔡² 0.73 and
-// 0.78, the tensor holding 0.81). The round trips did not get better (docs/design.md#cvt).
+// drew, and 𝔡 itself (the paper's formula, the default) drains small compressed spots; the
+// measurements are in docs/design.md#cvt.
 Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sites,
                            double exponent) {
   const int n = static_cast<int>(sites.rows());
