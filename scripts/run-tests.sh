@@ -5,8 +5,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-# The test programs are independent processes (own temp dirs), so ctest runs them side by side.
-ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
+# The test programs are independent processes (own temp dirs), so ctest runs them side by side,
+# one per core, each with one BLAS / OpenMP thread: with all-core threads in every process the
+# cores are oversubscribed and the threads spend their time yielding (a folded round trip at
+# 10k, alone: 175 CPU s with 2 threads, 59 of them system time; 140 s with one). The Slurm
+# test mostly waits on the scheduler, so it gets a slot beyond the cores.
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1} OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+ctest --test-dir build --output-on-failure -j"$(($(nproc) + 1))" -LE slow
 if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
   # -O1 without -g: sanitizers keep their checks, the build is much quicker than RelWithDebInfo.
   # Without the LibTorch stages (not built with the sanitizers).

@@ -34,8 +34,11 @@ target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_D
                                                 BONNET_TEETH_DIR="${BONNET_TEETH_DIR}")
 
 # Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
-add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]")
-set_tests_properties(unit PROPERTIES LABELS fast)
+# The fast unit tests in two processes of about equal length (the reconstruction cases, the
+# rest), so that ctest -j runs them side by side; under the sanitizers they are the longest.
+add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]~[recon]")
+add_test(NAME unit_recon COMMAND bonnet_tests "[recon]~[real]~[slow]")
+set_tests_properties(unit unit_recon PROPERTIES LABELS fast)
 # The real-mesh tests in two processes, so that ctest -j runs the reconstruction half (the
 # longest) beside the rest.
 add_test(NAME real_meshes COMMAND bonnet_tests "[real]~[recon]~[slow]")
@@ -85,3 +88,18 @@ endif()
 add_test(NAME pipeline_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_slurm.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(pipeline_slurm PROPERTIES LABELS slurm)
+
+# What ctest -j starts first on a fresh build, which has no timing history: the longest tests
+# (seconds measured alone on 2 cores), so that none of them is left to run alone at the end;
+# the Slurm test, which mostly waits on the scheduler, first of all (scripts/run-tests.sh
+# gives it a slot of its own).
+foreach(cost IN ITEMS pipeline_slurm:2000 folded_surfaces:600 teeth:500 real_reconstruction:400
+                      real_meshes:250 pipeline_applications:250 pipeline_dag:120 stage_learn:70
+                      unit_recon:60 unit:50 stage_options:35)
+  string(REPLACE ":" ";" pair ${cost})
+  list(GET pair 0 name)
+  list(GET pair 1 seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endforeach()
