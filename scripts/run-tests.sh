@@ -10,13 +10,15 @@ scripts/build.sh
 # cores are oversubscribed and the threads spend their time yielding (a folded round trip at
 # 10k, alone: 175 CPU s with 2 threads, 59 of them system time; 140 s with one). The Slurm
 # test mostly waits on the scheduler, so it gets a slot beyond the cores.
+# (nproc without the OpenMP variables, which it would return instead of the core count.)
+cores=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1} OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
-ctest --test-dir build --output-on-failure -j"$(($(nproc) + 1))" -LE slow
+ctest --test-dir build --output-on-failure -j"$((cores + 1))" -LE slow
 if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
   # -O1 without -g: sanitizers keep their checks, the build is much quicker than RelWithDebInfo.
   # Without the LibTorch stages (not built with the sanitizers).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON -DBONNET_WITH_LEARN=OFF >/dev/null
-  cmake --build build-asan -j"$(nproc)"
+  cmake --build build-asan -j"$cores"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -L fast
+    ctest --test-dir build-asan --output-on-failure -j"$cores" -L fast
 fi
