@@ -90,9 +90,9 @@ add_test(NAME pipeline_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/t
 set_tests_properties(pipeline_slurm PROPERTIES LABELS slurm)
 
 # What ctest -j starts first on a fresh build, which has no timing history: the longest tests
-# (seconds measured alone on 2 cores), so that none of them is left to run alone at the end;
-# the Slurm test, which mostly waits on the scheduler, first of all (scripts/run-tests.sh
-# gives it a slot of its own).
+# (roughly their seconds on 2 cores), so that none of them is left to run alone at the end;
+# the Slurm test, which mostly waits on the scheduler, first of all (its cost is set high for
+# that; scripts/run-tests.sh gives it a slot of its own).
 foreach(cost IN ITEMS pipeline_slurm:2000 folded_surfaces:600 teeth:500 real_reconstruction:400
                       real_meshes:250 pipeline_applications:250 pipeline_dag:120 stage_learn:70
                       unit_recon:60 unit:50 stage_options:35)
