@@ -34,16 +34,20 @@ target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_D
                                                 BONNET_TEETH_DIR="${BONNET_TEETH_DIR}")
 
 # Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
+# COST is what ctest -j starts first on a fresh build, which has no timing history: the
+# longest tests (roughly their seconds on 2 cores), so that none is left to run alone at the end.
 # The fast unit tests in two processes of about equal length (the reconstruction cases, the
 # rest), so that ctest -j runs them side by side; under the sanitizers they are the longest.
 add_test(NAME unit COMMAND bonnet_tests "~[real]~[slow]~[recon]")
 add_test(NAME unit_recon COMMAND bonnet_tests "[recon]~[real]~[slow]")
-set_tests_properties(unit unit_recon PROPERTIES LABELS fast)
+set_tests_properties(unit PROPERTIES LABELS fast COST 50)
+set_tests_properties(unit_recon PROPERTIES LABELS fast COST 60)
 # The real-mesh tests in two processes, so that ctest -j runs the reconstruction half (the
 # longest) beside the rest.
 add_test(NAME real_meshes COMMAND bonnet_tests "[real]~[recon]~[slow]")
 add_test(NAME real_reconstruction COMMAND bonnet_tests "[real][recon]~[slow]")
-set_tests_properties(real_meshes real_reconstruction PROPERTIES LABELS real)
+set_tests_properties(real_meshes PROPERTIES LABELS real COST 250)
+set_tests_properties(real_reconstruction PROPERTIES LABELS real COST 400)
 add_test(NAME slow COMMAND bonnet_tests "[slow]")
 set_tests_properties(slow PROPERTIES LABELS slow)
 
@@ -56,7 +60,7 @@ add_test(NAME stage_param COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_p
 set_tests_properties(stage_param PROPERTIES LABELS fast)
 add_test(NAME pipeline_dag COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_make_dag.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(pipeline_dag PROPERTIES LABELS fast)
+set_tests_properties(pipeline_dag PROPERTIES LABELS fast COST 120)
 add_test(NAME stage_raster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_raster_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_raster PROPERTIES LABELS fast)
@@ -66,40 +70,27 @@ set_tests_properties(stage_recon PROPERTIES LABELS fast)
 # Folded limb-free surfaces at 10k: direct and round-trip reconstruction targets (label real).
 add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
          ${CMAKE_BINARY_DIR}/bin 3)
-set_tests_properties(folded_surfaces PROPERTIES LABELS real)
+set_tests_properties(folded_surfaces PROPERTIES LABELS real COST 600)
 # Ten of the paper's teeth at 5k: direct targets, round trip at its measured level (label real;
 # skipped without the data).
 add_test(NAME teeth COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_teeth.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_TEETH_DIR} 10)
-set_tests_properties(teeth PROPERTIES LABELS real SKIP_RETURN_CODE 77)
+set_tests_properties(teeth PROPERTIES LABELS real SKIP_RETURN_CODE 77 COST 500)
 # --help, pipelines/params and manifests agree for every stage (learning stages when built).
 add_test(NAME stage_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_params.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(stage_options PROPERTIES LABELS fast)
+set_tests_properties(stage_options PROPERTIES LABELS fast COST 35)
 if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-  set_tests_properties(stage_learn PROPERTIES LABELS fast)
+  set_tests_properties(stage_learn PROPERTIES LABELS fast COST 70)
   add_test(NAME pipeline_applications COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_applications.sh
            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-  set_tests_properties(pipeline_applications PROPERTIES LABELS fast)
+  set_tests_properties(pipeline_applications PROPERTIES LABELS fast COST 250)
 endif()
 # A real one-node Slurm on localhost (needs slurm-wlm and munge); label slurm.
 add_test(NAME pipeline_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_slurm.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(pipeline_slurm PROPERTIES LABELS slurm)
-
-# What ctest -j starts first on a fresh build, which has no timing history: the longest tests
-# (roughly their seconds on 2 cores), so that none of them is left to run alone at the end;
-# the Slurm test, which mostly waits on the scheduler, first of all (its cost is set high for
-# that; scripts/run-tests.sh gives it a slot of its own).
-foreach(cost IN ITEMS pipeline_slurm:2000 folded_surfaces:600 teeth:500 real_reconstruction:400
-                      real_meshes:250 pipeline_applications:250 pipeline_dag:120 stage_learn:70
-                      unit_recon:60 unit:50 stage_options:35)
-  string(REPLACE ":" ";" pair ${cost})
-  list(GET pair 0 name)
-  list(GET pair 1 seconds)
-  if(TEST ${name})
-    set_tests_properties(${name} PROPERTIES COST ${seconds})
-  endif()
-endforeach()
+# Its cost is set high so that it starts first: it mostly waits on the scheduler
+# (scripts/run-tests.sh gives it a slot beyond the cores).
+set_tests_properties(pipeline_slurm PROPERTIES LABELS slurm COST 2000)
