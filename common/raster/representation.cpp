@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include <Eigen/SparseCholesky>
 #include <nanoflann.hpp>
 
 #include "core/errors.h"
@@ -97,6 +98,113 @@ Tensor assemble(const std::vector<Eigen::VectorXd>& grid_values, int64_t F, int6
   return t;
 }
 
+// The four grid entries (row-major indices into a P x P image) and weights of the bilinear
+// lookup at fractional grid position (x, y) (column, row), clamped to the image.
+struct Stencil {
+  int index[4];
+  double weight[4];
+};
+
+Stencil bilinear_stencil(int P, double x, double y) {
+  x = std::clamp(x, 0.0, P - 1.0);
+  y = std::clamp(y, 0.0, P - 1.0);
+  const int j0 = std::min(static_cast<int>(x), P - 2), i0 = std::min(static_cast<int>(y), P - 2);
+  const double a = x - j0, b = y - i0;
+  const int k = i0 * P + j0;
+  return {{k, k + 1, k + P, k + P + 1}, {(1 - b) * (1 - a), (1 - b) * a, b * (1 - a), b * a}};
+}
+
+// Bilinear value of a P x P image at fractional grid position (x, y).
+double bilinear(const float* img, int P, double x, double y) {
+  const Stencil s = bilinear_stencil(P, x, y);
+  double v = 0;
+  for (int k = 0; k < 4; ++k) v += s.weight[k] * static_cast<double>(img[s.index[k]]);
+  return v;
+}
+
+// The P x P image g whose bilinear lookup best matches samples (x_k, y_k, v_k) in Σ_k (B_k g −
+// v_k)², plus mu Σ_i (g_i − g0_i)²: where samples are dense (a compressed region, several faces
+// per grid cell) the fit keeps what a lookup reads back, which point sampling of the nearest
+// face does not; where they are sparse g stays at g0.
+Eigen::VectorXd fit_bilinear(int P, const std::vector<Eigen::Vector3d>& samples,
+                             const Eigen::VectorXd& g0, double mu) {
+  const int n = P * P;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(samples.size() * 16 + static_cast<size_t>(n));
+  Eigen::VectorXd rhs = mu * g0;
+  for (const Eigen::Vector3d& s : samples) {
+    const Stencil st = bilinear_stencil(P, s[0], s[1]);
+    for (int a = 0; a < 4; ++a) {
+      rhs[st.index[a]] += st.weight[a] * s[2];
+      for (int b = 0; b < 4; ++b)
+        t.emplace_back(st.index[a], st.index[b], st.weight[a] * st.weight[b]);
+    }
+  }
+  for (int i = 0; i < n; ++i) t.emplace_back(i, i, mu);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) throw SolverError("rasterize: the h fit did not factor");
+  return ldlt.solve(rhs);
+}
+
+// fit_bilinear of h (per face, at the face barycentres) on every patch of the icosphere grid,
+// starting from the IDW grid values g0 (F·P·P). A patch takes every barycentre that projects
+// into its square, its neighbours' included, so that patches agree across the seams.
+Eigen::VectorXd fit_sphere(const IcosphereGrid& grid, const Points& centres,
+                           const Eigen::VectorXd& h, const Eigen::VectorXd& g0, double mu) {
+  const int P = grid.patch();
+  const double l = grid.half_width();
+  KDTree tree(3, std::cref(centres), 10);
+  tree.index->buildIndex();
+  // Within the square the gnomonic radius is at most √2·l, and the chord is shorter still.
+  const double r2 = 2 * l * l * 1.01;
+  Eigen::VectorXd g(g0.size());
+  std::vector<std::pair<KDTree::IndexType, double>> found;
+  for (int f = 0; f < grid.n_faces(); ++f) {
+    const Eigen::Vector3d& c = grid.center(f);
+    found.clear();
+    tree.index->radiusSearch(c.data(), r2, found, nanoflann::SearchParams());
+    std::vector<Eigen::Vector3d> samples;
+    for (const auto& item : found) {
+      const Eigen::Vector3d p = centres.row(item.first).transpose();
+      if (p.dot(c) <= 0) continue;
+      const Eigen::Vector2d uv = grid.patch_coordinates(f, p);
+      if (std::abs(uv[0]) > l || std::abs(uv[1]) > l) continue;
+      samples.emplace_back((uv[0] + l) / (2 * l) * (P - 1), (uv[1] + l) / (2 * l) * (P - 1),
+                           h[item.first]);
+    }
+    const Eigen::Index off = static_cast<Eigen::Index>(f) * P * P;
+    g.segment(off, P * P) = fit_bilinear(P, samples, g0.segment(off, P * P), mu);
+  }
+  return g;
+}
+
+// fit_bilinear of h on the disk grid.
+Eigen::VectorXd fit_disk(const DiskGrid& grid, const Points& centres, const Eigen::VectorXd& h,
+                         const Eigen::VectorXd& g0, double mu) {
+  const int n = grid.size();
+  std::vector<Eigen::Vector3d> samples;
+  samples.reserve(static_cast<size_t>(centres.rows()));
+  for (Eigen::Index k = 0; k < centres.rows(); ++k) {
+    const Eigen::Vector2d s = grid.square_coordinates(centres.row(k).head<2>().transpose());
+    samples.emplace_back((s[0] + 1) / 2 * (n - 1), (s[1] + 1) / 2 * (n - 1), h[k]);
+  }
+  return fit_bilinear(n, samples, g0, mu);
+}
+
+// The grid values of h (per face, at `centres`) by o.h_fit.
+Eigen::VectorXd h_grid(const Points& centres, const Eigen::VectorXd& h, bool sphere,
+                       const Eigen::MatrixXd& grid_points, const RasterOptions& o) {
+  const Eigen::VectorXd g0 = idw(centres, h, grid_points, o.knn, o.idw_power);
+  if (!(o.h_fit == RasterFit::kFit || (o.h_fit == RasterFit::kAuto && sphere))) return g0;
+  if (!(o.fit_regularization > 0))
+    throw InvalidInputError("rasterize: fit-regularization must be positive");
+  return sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), centres, h, g0,
+                             o.fit_regularization)
+                : fit_disk(DiskGrid::get(o.disk_size), centres, h, g0, o.fit_regularization);
+}
+
 // The grid values of every channel at `grid_points`: curvature = h (from face barycentres)
 // and log 𝔡 (from vertices); coords = x, y, z of the surface (from vertices).
 std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::MatrixXd& uv,
@@ -110,20 +218,10 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
       g.push_back(idw(vert_pts, X.col(c), grid_points, o.knn, o.idw_power));
     return g;
   }
-  return {idw(face_points(surface, uv, sphere), mean_curvature_half_density(surface), grid_points,
-              o.knn, o.idw_power),
-          idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
-}
-
-// Bilinear value of channel c of a [.., P, P] image at fractional grid position (x, y).
-double bilinear(const float* img, int P, double x, double y) {
-  x = std::clamp(x, 0.0, P - 1.0);
-  y = std::clamp(y, 0.0, P - 1.0);
-  const int j0 = std::min(static_cast<int>(x), P - 2), i0 = std::min(static_cast<int>(y), P - 2);
-  const double a = x - j0, b = y - i0;
-  auto at = [&](int i, int j) { return static_cast<double>(img[i * P + j]); };
-  return (1 - b) * ((1 - a) * at(i0, j0) + a * at(i0, j0 + 1)) +
-         b * ((1 - a) * at(i0 + 1, j0) + a * at(i0 + 1, j0 + 1));
+  const Eigen::VectorXd h = mean_curvature_half_density(surface);
+  const Eigen::VectorXd grid_h =
+      h_grid(face_points(surface, uv, sphere), h, sphere, grid_points, o);
+  return {grid_h, idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
 }
 
 }  // namespace
@@ -216,10 +314,9 @@ Tensor rasterize_values(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen:
   const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
   const Points vert_pts = S;
   const int64_t F = grid.n_faces(), P = o.patch;
-  Tensor t =
-      assemble({idw(face_points(mesh, S, true), face_h, grid.grid_points(), o.knn, o.idw_power),
-                idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
-               F, P * P);
+  Tensor t = assemble({h_grid(face_points(mesh, S, true), face_h, true, grid.grid_points(), o),
+                       idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
+                      F, P * P);
   t.shape = {F, 2, P, P};
   return t;
 }

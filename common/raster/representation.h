@@ -27,6 +27,17 @@ enum class RasterChannels {
 NLOHMANN_JSON_SERIALIZE_ENUM(RasterChannels, {{RasterChannels::kCurvature, "curvature"},
                                               {RasterChannels::kCoords, "coords"}})
 
+/// How h reaches the grid.
+enum class RasterFit {
+  kAuto,  ///< fit on the sphere, idw on the disk (docs/design.md#representation)
+  kIdw,   ///< inverse-distance weighting of the k nearest faces at every grid point
+  kFit    ///< least squares through the bilinear lookup, pulled toward the IDW values
+};
+
+NLOHMANN_JSON_SERIALIZE_ENUM(RasterFit, {{RasterFit::kAuto, "auto"},
+                                         {RasterFit::kIdw, "idw"},
+                                         {RasterFit::kFit, "fit"}})
+
 /// The channel names written to the `channels` attribute.
 std::vector<std::string> channel_names(RasterChannels channels);
 
@@ -39,6 +50,12 @@ struct RasterOptions {
   // 6 stays close to the nearest sample, which keeps the face-to-face variation of h; 2
   // halves W.
   double idw_power = 6.0;
+  // How h reaches the grid: idw (each grid value from the nearest faces) or fit (the grid
+  // values whose bilinear lookup at the face barycentres is closest to h in Σ_f (h − h_f)²,
+  // the W-norm). auto = fit on the sphere, where it halves the limbed shapes' round-trip
+  // error, idw on the disk, where it made the round trip worse (docs/design.md#representation).
+  RasterFit h_fit = RasterFit::kAuto;
+  double fit_regularization = 0.3;
 };
 
 /// The flags of RasterOptions with their help: the one place they are described.
@@ -49,6 +66,12 @@ void for_each_option(RasterOptions& o, F&& f) {
   f("disk-size", o.disk_size, "disk: grid size n of the [C, n, n] tensor");
   f("knn", o.knn, "nearest samples per inverse-distance-weighted grid value");
   f("idw-power", o.idw_power, "inverse-distance weight = 1 / distance^power");
+  f("h-fit", o.h_fit,
+    "auto (fit on the sphere, idw on the disk) | idw (h from the nearest faces at each grid "
+    "point) | fit (least squares through the bilinear lookup at the face barycentres)");
+  f("fit-regularization", o.fit_regularization,
+    "fit: weight pulling each grid value toward its IDW value (per grid point, against 1 per "
+    "face)");
   f("channels", o.channels,
     "curvature (h, log density) | coords (x, y, z: the coordinate baseline)");
 }

@@ -132,10 +132,11 @@ TEST_CASE("rasterize: density integrates to the vertex count, h back to W", "[ra
     const char* name;
     double density_tol, w_tol;
   };
-  // cow: since the remesh no longer creates folds, its W (801) is small enough that the few
-  // high-h faces the map compresses, spread over many cells, over-count it (3065 from the tensor).
-  for (const Case c : {Case{"hand", 0.02, 0.10}, Case{"homer", 0.15, 0.65}, Case{"cow", 0.2, 3.0},
-                       Case{"bull", 0.2, 1.0}, Case{"camel", 0.4, 1.0}}) {
+  // W from the tensor with the default h fit (IDW alone: hand 304, homer 127, cow 3065, bull
+  // 268, camel 228 of 332, 308, 801, 638, 847): hand 319, homer 182, cow 404, bull 430,
+  // camel 403.
+  for (const Case c : {Case{"hand", 0.02, 0.06}, Case{"homer", 0.15, 0.45}, Case{"cow", 0.2, 0.6},
+                       Case{"bull", 0.2, 0.4}, Case{"camel", 0.4, 0.6}}) {
     INFO(c.name);
     const Shape& s = prepared(c.name);
     const Representation rep = rasterize_sphere(s.surface, s.aligned, {});
@@ -148,6 +149,37 @@ TEST_CASE("rasterize: density integrates to the vertex count, h back to W", "[ra
     CHECK(std::abs(n / s.surface.n_vertices() - 1) <= c.density_tol);
     CHECK(std::abs(W2 / W - 1) <= c.w_tol);
   }
+}
+
+TEST_CASE("rasterize: the h fit reads h back at the faces closer than IDW", "[raster][real]") {
+  // The W-norm of the lookup's error at the face barycentres, Σ_f (lookup − h_f)², relative
+  // to W = Σ_f h_f²: the quantity the fit minimizes (docs/design.md#representation).
+  for (const char* name : {"hand", "cow"}) {
+    INFO(name);
+    const Shape& s = prepared(name);
+    const Eigen::VectorXd h = mean_curvature_half_density(s.surface);
+    Eigen::MatrixXd C(s.surface.n_faces(), 3);
+    for (auto f : s.surface.faces()) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (auto v : s.surface.fv_range(f)) c += s.aligned.row(v.idx()).transpose();
+      C.row(f.idx()) = c.normalized().transpose();
+    }
+    auto error = [&](RasterFit fit) {
+      RasterOptions o;
+      o.h_fit = fit;
+      return (lookup_sphere(rasterize_sphere(s.surface, s.aligned, o), C).col(0) - h)
+                 .squaredNorm() /
+             h.squaredNorm();
+    };
+    const double idw = error(RasterFit::kIdw), fit = error(RasterFit::kFit);
+    WARN(name << ": lookup error / W: idw " << idw << ", fit " << fit);
+    CHECK(fit <= 0.65 * idw);  // measured: hand 0.026 -> 0.014, cow 3.2 -> 0.49
+  }
+  RasterOptions bad;
+  bad.h_fit = RasterFit::kFit;
+  bad.fit_regularization = 0;
+  CHECK_THROWS_AS(rasterize_sphere(prepared("hand").surface, prepared("hand").aligned, bad),
+                  InvalidInputError);
 }
 
 TEST_CASE("rasterize: landmark-aligned tensors do not see rigid motion or scale",
