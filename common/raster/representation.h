@@ -52,8 +52,9 @@ struct RasterOptions {
   double idw_power = 6.0;
   // How h reaches the grid: idw (each grid value from the nearest faces) or fit (the grid
   // values whose bilinear lookup at the face barycentres is closest to h in Σ_f (h − h_f)²,
-  // the W-norm). auto = fit on the sphere, where it halves the limbed shapes' round-trip
-  // error, idw on the disk, where it made the round trip worse (docs/design.md#representation).
+  // the W-norm). auto = fit on the sphere, where every round trip measured held or improved
+  // (cow CD-L1 3.2 -> 1.5 %), idw on the disk, where two of four got worse
+  // (docs/design.md#representation).
   RasterFit h_fit = RasterFit::kAuto;
   double fit_regularization = 0.3;
 };

@@ -49,16 +49,21 @@ double integrated_density(const Representation& rep) {
   return (v.col(1).array().exp() * A.array()).sum();
 }
 
-// Σ h² on the aligned mesh with h looked up from the tensor at the face barycentres.
-double willmore_from_tensor(const Representation& rep, const Mesh& surface,
-                            const Eigen::MatrixXd& S) {
+// The normalized face barycentres of the aligned mesh (#F x 3), where h is sampled.
+Eigen::MatrixXd face_barycentres(const Mesh& surface, const Eigen::MatrixXd& S) {
   Eigen::MatrixXd C(surface.n_faces(), 3);
   for (auto f : surface.faces()) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (auto v : surface.fv_range(f)) c += S.row(v.idx()).transpose();
     C.row(f.idx()) = c.normalized().transpose();
   }
-  return lookup_sphere(rep, C).col(0).squaredNorm();
+  return C;
+}
+
+// Σ h² on the aligned mesh with h looked up from the tensor at the face barycentres.
+double willmore_from_tensor(const Representation& rep, const Mesh& surface,
+                            const Eigen::MatrixXd& S) {
+  return lookup_sphere(rep, face_barycentres(surface, S)).col(0).squaredNorm();
 }
 
 double relative_l2(const Tensor& a, const Tensor& b) {
@@ -158,12 +163,7 @@ TEST_CASE("rasterize: the h fit reads h back at the faces closer than IDW", "[ra
     INFO(name);
     const Shape& s = prepared(name);
     const Eigen::VectorXd h = mean_curvature_half_density(s.surface);
-    Eigen::MatrixXd C(s.surface.n_faces(), 3);
-    for (auto f : s.surface.faces()) {
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (auto v : s.surface.fv_range(f)) c += s.aligned.row(v.idx()).transpose();
-      C.row(f.idx()) = c.normalized().transpose();
-    }
+    const Eigen::MatrixXd C = face_barycentres(s.surface, s.aligned);
     auto error = [&](RasterFit fit) {
       RasterOptions o;
       o.h_fit = fit;
