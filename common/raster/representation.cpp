@@ -114,6 +114,12 @@ Stencil bilinear_stencil(int P, double x, double y) {
   return {{k, k + 1, k + P, k + P + 1}, {(1 - b) * (1 - a), (1 - b) * a, b * (1 - a), b * a}};
 }
 
+// Fractional grid position (column, row) in a P x P image of a point uv of the square
+// [−l, l]² that the image spans: the one convention of the lookups and the fit.
+Eigen::Vector2d grid_position(const Eigen::Vector2d& uv, double l, int P) {
+  return {(uv[0] + l) / (2 * l) * (P - 1), (uv[1] + l) / (2 * l) * (P - 1)};
+}
+
 // Bilinear value of a P x P image at fractional grid position (x, y).
 double bilinear(const float* img, int P, double x, double y) {
   const Stencil s = bilinear_stencil(P, x, y);
@@ -171,8 +177,8 @@ Eigen::VectorXd fit_sphere(const IcosphereGrid& grid, const Points& centres,
       if (p.dot(c) <= 0) continue;
       const Eigen::Vector2d uv = grid.patch_coordinates(f, p);
       if (std::abs(uv[0]) > l || std::abs(uv[1]) > l) continue;
-      samples.emplace_back((uv[0] + l) / (2 * l) * (P - 1), (uv[1] + l) / (2 * l) * (P - 1),
-                           h[item.first]);
+      const Eigen::Vector2d x = grid_position(uv, l, P);
+      samples.emplace_back(x[0], x[1], h[item.first]);
     }
     const Eigen::Index off = static_cast<Eigen::Index>(f) * P * P;
     g.segment(off, P * P) = fit_bilinear(P, samples, g0.segment(off, P * P), mu);
@@ -187,8 +193,9 @@ Eigen::VectorXd fit_disk(const DiskGrid& grid, const Points& centres, const Eige
   std::vector<Eigen::Vector3d> samples;
   samples.reserve(static_cast<size_t>(centres.rows()));
   for (Eigen::Index k = 0; k < centres.rows(); ++k) {
-    const Eigen::Vector2d s = grid.square_coordinates(centres.row(k).head<2>().transpose());
-    samples.emplace_back((s[0] + 1) / 2 * (n - 1), (s[1] + 1) / 2 * (n - 1), h[k]);
+    const Eigen::Vector2d x =
+        grid_position(grid.square_coordinates(centres.row(k).head<2>().transpose()), 1, n);
+    samples.emplace_back(x[0], x[1], h[k]);
   }
   return fit_bilinear(n, samples, g0, mu);
 }
@@ -196,10 +203,11 @@ Eigen::VectorXd fit_disk(const DiskGrid& grid, const Points& centres, const Eige
 // The grid values of h (per face, at `centres`) by o.h_fit.
 Eigen::VectorXd h_grid(const Points& centres, const Eigen::VectorXd& h, bool sphere,
                        const Eigen::MatrixXd& grid_points, const RasterOptions& o) {
-  const Eigen::VectorXd g0 = idw(centres, h, grid_points, o.knn, o.idw_power);
-  if (!(o.h_fit == RasterFit::kFit || (o.h_fit == RasterFit::kAuto && sphere))) return g0;
-  if (!(o.fit_regularization > 0))
+  const bool fit = o.h_fit == RasterFit::kFit || (o.h_fit == RasterFit::kAuto && sphere);
+  if (fit && !(o.fit_regularization > 0))
     throw InvalidInputError("rasterize: fit-regularization must be positive");
+  const Eigen::VectorXd g0 = idw(centres, h, grid_points, o.knn, o.idw_power);
+  if (!fit) return g0;
   return sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), centres, h, g0,
                              o.fit_regularization)
                 : fit_disk(DiskGrid::get(o.disk_size), centres, h, g0, o.fit_regularization);
@@ -263,10 +271,10 @@ Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& po
   const int C = static_cast<int>(rep.tensor.shape[0]);
   Eigen::MatrixXd out(points.rows(), C);
   for (Eigen::Index q = 0; q < points.rows(); ++q) {
-    const Eigen::Vector2d s = grid.square_coordinates(points.row(q).head<2>().transpose());
+    const Eigen::Vector2d x =
+        grid_position(grid.square_coordinates(points.row(q).head<2>().transpose()), 1, n);
     for (int c = 0; c < C; ++c)
-      out(q, c) = bilinear(rep.tensor.data.data() + static_cast<size_t>(c) * n * n, n,
-                           (s[0] + 1) / 2 * (n - 1), (s[1] + 1) / 2 * (n - 1));
+      out(q, c) = bilinear(rep.tensor.data.data() + static_cast<size_t>(c) * n * n, n, x[0], x[1]);
   }
   return out;
 }
@@ -330,10 +338,10 @@ Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& 
   for (Eigen::Index q = 0; q < points.rows(); ++q) {
     const Eigen::Vector3d p = points.row(q).transpose().normalized();
     const int f = grid.locate(p);
-    const Eigen::Vector2d uv = grid.patch_coordinates(f, p);
+    const Eigen::Vector2d x = grid_position(grid.patch_coordinates(f, p), l, P);
     for (int c = 0; c < C; ++c)
       out(q, c) = bilinear(rep.tensor.data.data() + (static_cast<size_t>(f) * C + c) * P * P, P,
-                           (uv[0] + l) / (2 * l) * (P - 1), (uv[1] + l) / (2 * l) * (P - 1));
+                           x[0], x[1]);
   }
   return out;
 }
