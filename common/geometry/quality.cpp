@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.h"
 #include "geometry/curvature.h"
 #include "geometry/triangle_tree.h"
 
@@ -106,6 +107,16 @@ double mean_edge_length(const Mesh& mesh) {
   double sum = 0;
   for (auto e : mesh.edges()) sum += mesh.calc_edge_length(e);
   return mesh.n_edges() ? sum / mesh.n_edges() : 0;
+}
+
+double compressed_face_share(const Eigen::VectorXd& domain_areas,
+                             const Eigen::VectorXd& surface_areas, double ratio) {
+  if (domain_areas.size() != surface_areas.size() || domain_areas.size() == 0)
+    throw InvalidInputError("compressed_face_share: area counts differ or are empty");
+  const Eigen::ArrayXd compression =
+      (domain_areas / domain_areas.mean()).array() / (surface_areas / surface_areas.mean()).array();
+  return static_cast<double>((compression < ratio).count()) /
+         static_cast<double>(domain_areas.size());
 }
 
 }  // namespace bonnet

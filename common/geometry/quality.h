@@ -48,6 +48,16 @@ struct SurfaceDistance {
 /// No alignment: both meshes are taken where they are.
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, double spacing);
 
+/// Share of faces compressed by a map: faces whose area relative to the mean on the domain
+/// is under `ratio` times their area relative to the mean on the surface (same face order).
+double compressed_face_share(const Eigen::VectorXd& domain_areas,
+                             const Eigen::VectorXd& surface_areas, double ratio = 0.01);
+
+/// Below this compressed_face_share a domain counts as limb-free: the paper's kind of shape
+/// (folded surfaces, teeth). Limbs' maps compress a few per cent of the faces or more
+/// (docs/design.md#spin-flow).
+constexpr double kLimbFreeBelow = 0.0075;
+
 /// Mean edge length.
 double mean_edge_length(const Mesh& mesh);
 

@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "core/version.h"
 #include "geometry/curvature.h"
+#include "geometry/quality.h"
 #include "raster/disk_grid.h"
 #include "raster/icosphere_grid.h"
 
@@ -21,18 +22,30 @@ namespace {
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using KDTree = nanoflann::KDTreeEigenMatrixAdaptor<Points>;
 
-// Inverse-distance-weighted values of `values` (at `samples`) at every query point.
+// Inverse-distance-weighted values of `values` (at `samples`) at every query point; with
+// `range`, also the least and the largest of the k values each one weighs (#queries x 2).
 Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
-                    const Eigen::MatrixXd& queries, int k, double power) {
+                    const Eigen::MatrixXd& queries, int k, double power,
+                    Eigen::MatrixXd* range = nullptr) {
   KDTree tree(3, std::cref(samples), 10);
   tree.index->buildIndex();
   k = std::min<int>(k, static_cast<int>(samples.rows()));
   Eigen::VectorXd out(queries.rows());
   std::vector<KDTree::IndexType> idx(k);
   std::vector<double> d2(k);
+  if (range) range->resize(queries.rows(), 2);
   for (Eigen::Index q = 0; q < queries.rows(); ++q) {
     const Eigen::Vector3d p = queries.row(q).transpose();
     tree.query(p.data(), k, idx.data(), d2.data());
+    if (range) {
+      double lo = values[idx[0]], hi = lo;
+      for (int i = 1; i < k; ++i) {
+        lo = std::min(lo, values[idx[i]]);
+        hi = std::max(hi, values[idx[i]]);
+      }
+      (*range)(q, 0) = lo;
+      (*range)(q, 1) = hi;
+    }
     double wsum = 0, vsum = 0;
     for (int i = 0; i < k; ++i) {
       if (d2[i] < 1e-30) {  // on a sample: take it
@@ -47,31 +60,6 @@ Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
     out[q] = vsum / wsum;
   }
   return out;
-}
-
-// log 𝔡 per vertex of the parameterization uv: 𝔡_v = (a_v / ā) / A_v with a_v and A_v the
-// barycentric vertex areas on the surface and on the domain (docs/design.md#representation).
-// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area (a folded
-// surface's has std log(A/Ā) 0.10) it still carries the surface's area element, which cvt
-// turns into the target areas the calibration imposes, and on a disk's rim it does not
-// double as 1/A_v does (a boundary vertex's A_v is half a cell, and so is its a_v).
-Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
-  Mesh domain = surface;
-  set_vertex_matrix(domain, uv);
-  Eigen::VectorXd log_density;
-  try {
-    log_density = log_vertex_density(domain);
-  } catch (const InvalidInputError& e) {
-    throw InvalidInputError(std::string("rasterize: the domain has a ") + e.what());
-  }
-  const Eigen::VectorXd a = vertex_areas(surface);
-  const double mean = a.mean();
-  for (Eigen::Index v = 0; v < a.size(); ++v) {
-    if (!(a[v] > 0))
-      throw InvalidInputError("rasterize: zero surface area at vertex " + std::to_string(v));
-    log_density[v] += std::log(a[v] / mean);
-  }
-  return log_density;
 }
 
 // Normalized (sphere) or plain (disk) face barycentres of a parameterization.
@@ -200,24 +188,42 @@ Eigen::VectorXd fit_disk(const DiskGrid& grid, const Points& centres, const Eige
   return fit_bilinear(n, samples, g0, mu);
 }
 
-// The grid values of h (per face, at `centres`) by o.h_fit.
-Eigen::VectorXd h_grid(const Points& centres, const Eigen::VectorXd& h, bool sphere,
-                       const Eigen::MatrixXd& grid_points, const RasterOptions& o) {
-  const bool fit = o.h_fit == RasterFit::kFit || (o.h_fit == RasterFit::kAuto && sphere);
+// Whether `mode` fits, given what auto does here.
+bool fits(RasterFit mode, bool auto_fits) {
+  return mode == RasterFit::kFit || (mode == RasterFit::kAuto && auto_fits);
+}
+
+// The grid values of a quantity sampled at `points` (face barycentres for h, vertices for
+// log 𝔡): IDW, or with `fit` fitted through the bilinear lookup. `clamp` keeps each fitted
+// value within the range of the samples its IDW weighs: log 𝔡 needs it, where exp turns an
+// overshoot into points (cow's fit without it asked cvt for 5e13).
+Eigen::VectorXd fitted_grid(const Points& points, const Eigen::VectorXd& values, bool sphere,
+                            const Eigen::MatrixXd& grid_points, bool fit, const RasterOptions& o,
+                            bool clamp = false) {
   if (fit && !(o.fit_regularization > 0))
     throw InvalidInputError("rasterize: fit-regularization must be positive");
-  const Eigen::VectorXd g0 = idw(centres, h, grid_points, o.knn, o.idw_power);
+  Eigen::MatrixXd range;
+  const Eigen::VectorXd g0 =
+      idw(points, values, grid_points, o.knn, o.idw_power, clamp ? &range : nullptr);
   if (!fit) return g0;
-  return sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), centres, h, g0,
-                             o.fit_regularization)
-                : fit_disk(DiskGrid::get(o.disk_size), centres, h, g0, o.fit_regularization);
+  Eigen::VectorXd g =
+      sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), points, values, g0,
+                          o.fit_regularization)
+             : fit_disk(DiskGrid::get(o.disk_size), points, values, g0, o.fit_regularization);
+  if (clamp) g = g.cwiseMax(range.col(0)).cwiseMin(range.col(1));
+  return g;
 }
 
 // The grid values of every channel at `grid_points`: curvature = h (from face barycentres)
 // and log 𝔡 (from vertices); coords = x, y, z of the surface (from vertices).
 std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::MatrixXd& uv,
                                             bool sphere, const Eigen::MatrixXd& grid_points,
-                                            const RasterOptions& o) {
+                                            const RasterOptions& o, Representation& rep) {
+  // The map's compression decides what density_fit auto does (and is worth a look).
+  Mesh domain = surface;
+  set_vertex_matrix(domain, uv);
+  rep.compressed_face_share = compressed_face_share(face_areas(domain), face_areas(surface));
+  rep.density_fitted = fits(o.density_fit, sphere && rep.compressed_face_share < kLimbFreeBelow);
   const Points vert_pts = uv;
   if (o.channels == RasterChannels::kCoords) {
     const Eigen::MatrixXd X = vertex_matrix(surface);
@@ -227,12 +233,32 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
     return g;
   }
   const Eigen::VectorXd h = mean_curvature_half_density(surface);
-  const Eigen::VectorXd grid_h =
-      h_grid(face_points(surface, uv, sphere), h, sphere, grid_points, o);
-  return {grid_h, idw(vert_pts, domain_log_density(surface, uv), grid_points, o.knn, o.idw_power)};
+  return {fitted_grid(face_points(surface, uv, sphere), h, sphere, grid_points,
+                      fits(o.h_fit, sphere), o),
+          fitted_grid(vert_pts, domain_log_density(surface, uv), sphere, grid_points,
+                      rep.density_fitted, o, true)};
 }
 
 }  // namespace
+
+Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
+  Mesh domain = surface;
+  set_vertex_matrix(domain, uv);
+  Eigen::VectorXd log_density;
+  try {
+    log_density = log_vertex_density(domain);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(std::string("rasterize: the domain has a ") + e.what());
+  }
+  const Eigen::VectorXd a = vertex_areas(surface);
+  const double mean = a.mean();
+  for (Eigen::Index v = 0; v < a.size(); ++v) {
+    if (!(a[v] > 0))
+      throw InvalidInputError("rasterize: zero surface area at vertex " + std::to_string(v));
+    log_density[v] += std::log(a[v] / mean);
+  }
+  return log_density;
+}
 
 std::vector<std::string> channel_names(RasterChannels channels) {
   if (channels == RasterChannels::kCoords) return {"x", "y", "z"};
@@ -259,7 +285,7 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
   rep.vertex_count = static_cast<int64_t>(surface.n_vertices());
   rep.surface_area = face_areas(surface).sum();
   rep.channels = channel_names(o.channels);
-  rep.tensor = assemble(channel_values(surface, D, false, grid.disk_points(), o), 1,
+  rep.tensor = assemble(channel_values(surface, D, false, grid.disk_points(), o, rep), 1,
                         static_cast<int64_t>(n) * n);
   rep.tensor.shape = {static_cast<int64_t>(rep.channels.size()), n, n};
   return rep;
@@ -309,7 +335,7 @@ Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
   rep.surface_area = face_areas(surface).sum();
   rep.channels = channel_names(o.channels);
   const int64_t F = grid.n_faces(), P = o.patch;
-  rep.tensor = assemble(channel_values(surface, S, true, grid.grid_points(), o), F, P * P);
+  rep.tensor = assemble(channel_values(surface, S, true, grid.grid_points(), o, rep), F, P * P);
   rep.tensor.shape = {F, static_cast<int64_t>(rep.channels.size()), P, P};
   return rep;
 }
@@ -322,8 +348,10 @@ Tensor rasterize_values(const Mesh& mesh, const Eigen::MatrixXd& S, const Eigen:
   const IcosphereGrid& grid = IcosphereGrid::get(o.level, o.patch);
   const Points vert_pts = S;
   const int64_t F = grid.n_faces(), P = o.patch;
-  Tensor t = assemble({h_grid(face_points(mesh, S, true), face_h, true, grid.grid_points(), o),
-                       idw(vert_pts, vertex_log_density, grid.grid_points(), o.knn, o.idw_power)},
+  Tensor t = assemble({fitted_grid(face_points(mesh, S, true), face_h, true, grid.grid_points(),
+                                   fits(o.h_fit, true), o),
+                       fitted_grid(vert_pts, vertex_log_density, true, grid.grid_points(),
+                                   fits(o.density_fit, false), o, true)},
                       F, P * P);
   t.shape = {F, 2, P, P};
   return t;

@@ -38,6 +38,14 @@ NLOHMANN_JSON_SERIALIZE_ENUM(RasterFit, {{RasterFit::kAuto, "auto"},
                                          {RasterFit::kIdw, "idw"},
                                          {RasterFit::kFit, "fit"}})
 
+/// log 𝔡 per vertex of the parameterization uv: 𝔡_v = (a_v / ā) / A_v with a_v and A_v the
+/// barycentric vertex areas on the surface and on the domain (docs/design.md#representation).
+/// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area (a folded
+/// surface's has std log(A/Ā) 0.10) it still carries the surface's area element, which cvt
+/// turns into the target areas the calibration imposes, and on a disk's rim it does not
+/// double as 1/A_v does (a boundary vertex's A_v is half a cell, and so is its a_v).
+Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv);
+
 /// The channel names written to the `channels` attribute.
 std::vector<std::string> channel_names(RasterChannels channels);
 
@@ -56,6 +64,12 @@ struct RasterOptions {
   // (cow CD-L1 3.2 -> 1.5 %), idw on the disk, where two of four got worse
   // (docs/design.md#representation).
   RasterFit h_fit = RasterFit::kAuto;
+  // The same for log 𝔡 (per vertex, at the vertices; fitted values are kept within the range
+  // of the vertices IDW weighs). auto = fit on a limb-free sphere (kLimbFreeBelow), where the
+  // folded round trips' Hausdorff went 2.2 / 3.5 / 3.1 -> 2.0 / 2.3 / 2.4 %; idw on limbed
+  // spheres and on disks, where it went both ways (cow CD-L1 1.5 -> 2.1 %, mannequin-devil
+  // 1.09 -> 1.65 %, hand and lion-head better; docs/design.md#representation).
+  RasterFit density_fit = RasterFit::kAuto;
   double fit_regularization = 0.3;
 };
 
@@ -70,6 +84,9 @@ void for_each_option(RasterOptions& o, F&& f) {
   f("h-fit", o.h_fit,
     "auto (fit on the sphere, idw on the disk) | idw (h from the nearest faces at each grid "
     "point) | fit (least squares through the bilinear lookup at the face barycentres)");
+  f("density-fit", o.density_fit,
+    "the same choice for log density (per vertex, at the vertices); auto = fit on a limb-free "
+    "sphere (under 0.75 % of the faces compressed 100-fold), idw otherwise");
   f("fit-regularization", o.fit_regularization,
     "fit: weight pulling each grid value toward its IDW value (per grid point, against 1 per "
     "face)");
@@ -85,7 +102,9 @@ struct Representation {
   int64_t vertex_count = 0;                                  ///< of the remeshed surface
   double surface_area = 0;                                   ///< of the remeshed surface
   std::vector<std::string> channels = {"h", "log_density"};  ///< or x, y, z
-  Tensor tensor;  ///< sphere [F, C, P, P]; disk [C, n, n] (C = channels.size())
+  Tensor tensor;                     ///< sphere [F, C, P, P]; disk [C, n, n] (C = channels.size())
+  double compressed_face_share = 0;  ///< of the map (compressed_face_share), when rasterized
+  bool density_fitted = false;       ///< log 𝔡 fitted (density_fit), when rasterized
   nlohmann::json provenance = nlohmann::json::object();  ///< tool version, params, inputs
 };
 
@@ -96,7 +115,8 @@ Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
                                 const RasterOptions& options);
 
 /// The same from given sample values: h per face (at the normalized face barycentres of S)
-/// and log 𝔡 per vertex of S. Used by rasterize_sphere and to re-rasterize looked-up values.
+/// and log 𝔡 per vertex of S, to re-rasterize looked-up values. Without a surface to tell
+/// limbs from folds, density_fit auto takes IDW here.
 Tensor rasterize_values(const Mesh& connectivity, const Eigen::MatrixXd& S,
                         const Eigen::VectorXd& face_h, const Eigen::VectorXd& vertex_log_density,
                         const RasterOptions& options);

@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "geometry/curvature.h"
 #include "geometry/laplacian.h"
+#include "geometry/quality.h"
 #include "geometry/quaternion.h"
 #include "linalg/cholesky.h"
 #include "linalg/eigen.h"
@@ -462,14 +463,13 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // operator smooths the limbs away (docs/notes.md).
   const bool has_target_areas =
       o.target_face_areas.size() == F && o.target_face_areas.minCoeff() > 0;
-  Eigen::VectorXd compression = domain_share;
-  if (has_target_areas)
-    compression = compression.cwiseQuotient(o.target_face_areas / o.target_face_areas.mean());
   StepTarget target{target_h, topology(domain).boundary_loops == 0, {}, smoothing};
   if (!target.closed && has_target_areas && o.density_weight > 0 && o.op == SpinOperator::kFace)
     target.areas = o.target_face_areas;
-  const bool limb_free = static_cast<double>((compression.array() < 0.01).count()) <
-                         o.limb_free_below * static_cast<double>(F);
+  const bool limb_free =
+      compressed_face_share(domain_areas,
+                            has_target_areas ? o.target_face_areas : Eigen::VectorXd::Ones(F)) <
+      o.limb_free_below;
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {

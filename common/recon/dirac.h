@@ -37,6 +37,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "geometry/quality.h"
 #include "linalg/cholesky.h"
 #include "linalg/eigen.h"
 #include "linalg/quaternion_matrix.h"
@@ -63,7 +64,7 @@ struct DiracOptions {
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
-  double limb_free_below = 0.0075;
+  double limb_free_below = kLimbFreeBelow;
   Eigensolver eigensolver = Eigensolver::kInverseIteration;
   int max_inverse_iterations = 50;
   double eigen_tolerance = 1e-10;  ///< relative eigen-residual that ends the inverse iteration

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
         {"patch_half_width", rep.half_width},
         {"h_min", *std::min_element(rep.tensor.data.begin(), rep.tensor.data.end())},
         {"vertex_count", rep.vertex_count},
-        {"surface_area", rep.surface_area}};
+        {"surface_area", rep.surface_area},
+        {"compressed_face_share", rep.compressed_face_share},
+        {"density_grid", rep.density_fitted ? "fit" : "idw"}};
   });
 }

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "../helpers.h"
+#include "core/errors.h"
 #include "geometry/quality.h"
 #include "geometry/triangle_tree.h"
 #include "mesh/primitives.h"
@@ -34,4 +35,17 @@ TEST_CASE("surface distance: concentric spheres are their radius difference apar
   // Flat faces sit inside the sphere by at most the sagitta; the distance is ~0.1.
   CHECK(d.hausdorff() == Approx(0.1).margin(0.005));
   CHECK(d.a_to_b_mean == Approx(0.1).margin(0.005));
+}
+
+TEST_CASE("compressed face share: faces whose domain share is under 1 % of their surface share",
+          "[geometry]") {
+  // Relative to the means: ten faces of equal surface area, one of them 1000x smaller on the
+  // domain (1e-3 / mean 0.8021), one 50x (0.02 / 0.8021 = 2.5 % of its surface share).
+  Eigen::VectorXd surface = Eigen::VectorXd::Ones(10), domain = Eigen::VectorXd::Ones(10);
+  domain[3] = 1e-3;
+  domain[7] = 0.02;
+  CHECK(compressed_face_share(domain, surface) == Approx(0.1));
+  CHECK(compressed_face_share(domain, surface, 0.05) == Approx(0.2));
+  CHECK(compressed_face_share(surface, surface) == 0);
+  CHECK_THROWS_AS(compressed_face_share(domain, Eigen::VectorXd::Ones(9)), InvalidInputError);
 }

@@ -182,6 +182,38 @@ TEST_CASE("rasterize: the h fit reads h back at the faces closer than IDW", "[ra
                   InvalidInputError);
 }
 
+TEST_CASE("rasterize: the log-density fit on limb-free spheres reads 𝔡 back closer than IDW",
+          "[raster][real]") {
+  // auto fits log 𝔡 where under kLimbFreeBelow of the faces are compressed 100-fold (blobby:
+  // none) and keeps IDW on limbs (hand 1.5 %, cow 24 %); the fit stays within the range of
+  // the vertex values, which exp would otherwise turn into a surplus of points.
+  const Shape& b = prepared("blobby");
+  const Eigen::VectorXd logd = domain_log_density(b.surface, b.aligned);
+  auto error = [&](RasterFit fit, bool* fitted) {
+    RasterOptions o;
+    o.density_fit = fit;
+    const Representation rep = rasterize_sphere(b.surface, b.aligned, o);
+    *fitted = rep.density_fitted;
+    const Eigen::VectorXd back = lookup_sphere(rep, b.aligned).col(1);
+    CHECK(back.minCoeff() >= logd.minCoeff() - 1e-6);
+    CHECK(back.maxCoeff() <= logd.maxCoeff() + 1e-6);
+    return (back - logd).squaredNorm() / static_cast<double>(logd.size());
+  };
+  bool fitted_auto = false, fitted_idw = true;
+  const double fit = error(RasterFit::kAuto, &fitted_auto);
+  const double idw = error(RasterFit::kIdw, &fitted_idw);
+  WARN("blobby: mean squared log-density lookup error: idw " << idw << ", fit " << fit);
+  CHECK(fitted_auto);
+  CHECK_FALSE(fitted_idw);
+  CHECK(fit <= 0.5 * idw);  // measured: 5.4e-5 -> 9.2e-6
+  for (const char* name : {"hand", "cow"}) {
+    INFO(name);
+    const Representation rep = rasterize_sphere(prepared(name).surface, prepared(name).aligned, {});
+    CHECK(rep.compressed_face_share >= kLimbFreeBelow);
+    CHECK_FALSE(rep.density_fitted);
+  }
+}
+
 TEST_CASE("rasterize: landmark-aligned tensors do not see rigid motion or scale",
           "[raster][real]") {
   const Shape& s = prepared("hand");

@@ -3,9 +3,9 @@
 # displaced by band-limited noise of degrees 10..24, 10k vertices): reconstruction directly
 # from the aligned parameterization with the original h (asserted: r.W/W <= 0.01, CD-L1 <=
 # 0.25 % after calibration), and the full round trip through the L = 2, P = 32 tensor
-# (asserted: CD-L1 <= 0.75 %, the target, and Hausdorff <= 5 %, its measured level:
-# 2.5-4.0 %, so the 3 % is missed on two of three; docs/results.md). Each member goes
-# through reconstruct_one.sh. Prints a table. --direct-only skips the round trip.
+# (asserted: the CD-L1 <= 0.75 % and Hausdorff <= 3 %; measured 0.33-0.43 % and
+# 1.96-2.40 %, docs/results.md#the-density-fit). Each member goes through reconstruct_one.sh.
+# Prints a table. --direct-only skips the round trip.
 # usage: test_folded.sh BIN_DIR [MEMBERS] [--direct-only]
 set -u
 BIN=$1 N=${2:-3} ONLY=${3:-}
@@ -32,7 +32,7 @@ print("%-11s %7.0f %9.4f %9.3f %9.1f | %s" % (r["shape"], r["willmore_target"],
       r["relative_willmore"], 100 * r["chamfer_l1"], r["seconds"], trip))
 ok = r["relative_willmore"] <= 0.01 and r["chamfer_l1"] <= 0.0025
 if "trip_chamfer_l1" in r:
-    ok = ok and r["trip_chamfer_l1"] <= 0.0075 and r["trip_hausdorff"] <= 0.05
+    ok = ok and r["trip_chamfer_l1"] <= 0.0075 and r["trip_hausdorff"] <= 0.03
 sys.exit(0 if ok else 1)
 PY
 done
