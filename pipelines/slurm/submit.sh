@@ -39,13 +39,16 @@ mk stamps
 mkdir -p "$work/logs/slurm"
 list=$work/logs/slurm/shapes.$$.txt
 : >"$list"
+# A shape is stale when make would run any of its stages (STALE_CHECK=1 says which without
+# running them; not make -q, which an input touched without a change fools) or cannot tell.
 for shape in $(mk print-SHAPES); do
-  stale=0
+  targets=()
   for s in "${stages[@]}"; do
     target=$work/${s#*:}
-    mk -q "${target//%/$shape}" 2>/dev/null || { stale=1; break; }
+    targets+=("${target//%/$shape}")
   done
-  [ $stale -eq 1 ] && echo "$shape" >>"$list"
+  out=$(mk STALE_CHECK=1 "${targets[@]}" 2>&1) && ! grep -q '^stale: ' <<<"$out" ||
+    echo "$shape" >>"$list"
 done
 n=$(wc -l <"$list")
 if [ "$n" -eq 0 ] && [ "$train" -eq 0 ]; then

@@ -2,7 +2,8 @@
 # The DAG through a real one-node Slurm on localhost (pipelines/slurm/local-cluster.sh):
 # pipelines/slurm/submit.sh runs the round trip on three shapes plus one that must fail
 # (elephant, genus 3: conformal-map exits 3); the three finish, only the failing shape's chain
-# stops, its later tasks are cancelled, a resubmission finds only that shape stale.
+# stops, its later tasks are cancelled, a resubmission finds only that shape stale, and
+# touching inputs without changing them makes nothing stale.
 # usage: test_slurm.sh REPO BIN_DIR MESH_DIR
 set -u
 ROOT=$1
@@ -55,6 +56,11 @@ wait_idle 300 || bad "second round did not finish"
 rm "$T/raw/elephant.off"
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit3.out" 2>&1
 grep -q "everything is up to date" "$T/submit3.out" && ok || bad "third submit: $(cat "$T/submit3.out")"
+# Touched without a change, inputs and parameters leave it so (make -q called every shape
+# stale here while make had nothing to do).
+touch "$T"/raw/*.off "$T"/params/*.json
+bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit3b.out" 2>&1
+grep -q "everything is up to date" "$T/submit3b.out" && ok || bad "after touch: $(cat "$T/submit3b.out")"
 # With --train, the model (on the two sphere shapes) and the generated meshes follow as jobs.
 bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit4.out" 2>&1
 grep -q "train: job .* (afterok: none)" "$T/submit4.out" && ok || bad "fourth submit: $(cat "$T/submit4.out")"
