@@ -223,7 +223,8 @@ std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::Ma
   Mesh domain = surface;
   set_vertex_matrix(domain, uv);
   rep.compressed_face_share = compressed_face_share(face_areas(domain), face_areas(surface));
-  rep.density_fitted = fits(o.density_fit, sphere && rep.compressed_face_share < kLimbFreeBelow);
+  rep.density_fitted = o.channels == RasterChannels::kCurvature &&
+                       fits(o.density_fit, sphere && rep.compressed_face_share < kLimbFreeBelow);
   const Points vert_pts = uv;
   if (o.channels == RasterChannels::kCoords) {
     const Eigen::MatrixXd X = vertex_matrix(surface);

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
         {"vertex_count", rep.vertex_count},
         {"surface_area", rep.surface_area},
         {"compressed_face_share", rep.compressed_face_share},
-        {"density_grid", rep.density_fitted ? "fit" : "idw"}};
+        {"density_grid", is_coords(rep)       ? "none"
+                         : rep.density_fitted ? "fit"
+                                              : "idw"}};
   });
 }

@@ -15,6 +15,17 @@ done
 h5ls "$T/hand.h5/representation" | grep -q "{320, 2, 32, 32}" && ok || bad "sphere shape"
 h5ls "$T/mushroom.h5/representation" | grep -q "{2, 256, 256}" && ok || bad "disk shape"
 h5dump -A "$T/hand.h5" | grep -q 'patch_half_width' && ok || bad "attributes"
+# The manifest says how log density reached the grid: hand's map compresses limbs (IDW), the
+# disk keeps IDW, a forced fit and the coordinate channels say so.
+"$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/handf.h5" --density-fit fit --quiet
+"$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/handc.h5" --channels coords --quiet
+python3 - "$T" <<'PY' && ok || bad "manifest: compressed_face_share / density_grid"
+import json, sys
+q = lambda n: json.load(open(sys.argv[1] + "/" + n + ".h5.manifest.json"))["quality"]
+assert q("hand")["density_grid"] == "idw" and q("hand")["compressed_face_share"] >= 0.0075, q("hand")
+assert q("mushroom")["density_grid"] == "idw", q("mushroom")
+assert q("handf")["density_grid"] == "fit" and q("handc")["density_grid"] == "none"
+PY
 "$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand2.h5" --quiet
 cmp -s "$T/hand.h5" "$T/hand2.h5" && ok || bad "not byte-identical"
 "$BIN/bonnet-rasterize-to-icosphere" "$T/hand.ply" "$T/hand.a.ply" -o "$T/hand8.h5" --level 1 --patch 16 --quiet
