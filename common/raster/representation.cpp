@@ -204,7 +204,7 @@ Eigen::VectorXd fitted_grid(const Points& points, const Eigen::VectorXd& values,
     throw InvalidInputError("rasterize: fit-regularization must be positive");
   Eigen::MatrixXd range;
   const Eigen::VectorXd g0 =
-      idw(points, values, grid_points, o.knn, o.idw_power, clamp ? &range : nullptr);
+      idw(points, values, grid_points, o.knn, o.idw_power, fit && clamp ? &range : nullptr);
   if (!fit) return g0;
   Eigen::VectorXd g =
       sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), points, values, g0,
