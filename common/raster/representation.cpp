@@ -24,12 +24,10 @@ using KDTree = nanoflann::KDTreeEigenMatrixAdaptor<Points>;
 
 // Inverse-distance-weighted values of `values` (at `samples`) at every query point; with
 // `range`, also the least and the largest of the k values each one weighs (#queries x 2).
-Eigen::VectorXd idw(const Points& samples, const Eigen::VectorXd& values,
+Eigen::VectorXd idw(const KDTree& tree, const Eigen::VectorXd& values,
                     const Eigen::MatrixXd& queries, int k, double power,
                     Eigen::MatrixXd* range = nullptr) {
-  KDTree tree(3, std::cref(samples), 10);
-  tree.index->buildIndex();
-  k = std::min<int>(k, static_cast<int>(samples.rows()));
+  k = std::min<int>(k, static_cast<int>(values.size()));
   Eigen::VectorXd out(queries.rows());
   std::vector<KDTree::IndexType> idx(k);
   std::vector<double> d2(k);
@@ -145,12 +143,10 @@ Eigen::VectorXd fit_bilinear(int P, const std::vector<Eigen::Vector3d>& samples,
 // fit_bilinear of h (per face, at the face barycentres) on every patch of the icosphere grid,
 // starting from the IDW grid values g0 (F·P·P). A patch takes every barycentre that projects
 // into its square, its neighbours' included, so that patches agree across the seams.
-Eigen::VectorXd fit_sphere(const IcosphereGrid& grid, const Points& centres,
+Eigen::VectorXd fit_sphere(const IcosphereGrid& grid, const Points& centres, const KDTree& tree,
                            const Eigen::VectorXd& h, const Eigen::VectorXd& g0, double mu) {
   const int P = grid.patch();
   const double l = grid.half_width();
-  KDTree tree(3, std::cref(centres), 10);
-  tree.index->buildIndex();
   // Within the square the gnomonic radius is at most √2·l, and the chord is shorter still.
   const double r2 = 2 * l * l * 1.01;
   Eigen::VectorXd g(g0.size());
@@ -202,49 +198,23 @@ Eigen::VectorXd fitted_grid(const Points& points, const Eigen::VectorXd& values,
                             bool clamp = false) {
   if (fit && !(o.fit_regularization > 0))
     throw InvalidInputError("rasterize: fit-regularization must be positive");
+  KDTree tree(3, std::cref(points), 10);  // one index for the IDW and the fit
+  tree.index->buildIndex();
   Eigen::MatrixXd range;
   const Eigen::VectorXd g0 =
-      idw(points, values, grid_points, o.knn, o.idw_power, fit && clamp ? &range : nullptr);
+      idw(tree, values, grid_points, o.knn, o.idw_power, fit && clamp ? &range : nullptr);
   if (!fit) return g0;
   Eigen::VectorXd g =
-      sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), points, values, g0,
+      sphere ? fit_sphere(IcosphereGrid::get(o.level, o.patch), points, tree, values, g0,
                           o.fit_regularization)
              : fit_disk(DiskGrid::get(o.disk_size), points, values, g0, o.fit_regularization);
   if (clamp) g = g.cwiseMax(range.col(0)).cwiseMin(range.col(1));
   return g;
 }
 
-// The grid values of every channel at `grid_points`: curvature = h (from face barycentres)
-// and log 𝔡 (from vertices); coords = x, y, z of the surface (from vertices).
-std::vector<Eigen::VectorXd> channel_values(const Mesh& surface, const Eigen::MatrixXd& uv,
-                                            bool sphere, const Eigen::MatrixXd& grid_points,
-                                            const RasterOptions& o, Representation& rep) {
-  // The map's compression decides what density_fit auto does (and is worth a look).
-  Mesh domain = surface;
-  set_vertex_matrix(domain, uv);
-  rep.compressed_face_share = compressed_face_share(face_areas(domain), face_areas(surface));
-  rep.density_fitted = o.channels == RasterChannels::kCurvature &&
-                       fits(o.density_fit, sphere && rep.compressed_face_share < kLimbFreeBelow);
-  const Points vert_pts = uv;
-  if (o.channels == RasterChannels::kCoords) {
-    const Eigen::MatrixXd X = vertex_matrix(surface);
-    std::vector<Eigen::VectorXd> g;
-    for (int c = 0; c < 3; ++c)
-      g.push_back(idw(vert_pts, X.col(c), grid_points, o.knn, o.idw_power));
-    return g;
-  }
-  const Eigen::VectorXd h = mean_curvature_half_density(surface);
-  return {fitted_grid(face_points(surface, uv, sphere), h, sphere, grid_points,
-                      fits(o.h_fit, sphere), o),
-          fitted_grid(vert_pts, domain_log_density(surface, uv), sphere, grid_points,
-                      rep.density_fitted, o, true)};
-}
-
-}  // namespace
-
-Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
-  Mesh domain = surface;
-  set_vertex_matrix(domain, uv);
+// log 𝔡 per vertex (domain_log_density) from the surface and the same mesh placed at its
+// parameterization.
+Eigen::VectorXd log_density_on(const Mesh& surface, const Mesh& domain) {
   Eigen::VectorXd log_density;
   try {
     log_density = log_vertex_density(domain);
@@ -259,6 +229,59 @@ Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& u
     log_density[v] += std::log(a[v] / mean);
   }
   return log_density;
+}
+
+Mesh placed_at(const Mesh& surface, const Eigen::MatrixXd& uv) {
+  Mesh domain = surface;
+  set_vertex_matrix(domain, uv);
+  return domain;
+}
+
+// Every channel's grid values, and what the map's compression decided.
+struct Channels {
+  std::vector<Eigen::VectorXd> values;  ///< one vector per channel, at the grid points
+  double compressed_face_share = 0;
+  bool density_fitted = false;
+};
+
+// The grid values of every channel at `grid_points`: curvature = h (from face barycentres)
+// and log 𝔡 (from vertices); coords = x, y, z of the surface (from vertices).
+Channels channel_values(const Mesh& surface, const Eigen::MatrixXd& uv, bool sphere,
+                        const Eigen::MatrixXd& grid_points, const RasterOptions& o) {
+  // The map's compression decides what density_fit auto does (and is worth a look).
+  const Mesh domain = placed_at(surface, uv);
+  Channels out;
+  out.compressed_face_share = compressed_face_share(face_areas(domain), face_areas(surface));
+  out.density_fitted = o.channels == RasterChannels::kCurvature &&
+                       fits(o.density_fit, sphere && out.compressed_face_share < kLimbFreeBelow);
+  const Points vert_pts = uv;
+  if (o.channels == RasterChannels::kCoords) {
+    const Eigen::MatrixXd X = vertex_matrix(surface);
+    KDTree tree(3, std::cref(vert_pts), 10);
+    tree.index->buildIndex();
+    for (int c = 0; c < 3; ++c)
+      out.values.push_back(idw(tree, X.col(c), grid_points, o.knn, o.idw_power));
+    return out;
+  }
+  const Eigen::VectorXd h = mean_curvature_half_density(surface);
+  out.values = {fitted_grid(face_points(surface, uv, sphere), h, sphere, grid_points,
+                            fits(o.h_fit, sphere), o),
+                fitted_grid(vert_pts, log_density_on(surface, domain), sphere, grid_points,
+                            out.density_fitted, o, true)};
+  return out;
+}
+
+// Fills a Representation's tensor data and what channel_values decided.
+void store(Channels&& c, int64_t F, int64_t PP, Representation& rep) {
+  rep.tensor = assemble(c.values, F, PP);
+  rep.compressed_face_share = c.compressed_face_share;
+  rep.density_fitted = c.density_fitted;
+}
+
+}  // namespace
+
+Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv) {
+  return log_density_on(surface, placed_at(surface, uv));
 }
 
 std::vector<std::string> channel_names(RasterChannels channels) {
@@ -286,8 +309,8 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
   rep.vertex_count = static_cast<int64_t>(surface.n_vertices());
   rep.surface_area = face_areas(surface).sum();
   rep.channels = channel_names(o.channels);
-  rep.tensor = assemble(channel_values(surface, D, false, grid.disk_points(), o, rep), 1,
-                        static_cast<int64_t>(n) * n);
+  store(channel_values(surface, D, false, grid.disk_points(), o), 1, static_cast<int64_t>(n) * n,
+        rep);
   rep.tensor.shape = {static_cast<int64_t>(rep.channels.size()), n, n};
   return rep;
 }
@@ -336,7 +359,7 @@ Representation rasterize_sphere(const Mesh& surface, const Eigen::MatrixXd& S,
   rep.surface_area = face_areas(surface).sum();
   rep.channels = channel_names(o.channels);
   const int64_t F = grid.n_faces(), P = o.patch;
-  rep.tensor = assemble(channel_values(surface, S, true, grid.grid_points(), o, rep), F, P * P);
+  store(channel_values(surface, S, true, grid.grid_points(), o), F, P * P, rep);
   rep.tensor.shape = {F, static_cast<int64_t>(rep.channels.size()), P, P};
   return rep;
 }
