@@ -558,47 +558,22 @@ Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOption
   return S;
 }
 
-Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, ConformalSolveReport* report) {
-  if (detect_domain(mesh, "") != Domain::kDisk)
-    throw TopologyError(
-        "mean_value_disk_map: mesh is not a genus-0 surface with one boundary loop");
-  const int n = static_cast<int>(mesh.n_vertices());
-  const std::vector<int> loop = boundary_loop(mesh);
-  const int nb = static_cast<int>(loop.size());
-  // The boundary on the unit circle by arc length (convex, so the embedding is a bijection).
-  std::vector<double> arc(nb + 1, 0.0);
-  for (int i = 0; i < nb; ++i)
-    arc[i + 1] =
-        arc[i] +
-        (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
-  std::vector<char> fixed(n, 0);
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 2);
-  for (int i = 0; i < nb; ++i) {
-    const double theta = 2 * M_PI * arc[i] / arc[nb];
-    P.row(loop[i]) << std::cos(theta), std::sin(theta);
-    fixed[loop[i]] = 1;
-  }
-  const double res = mean_value_embedding(mesh, fixed, P, "disk map (mean value)");
-  orient_plane(mesh, P);
-  Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
-  uv.leftCols(2) = P;
-  const int untangled = untangle_flips(mesh, uv, Domain::kDisk, "disk map (mean value)");
-  if (report) {
-    report->max_residual = res;
-    report->untangled_vertices = untangled;
-  }
-  return uv;
-}
+namespace {
 
-Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options,
-                                   ConformalSolveReport* report) {
-  if (detect_domain(mesh, "") != Domain::kDisk)
-    throw TopologyError("disk_conformal_map: mesh is not a genus-0 surface with one boundary loop");
-  const int n = static_cast<int>(mesh.n_vertices());
-  const SpMat L = cotan_laplacian(mesh);
-  const std::vector<int> loop = boundary_loop(mesh);
-  const int nb = static_cast<int>(loop.size());
+// Boundary-first flattening's boundary (Sawhney & Crane 2017): the loop's vertices on the unit
+// circle, counter-clockwise, spaced by the conformally scaled boundary lengths that make the
+// flattened boundary a circle; the other rows of X stay zero. L is the cotan Laplacian. No
+// boundary edge gets less than `min_share` of its share by arc length.
+struct CircleBoundary {
+  Eigen::MatrixXd X;  ///< #V x 2
+  int iterations = 0;
+  double change = 0, max_residual = 0;
+};
 
+CircleBoundary bff_circle_boundary(const Mesh& mesh, const SpMat& L, const std::vector<int>& loop,
+                                   const DiskMapOptions& options, double min_share = 0) {
+  const int n = static_cast<int>(mesh.n_vertices());
+  const int nb = static_cast<int>(loop.size());
   // Angle defects: Ω = 2π − Σθ inside, k = π − Σθ on the boundary (geodesic curvature).
   const Eigen::VectorXd angle = opposite_angles(mesh);
   Eigen::VectorXd defect = Eigen::VectorXd::Constant(n, 2 * M_PI);
@@ -662,7 +637,13 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
   }
 
   // Boundary on the unit circle by conformal arc length, counter-clockwise.
-  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, 2);
+  CircleBoundary out;
+  out.iterations = it;
+  out.change = change;
+  out.max_residual = max_res;
+  Eigen::MatrixXd& X = out.X;
+  X = Eigen::MatrixXd::Zero(n, 2);
+  new_len = new_len.cwiseMax(min_share * len);
   const double total = new_len.sum();
   double s = 0;
   for (int i = 0; i < nb; ++i) {
@@ -670,16 +651,87 @@ Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& optio
     X.row(loop[i]) << std::cos(phi), std::sin(phi);
     s += new_len[i];
   }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& options,
+                                    ConformalSolveReport* report) {
+  if (detect_domain(mesh, "") != Domain::kDisk)
+    throw TopologyError(
+        "mean_value_disk_map: mesh is not a genus-0 surface with one boundary loop");
+  const int n = static_cast<int>(mesh.n_vertices());
+  const std::vector<int> loop = boundary_loop(mesh);
+  const SpMat L = cotan_laplacian(mesh);
+  std::vector<char> fixed(n, 0), free(n, 1);
+  for (int v : loop) fixed[v] = 1, free[v] = 0;
+  // The boundary where boundary-first flattening puts it, the conformal boundary
+  // correspondence, but with no edge below `floor` of its share by arc length: at a sharp
+  // corner that correspondence packs boundary vertices 1e-10 apart, and rounding then folds
+  // even a mean value map (CGAL's poly2x^2+y^2 at 5k). Floor 1 is the arc length itself. On
+  // the circle (convex) the mean value embedding is a bijection; it is then moved toward the
+  // harmonic extension of the same boundary as far as no face flips (a flip-free map with the
+  // boundary fixed on a convex curve is a bijection too).
+  Eigen::MatrixXd uv;
+  int untangled = -1;
+  for (double floor : {0.0, 0.01, 0.1, 1.0}) {
+    const CircleBoundary b = bff_circle_boundary(mesh, L, loop, options, floor);
+    if (!b.X.allFinite()) continue;
+    Eigen::MatrixXd P = b.X, H = b.X;
+    double res = mean_value_embedding(mesh, fixed, P, "disk map (mean value)");
+    res = std::max(res, harmonic_extension(L, free, H, "disk map (harmonic extension)"));
+    // Both enclose the same boundary polygon, so both are mirrored or neither.
+    orient_plane(mesh, P);
+    orient_plane(mesh, H);
+    uv = Eigen::MatrixXd::Zero(n, 3);
+    uv.leftCols(2) = P;
+    double share = 0;
+    for (double s : {1.0, 0.5, 0.25, 0.125}) {
+      Eigen::MatrixXd T = uv;
+      T.leftCols(2) += s * (H - P);
+      if (T.allFinite() && count_flips(mesh, T, Domain::kDisk) == 0) {
+        uv = std::move(T);
+        share = s;
+        break;
+      }
+    }
+    if (count_flips(mesh, uv, Domain::kDisk) > 0 && floor < 1.0) continue;
+    untangled = untangle_flips(mesh, uv, Domain::kDisk, "disk map (mean value)");
+    if (report) {
+      report->max_residual = std::max(res, b.max_residual);
+      report->iterations = b.iterations;
+      report->fixed_point_change = b.change;
+      report->untangled_vertices = untangled;
+      report->harmonic_share = share;
+      report->boundary_floor = floor;
+    }
+    break;
+  }
+  if (untangled < 0) throw SolverError("disk map (mean value): non-finite boundary");
+  return uv;
+}
+
+Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options,
+                                   ConformalSolveReport* report) {
+  if (detect_domain(mesh, "") != Domain::kDisk)
+    throw TopologyError("disk_conformal_map: mesh is not a genus-0 surface with one boundary loop");
+  const int n = static_cast<int>(mesh.n_vertices());
+  const SpMat L = cotan_laplacian(mesh);
+  const std::vector<int> loop = boundary_loop(mesh);
+  CircleBoundary b = bff_circle_boundary(mesh, L, loop, options);
+  Eigen::MatrixXd& X = b.X;
   std::vector<char> free(n, 1);
   for (int v : loop) free[v] = 0;
-  max_res = std::max(max_res, harmonic_extension(L, free, X, "disk map (harmonic extension)"));
+  double max_res =
+      std::max(b.max_residual, harmonic_extension(L, free, X, "disk map (harmonic extension)"));
   Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
   uv.leftCols(2) = X;
   const int untangled = finish_embedding(mesh, uv, Domain::kDisk, "disk map");
   if (report) {
     report->untangled_vertices = untangled;
-    report->iterations = it;
-    report->fixed_point_change = change;
+    report->iterations = b.iterations;
+    report->fixed_point_change = b.change;
     report->max_residual = max_res;
   }
   return uv;

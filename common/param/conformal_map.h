@@ -52,6 +52,9 @@ struct ConformalSolveReport {
   double max_residual = 0;        ///< max relative residual of the linear solves
   int untangled_vertices = 0;     ///< vertices re-placed by untangle()
   int relaxation_sweeps = 0;      ///< mean value fallback: flip-free relaxation sweeps run
+  double harmonic_share = 0;      ///< disk mean value fallback: how far toward the harmonic map
+  double boundary_floor = 0;      ///< disk mean value fallback: least boundary share kept (1 = arc
+                                  ///< length)
 };
 
 /// #V x 3 positions on the unit sphere, same vertex order. Throws TopologyError if the mesh is
@@ -67,9 +70,14 @@ Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions
 Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOptions& options = {},
                                          ConformalSolveReport* report = nullptr);
 
-/// The disk's fallback: Floater's mean value embedding with the boundary on the unit circle by
-/// arc length; a bijection, less conformal than boundary-first flattening.
-Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, ConformalSolveReport* report = nullptr);
+/// The disk's fallback: Floater's mean value embedding with the boundary on the unit circle where
+/// boundary-first flattening puts it (no boundary edge below report->boundary_floor of its
+/// share by arc length: 0, 0.01, 0.1 or 1, the least that maps without flips), then moved
+/// toward the harmonic extension of the same boundary (all the way, 1/2, 1/4 or 1/8:
+/// report->harmonic_share) as far as no face flips. A bijection, less conformal than
+/// boundary-first flattening where that does not fold.
+Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& options = {},
+                                    ConformalSolveReport* report = nullptr);
 
 /// #V x 3 positions in the unit disk (z = 0), boundary on the unit circle.
 Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options = {},

@@ -96,7 +96,7 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& o,
       else if (p.domain == Domain::kSphere)
         p.uv = mean_value_spherical_map(mesh, o.sphere, &p.solve);
       else
-        p.uv = mean_value_disk_map(mesh, &p.solve);
+        p.uv = mean_value_disk_map(mesh, o.disk, &p.solve);
       break;
     } catch (const SolverError& e) {
       if (k + 1 == chain.size()) throw;

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     run.manifest.quality["method"] = p.method;
     if (!p.fallback_reason.empty()) {
       run.manifest.quality["fallback_reason"] = p.fallback_reason;
-      Log::info("flash failed (" + p.fallback_reason + "); used cmcf");
+      Log::info("fell back to " + p.method + " (" + p.fallback_reason + ")");
     }
     run.manifest.quality["solver"] = {{"puncture_face", p.solve.puncture_face},
                                       {"iterations", p.solve.iterations},
@@ -36,5 +36,9 @@ int main(int argc, char** argv) {
                                       {"max_residual", p.solve.max_residual},
                                       {"untangled_vertices", p.solve.untangled_vertices},
                                       {"relaxation_sweeps", p.solve.relaxation_sweeps}};
+    if (p.domain == Domain::kDisk && p.method == "mean-value") {
+      run.manifest.quality["solver"]["harmonic_share"] = p.solve.harmonic_share;
+      run.manifest.quality["solver"]["boundary_floor"] = p.solve.boundary_floor;
+    }
   });
 }

@@ -124,13 +124,28 @@ TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean val
     strict.fallback = "cmcf";
     CHECK_THROWS_AS(parameterize(m, strict, name), SolverError);
   }
-  // The disk's fallback (used where boundary-first flattening folds: CGAL's "negative" at 5k
-  // through the remesh stage, docs/results.md): a bijection with the boundary on the circle.
+  // The disk's fallback: a bijection with the boundary on the circle, on a disk the
+  // flattening maps ("negative" at 5k, where it once folded) ...
   const Mesh& neg = test::remeshed("negative", 5000);
   const Eigen::MatrixXd uv = mean_value_disk_map(neg);
   const ConformalQuality q = conformal_quality(neg, uv, Domain::kDisk);
   CHECK(q.flipped_triangles == 0);
   CHECK(q.max_radius_error < 1e-12);
+  // ... and where it folds: CGAL's poly2x^2+y^2 at 5k, whose sharp corner packs the conformal
+  // boundary 1e-10 apart. With the boundary by arc length the fallback measured 28.4° mean
+  // angle error; with the flattening's boundary under a floor of 1 % of the arc length share,
+  // then the harmonic extension, 3.19° (boundary-first flattening at 3k: 2.7°).
+  const std::string poly = "poly2x^2+y^2-0.062500";
+  const Mesh& pm = test::remeshed(poly, 5000);
+  ParameterizeOptions bff_only;
+  bff_only.fallback = "none";
+  CHECK_THROWS_AS(parameterize(pm, bff_only, poly), SolverError);
+  const Parameterization pp = parameterize(pm, {}, poly);
+  CHECK(pp.method == "mean-value");
+  CHECK(pp.quality.flipped_triangles == 0);
+  CHECK(pp.quality.max_radius_error < 1e-12);
+  CHECK(pp.quality.mean_angle_error_deg < 4.0);
+  CHECK(pp.solve.boundary_floor > 0);
 }
 
 TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
