@@ -8,6 +8,7 @@ add_executable(bonnet_tests
   mesh/test_io_formats.cpp
   mesh/test_topology.cpp
   geometry/test_curvature.cpp
+  geometry/test_laplacian.cpp
   geometry/test_quaternion.cpp
   geometry/test_triangle_tree.cpp
   io/test_sha256.cpp

@@ -19,3 +19,15 @@ Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh);
 Eigen::VectorXd opposite_angles(const Mesh& mesh);
 
 }  // namespace bonnet
+
+namespace bonnet {
+
+/// The cotan Laplacian of the intrinsic Delaunay triangulation of the mesh's metric (Bobenko &
+/// Springborn 2007): edges are flipped, keeping the edge lengths' metric, until every interior
+/// edge's opposite angles sum to at most π, so every interior edge's weight is ≥ 0 (on a
+/// closed mesh, every weight), where the mesh's own cotan weights are negative across obtuse
+/// angles and a harmonic map can fold. Same vertices, same convention as cotan_laplacian.
+/// `flips`: how many edges were flipped.
+Eigen::SparseMatrix<double> intrinsic_delaunay_laplacian(const Mesh& mesh, int* flips = nullptr);
+
+}  // namespace bonnet

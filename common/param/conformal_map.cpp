@@ -467,12 +467,23 @@ Domain detect_domain(const Mesh& mesh, const std::string& path) {
                 " (need genus 0 with 0 boundary loops for the sphere or 1 for the disk)"));
 }
 
+namespace {
+SpMat sphere_laplacian(const Mesh& mesh, const SphereMapOptions& options,
+                       ConformalSolveReport* report) {
+  if (options.laplacian == SphereLaplacian::kCotan) return cotan_laplacian(mesh);
+  int flips = 0;
+  SpMat L = intrinsic_delaunay_laplacian(mesh, &flips);
+  if (report) report->intrinsic_flips = flips;
+  return L;
+}
+}  // namespace
+
 Eigen::MatrixXd spherical_conformal_map(const Mesh& mesh, const SphereMapOptions& options,
                                         ConformalSolveReport* report) {
   if (detect_domain(mesh, "") != Domain::kSphere)
     throw TopologyError("spherical_conformal_map: mesh is not a closed genus-0 surface");
   const int n = static_cast<int>(mesh.n_vertices());
-  const SpMat L = cotan_laplacian(mesh);
+  const SpMat L = sphere_laplacian(mesh, options, report);
 
   const Puncture pu = choose_puncture(mesh);
   const FaceHandle puncture = pu.face;
@@ -528,7 +539,7 @@ Eigen::MatrixXd mean_value_spherical_map(const Mesh& mesh, const SphereMapOption
   double max_res = mean_value_embedding(mesh, fixed, P, "sphere map (mean value)");
   Eigen::MatrixXd S = plane_to_sphere(mesh, pu.face, P);
   // FLASH's hemisphere corrections make it conformal; each is kept only if it folds nothing.
-  const SpMat L = cotan_laplacian(mesh);
+  const SpMat L = sphere_laplacian(mesh, options, report);
   double side = -1;
   int kept = 0;
   for (int pass = 0; pass < options.correction_passes; ++pass, side = -side) {

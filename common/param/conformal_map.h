@@ -1,7 +1,7 @@
 #pragma once
 // Conformal parameterizations onto the canonical domains (docs/design.md#conformal-maps).
 //
-// Sphere (closed, genus 0): a FLASH-style map (Choi, Lam, Lui 2015). One cotan-Laplace solve
+// Sphere (closed, genus 0): a FLASH-style map (Choi, Lam, Lui 2015). One Laplace solve
 // with a puncture triangle fixed to its own (mirrored) shape maps the mesh into the plane;
 // inverse stereographic projection takes it to the sphere. The map is least conformal around
 // the puncture, so each correction pass re-solves the harmonic map of one hemisphere in
@@ -17,6 +17,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "mesh/mesh.h"
 
@@ -31,7 +32,21 @@ std::string domain_name(Domain d);
 /// naming the genus and boundary count otherwise. `path` is used in the message.
 Domain detect_domain(const Mesh& mesh, const std::string& path);
 
+/// The Laplacian of the sphere map's solves.
+enum class SphereLaplacian {
+  kIntrinsicDelaunay,  ///< of the intrinsic Delaunay triangulation: weights ≥ 0
+  kCotan               ///< the mesh's own cotan weights (negative across obtuse angles)
+};
+
+NLOHMANN_JSON_SERIALIZE_ENUM(SphereLaplacian,
+                             {{SphereLaplacian::kIntrinsicDelaunay, "intrinsic-delaunay"},
+                              {SphereLaplacian::kCotan, "cotan"}})
+
 struct SphereMapOptions {
+  // intrinsic-delaunay: FLASH maps CGAL's man at 10k, where the cotan weights fold it and
+  // the chain ended at the mean value map (8.8° -> 6.5° mean angle error); elsewhere equal
+  // or better (cow at 5k 6.06 -> 5.84°, 1107 -> 877 untangled vertices; docs/results.md).
+  SphereLaplacian laplacian = SphereLaplacian::kIntrinsicDelaunay;
   int correction_passes = 4;  ///< hemisphere re-solves after the punctured solve (alternating)
   double overlap = 0.5;       ///< each re-solved cap is {s·z > −overlap}: overlapping caps let
                               ///< the alternating (Schwarz) corrections converge
@@ -53,6 +68,7 @@ struct ConformalSolveReport {
   int untangled_vertices = 0;     ///< vertices re-placed by untangle()
   int relaxation_sweeps = 0;      ///< mean value fallback: flip-free relaxation sweeps run
   double harmonic_share = 0;      ///< disk mean value fallback: how far toward the harmonic map
+  int intrinsic_flips = 0;        ///< sphere: edges flipped to the intrinsic Delaunay triangulation
   double boundary_floor = 0;      ///< disk mean value fallback: least boundary share kept (1 = arc
                                   ///< length)
 };

@@ -32,6 +32,8 @@ void for_each_option(ParameterizeOptions& o, F&& f) {
   f("fallback", o.fallback,
     "sphere: the methods tried in turn when the first fails (comma-separated cmcf, "
     "mean-value; none)");
+  f("laplacian", o.sphere.laplacian,
+    "sphere (flash, mean-value): intrinsic-delaunay (weights >= 0) | cotan (the mesh's own)");
   f("correction-passes", o.sphere.correction_passes,
     "flash: hemisphere re-solves after the punctured solve (alternating)");
   f("overlap", o.sphere.overlap,

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
                                       {"max_residual", p.solve.max_residual},
                                       {"untangled_vertices", p.solve.untangled_vertices},
                                       {"relaxation_sweeps", p.solve.relaxation_sweeps}};
+    if (p.domain == Domain::kSphere && p.method != "cmcf")
+      run.manifest.quality["solver"]["intrinsic_flips"] = p.solve.intrinsic_flips;
     if (p.domain == Domain::kDisk && p.method == "mean-value") {
       run.manifest.quality["solver"]["harmonic_share"] = p.solve.harmonic_share;
       run.manifest.quality["solver"]["boundary_floor"] = p.solve.boundary_floor;
