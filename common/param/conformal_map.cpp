@@ -575,6 +575,31 @@ namespace {
 // circle, counter-clockwise, spaced by the conformally scaled boundary lengths that make the
 // flattened boundary a circle; the other rows of X stay zero. L is the cotan Laplacian. No
 // boundary edge gets less than `min_share` of its share by arc length.
+// Boundary edge lengths ℓ_i between loop[i] and loop[i + 1].
+Eigen::VectorXd edge_lengths(const Mesh& mesh, const std::vector<int>& loop) {
+  const int nb = static_cast<int>(loop.size());
+  Eigen::VectorXd len(nb);
+  for (int i = 0; i < nb; ++i)
+    len[i] =
+        (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
+  return len;
+}
+
+// #V x 2, the loop's vertices on the unit circle counter-clockwise, spaced in proportion to
+// `len` (len[i] between loop[i] and loop[i + 1]); the other rows zero.
+Eigen::MatrixXd circle_by_length(const Mesh& mesh, const std::vector<int>& loop,
+                                 const Eigen::VectorXd& len) {
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(mesh.n_vertices(), 2);
+  const double total = len.sum();
+  double s = 0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const double phi = 2 * M_PI * s / total;
+    X.row(loop[i]) << std::cos(phi), std::sin(phi);
+    s += len[static_cast<Eigen::Index>(i)];
+  }
+  return X;
+}
+
 struct CircleBoundary {
   Eigen::MatrixXd X;  ///< #V x 2
   int iterations = 0;
@@ -596,11 +621,7 @@ CircleBoundary bff_circle_boundary(const Mesh& mesh, const SpMat& L, const std::
     // The angle opposite h sits at the vertex at the tip of next(h).
     defect[mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx()] -= angle[h.idx()];
   }
-  // Boundary edge lengths ℓ_i between loop[i] and loop[i+1].
-  Eigen::VectorXd len(nb);
-  for (int i = 0; i < nb; ++i)
-    len[i] =
-        (mesh.point(VertexHandle(loop[i])) - mesh.point(VertexHandle(loop[(i + 1) % nb]))).norm();
+  const Eigen::VectorXd len = edge_lengths(mesh, loop);
 
   // Neumann problem L u = b with u(loop[0]) = 0 to remove the constant kernel:
   // b = −Ω inside (flatten), b = k̃ − k on the boundary.
@@ -652,16 +673,7 @@ CircleBoundary bff_circle_boundary(const Mesh& mesh, const SpMat& L, const std::
   out.iterations = it;
   out.change = change;
   out.max_residual = max_res;
-  Eigen::MatrixXd& X = out.X;
-  X = Eigen::MatrixXd::Zero(n, 2);
-  new_len = new_len.cwiseMax(min_share * len);
-  const double total = new_len.sum();
-  double s = 0;
-  for (int i = 0; i < nb; ++i) {
-    const double phi = 2 * M_PI * s / total;
-    X.row(loop[i]) << std::cos(phi), std::sin(phi);
-    s += new_len[i];
-  }
+  out.X = circle_by_length(mesh, loop, new_len.cwiseMax(min_share * len));
   return out;
 }
 
@@ -687,8 +699,17 @@ Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& opti
   Eigen::MatrixXd uv;
   int untangled = -1;
   for (double floor : {0.0, 0.01, 0.1, 1.0}) {
-    const CircleBoundary b = bff_circle_boundary(mesh, L, loop, options, floor);
-    if (!b.X.allFinite()) continue;
+    CircleBoundary b;
+    if (floor < 1.0) {
+      try {
+        b = bff_circle_boundary(mesh, L, loop, options, floor);
+      } catch (const SolverError&) {
+        continue;
+      }
+      if (!b.X.allFinite()) continue;
+    } else {  // by arc length, which needs no solve
+      b.X = circle_by_length(mesh, loop, edge_lengths(mesh, loop));
+    }
     Eigen::MatrixXd P = b.X, H = b.X;
     double res = mean_value_embedding(mesh, fixed, P, "disk map (mean value)");
     res = std::max(res, harmonic_extension(L, free, H, "disk map (harmonic extension)"));
