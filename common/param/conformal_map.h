@@ -44,8 +44,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SphereLaplacian,
 
 struct SphereMapOptions {
   // intrinsic-delaunay: FLASH maps CGAL's man at 10k, where the cotan weights fold it and
-  // the chain ended at the mean value map (8.8° -> 6.5° mean angle error); elsewhere equal
-  // or better (cow at 5k 6.06 -> 5.84°, 1107 -> 877 untangled vertices; docs/results.md).
+  // the chain ended at the mean value map (8.8° -> 6.5° mean angle error); of the other CGAL
+  // sphere maps 22 better (cow at 5k 6.06 -> 5.84°), 2 worse by at most 0.12°
+  // (docs/results.md#conformal-map-on-every-cgal-mesh).
   SphereLaplacian laplacian = SphereLaplacian::kIntrinsicDelaunay;
   int correction_passes = 4;  ///< hemisphere re-solves after the punctured solve (alternating)
   double overlap = 0.5;       ///< each re-solved cap is {s·z > −overlap}: overlapping caps let
