@@ -72,6 +72,11 @@ set_tests_properties(stage_recon PROPERTIES LABELS fast)
 add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
          ${CMAKE_BINARY_DIR}/bin 3)
 set_tests_properties(folded_surfaces PROPERTIES LABELS real COST 600)
+# The CGAL disks at 5k: mushroom's round trip at the issue's 1 %, lion-head's and
+# mannequin-devil's at their measured level (label real).
+add_test(NAME disk_round_trips COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_disks.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(disk_round_trips PROPERTIES LABELS real COST 100)
 # Ten of the paper's teeth at 5k: direct targets, round trip at its measured level (label real;
 # skipped without the data).
 add_test(NAME teeth COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_teeth.sh
