@@ -29,26 +29,40 @@ Eigen::VectorXd cotan_weights(const Mesh& mesh) {
   return w;
 }
 
-Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh) {
-  const Eigen::VectorXd w = cotan_weights(mesh);
+namespace {
+
+// The Laplacian (L x)_i = Σ_j w_ij (x_i − x_j) of n vertices from weighted pairs (i, j, w_ij);
+// a pair listed twice adds up (an edge's two halves, or two edges between the same vertices).
+struct WeightedPair {
+  int i, j;
+  double w;
+};
+
+Eigen::SparseMatrix<double> laplacian_of(size_t n, const std::vector<WeightedPair>& pairs) {
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(4 * mesh.n_edges());
-  for (auto e : mesh.edges()) {
-    const int i = mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx();
-    const int j = mesh.to_vertex_handle(mesh.halfedge_handle(e, 0)).idx();
-    t.emplace_back(i, j, -w[e.idx()]);
-    t.emplace_back(j, i, -w[e.idx()]);
-    t.emplace_back(i, i, w[e.idx()]);
-    t.emplace_back(j, j, w[e.idx()]);
+  t.reserve(4 * pairs.size());
+  for (const WeightedPair& p : pairs) {
+    t.emplace_back(p.i, p.j, -p.w);
+    t.emplace_back(p.j, p.i, -p.w);
+    t.emplace_back(p.i, p.i, p.w);
+    t.emplace_back(p.j, p.j, p.w);
   }
-  Eigen::SparseMatrix<double> L(mesh.n_vertices(), mesh.n_vertices());
+  Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(t.begin(), t.end());
   return L;
 }
 
-}  // namespace bonnet
+}  // namespace
 
-namespace bonnet {
+Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh) {
+  const Eigen::VectorXd w = cotan_weights(mesh);
+  std::vector<WeightedPair> pairs;
+  pairs.reserve(mesh.n_edges());
+  for (auto e : mesh.edges())
+    pairs.push_back({mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx(),
+                     mesh.to_vertex_handle(mesh.halfedge_handle(e, 0)).idx(), w[e.idx()]});
+  return laplacian_of(mesh.n_vertices(), pairs);
+}
 
 namespace {
 
@@ -169,19 +183,12 @@ Eigen::SparseMatrix<double> intrinsic_delaunay_laplacian(const Mesh& mesh, int* 
     }
   }
   if (flips) *flips = count;
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(4 * static_cast<size_t>(n));
-  for (int h = 0; h < n; ++h) {
-    const int i = t.origin[h], j = t.origin[Intrinsic::next(h)];
-    const double w = half_cot_opposite(t, h);
-    trip.emplace_back(i, j, -w);
-    trip.emplace_back(j, i, -w);
-    trip.emplace_back(i, i, w);
-    trip.emplace_back(j, j, w);
-  }
-  Eigen::SparseMatrix<double> L(mesh.n_vertices(), mesh.n_vertices());
-  L.setFromTriplets(trip.begin(), trip.end());
-  return L;
+  // Each slot carries its half of its edge's weight.
+  std::vector<WeightedPair> pairs;
+  pairs.reserve(static_cast<size_t>(n));
+  for (int h = 0; h < n; ++h)
+    pairs.push_back({t.origin[h], t.origin[Intrinsic::next(h)], half_cot_opposite(t, h)});
+  return laplacian_of(mesh.n_vertices(), pairs);
 }
 
 }  // namespace bonnet

@@ -18,10 +18,6 @@ Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh);
 /// indexed by halfedge; 0 for boundary halfedges.
 Eigen::VectorXd opposite_angles(const Mesh& mesh);
 
-}  // namespace bonnet
-
-namespace bonnet {
-
 /// The cotan Laplacian of the intrinsic Delaunay triangulation of the mesh's metric (Bobenko &
 /// Springborn 2007): edges are flipped, keeping the edge lengths' metric, until every interior
 /// edge's opposite angles sum to at most π, so every interior edge's weight is ≥ 0 (on a

@@ -696,8 +696,6 @@ Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& opti
   // the circle (convex) the mean value embedding is a bijection; it is then moved toward the
   // harmonic extension of the same boundary as far as no face flips (a flip-free map with the
   // boundary fixed on a convex curve is a bijection too).
-  Eigen::MatrixXd uv;
-  int untangled = -1;
   for (double floor : {0.0, 0.01, 0.1, 1.0}) {
     CircleBoundary b;
     if (floor < 1.0) {
@@ -716,10 +714,10 @@ Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& opti
     // Both enclose the same boundary polygon, so both are mirrored or neither.
     orient_plane(mesh, P);
     orient_plane(mesh, H);
-    uv = Eigen::MatrixXd::Zero(n, 3);
+    Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 3);
     uv.leftCols(2) = P;
-    double share = 0;
-    for (double s : {1.0, 0.5, 0.25, 0.125}) {
+    double share = -1;  // the first step toward H, down to none, that flips nothing
+    for (double s : {1.0, 0.5, 0.25, 0.125, 0.0}) {
       Eigen::MatrixXd T = uv;
       T.leftCols(2) += s * (H - P);
       if (T.allFinite() && count_flips(mesh, T, Domain::kDisk) == 0) {
@@ -728,20 +726,20 @@ Eigen::MatrixXd mean_value_disk_map(const Mesh& mesh, const DiskMapOptions& opti
         break;
       }
     }
-    if (count_flips(mesh, uv, Domain::kDisk) > 0 && floor < 1.0) continue;
-    untangled = untangle_flips(mesh, uv, Domain::kDisk, "disk map (mean value)");
+    if (share < 0 && floor < 1.0) continue;
+    // The arc-length boundary's mean value map has no flips but from rounding.
+    const int untangled = untangle_flips(mesh, uv, Domain::kDisk, "disk map (mean value)");
     if (report) {
       report->max_residual = std::max(res, b.max_residual);
       report->iterations = b.iterations;
       report->fixed_point_change = b.change;
       report->untangled_vertices = untangled;
-      report->harmonic_share = share;
+      report->harmonic_share = std::max(share, 0.0);
       report->boundary_floor = floor;
     }
-    break;
+    return uv;
   }
-  if (untangled < 0) throw SolverError("disk map (mean value): non-finite boundary");
-  return uv;
+  return {};  // not reached: the arc-length floor returns or throws
 }
 
 Eigen::MatrixXd disk_conformal_map(const Mesh& mesh, const DiskMapOptions& options,
