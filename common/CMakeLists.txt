@@ -32,6 +32,7 @@ add_library(bonnet_common STATIC
   recon/area_calibration.cpp
   eval/metrics.cpp
   eval/cluster.cpp
+  eval/latent.cpp
   render/font.cpp
   render/render.cpp
   render/sheet.cpp

@@ -1,6 +1,7 @@
 #include "eval/cluster.h"
 
 #include <algorithm>
+#include <cctype>
 #include <limits>
 #include <set>
 #include <string>
@@ -10,6 +11,14 @@
 #include "core/errors.h"
 
 namespace bonnet {
+
+std::string class_from_name(const std::string& name) {
+  size_t end = name.size();
+  while (end > 0 && (std::isdigit(static_cast<unsigned char>(name[end - 1])) ||
+                     name[end - 1] == '_' || name[end - 1] == '-'))
+    --end;
+  return end == 0 ? name : name.substr(0, end);
+}
 
 double silhouette_score(const Eigen::MatrixXd& X, const std::vector<int>& labels) {
   const Eigen::Index n = X.rows();
@@ -58,6 +67,109 @@ PcaPlane pca_plane(const Eigen::MatrixXd& X) {
   }
   out.points = C * V;
   return out;
+}
+
+double knn_accuracy(const Eigen::MatrixXd& X, const std::vector<int>& labels, int k) {
+  const Eigen::Index n = X.rows();
+  if (static_cast<Eigen::Index>(labels.size()) != n || n < 2 || k < 1)
+    throw InvalidInputError("knn: needs one label per point, two points and k >= 1");
+  const int kk = static_cast<int>(std::min<Eigen::Index>(k, n - 1));
+  const int k_max = *std::max_element(labels.begin(), labels.end()) + 1;
+  int right = 0;
+  std::vector<std::pair<double, Eigen::Index>> d(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j)
+      d[static_cast<size_t>(j)] = {
+          j == i ? std::numeric_limits<double>::infinity() : (X.row(i) - X.row(j)).squaredNorm(),
+          j};
+    std::partial_sort(d.begin(), d.begin() + kk, d.end());
+    std::vector<int> votes(static_cast<size_t>(k_max), 0);
+    for (int r = 0; r < kk; ++r) ++votes[static_cast<size_t>(labels[d[r].second])];
+    const int top = *std::max_element(votes.begin(), votes.end());
+    int vote = -1;
+    for (int r = 0; r < kk && vote < 0; ++r)  // the nearest member of a tied class
+      if (votes[static_cast<size_t>(labels[d[r].second])] == top) vote = labels[d[r].second];
+    right += vote == labels[static_cast<size_t>(i)];
+  }
+  return static_cast<double>(right) / static_cast<double>(n);
+}
+
+double linear_probe_accuracy(const Eigen::MatrixXd& X, const std::vector<int>& labels,
+                             double ridge) {
+  const Eigen::Index n = X.rows();
+  if (static_cast<Eigen::Index>(labels.size()) != n || n < 3)
+    throw InvalidInputError("linear probe: needs one label per point and three points");
+  const int k_max = *std::max_element(labels.begin(), labels.end()) + 1;
+  Eigen::MatrixXd Z = X.rowwise() - X.colwise().mean();
+  for (Eigen::Index c = 0; c < Z.cols(); ++c) {
+    const double sd = std::sqrt(Z.col(c).squaredNorm() / static_cast<double>(n));
+    if (sd > 0) Z.col(c) /= sd;
+  }
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, k_max);
+  for (Eigen::Index i = 0; i < n; ++i) Y(i, labels[static_cast<size_t>(i)]) = 1;
+  // Kernel form (n x n, whatever the dimension): H = K (K + λI)⁻¹ on the centred targets, the
+  // intercept (the mean) being a separate, unpenalized term: H_full = H + 11ᵀ/n.
+  const Eigen::MatrixXd K = Z * Z.transpose();
+  const double lambda = std::max(1e-12, ridge * K.trace() / static_cast<double>(n));
+  const Eigen::MatrixXd A = K + lambda * Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd H = K * A.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+  H.array() += 1.0 / static_cast<double>(n);
+  const Eigen::MatrixXd fit = H * Y;
+  int right = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = H(i, i);
+    const Eigen::RowVectorXd loo = (fit.row(i) - h * Y.row(i)) / std::max(1e-12, 1 - h);
+    Eigen::Index arg;
+    loo.maxCoeff(&arg);
+    right += arg == labels[static_cast<size_t>(i)];
+  }
+  return static_cast<double>(right) / static_cast<double>(n);
+}
+
+Separation separation(const Eigen::MatrixXd& X, const std::vector<int>& labels, int k) {
+  Separation s;
+  s.k = k;
+  s.silhouette = silhouette_score(X, labels);
+  s.knn_accuracy = knn_accuracy(X, labels, k);
+  s.probe_accuracy = linear_probe_accuracy(X, labels);
+  return s;
+}
+
+Eigen::MatrixXd channel_histograms(const std::vector<int64_t>& shape,
+                                   const std::vector<float>& data, int channel_axis, int bins) {
+  if (shape.size() < 2 || channel_axis < 0 || channel_axis + 1 >= static_cast<int>(shape.size()) ||
+      bins < 1)
+    throw InvalidInputError("histograms: bad tensor shape or channel axis");
+  const int64_t N = shape[0], C = shape[static_cast<size_t>(channel_axis) + 1];
+  int64_t outer = 1, inner = 1;  // item = [outer, C, inner]
+  for (int a = 1; a <= channel_axis; ++a) outer *= shape[static_cast<size_t>(a)];
+  for (size_t a = static_cast<size_t>(channel_axis) + 2; a < shape.size(); ++a) inner *= shape[a];
+  const int64_t item = outer * C * inner;
+  if (static_cast<int64_t>(data.size()) != N * item)
+    throw InvalidInputError("histograms: data does not match the shape");
+  auto at = [&](int64_t n, int64_t o, int64_t c, int64_t i) {
+    return data[static_cast<size_t>(n * item + (o * C + c) * inner + i)];
+  };
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, C * bins);
+  for (int64_t c = 0; c < C; ++c) {
+    std::vector<float> v;
+    for (int64_t n = 0; n < N; ++n)
+      for (int64_t o = 0; o < outer; o += std::max<int64_t>(1, outer / 64))
+        for (int64_t i = 0; i < inner; i += 7) v.push_back(at(n, o, c, i));
+    std::sort(v.begin(), v.end());
+    const double lo = v[v.size() / 100], hi = v[v.size() * 99 / 100];
+    const double width = hi > lo ? (hi - lo) / bins : 1;
+    for (int64_t n = 0; n < N; ++n) {
+      for (int64_t o = 0; o < outer; ++o)
+        for (int64_t i = 0; i < inner; ++i) {
+          const int b = static_cast<int>(
+              std::clamp((static_cast<double>(at(n, o, c, i)) - lo) / width, 0.0, bins - 1.0));
+          H(n, c * bins + b) += 1;
+        }
+      H.block(n, c * bins, 1, bins) /= static_cast<double>(outer * inner);
+    }
+  }
+  return H;
 }
 
 }  // namespace bonnet

@@ -2,8 +2,10 @@
 // Quaternions q = a + bi + cj + dk (docs/design.md#quaternions). Vectors of R³ are imaginary
 // quaternions.
 #include <cmath>
+#include <random>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace bonnet {
 
@@ -63,6 +65,20 @@ inline Eigen::Matrix4d right_matrix(const Quaternion& q) {
       q.c, -q.d, q.a, q.b,     //
       q.d, q.c, -q.b, q.a;
   return m;
+}
+
+/// A uniform number in [0, 1) from the generator's top 53 bits: the same on every platform
+/// (std's distributions are not).
+inline double uniform01(std::mt19937_64& gen) {
+  return static_cast<double>(gen() >> 11) * 0x1.0p-53;
+}
+
+/// A rotation drawn uniformly from SO(3): Shoemake's unit quaternion from three uniforms.
+inline Eigen::Matrix3d random_rotation(std::mt19937_64& gen) {
+  const double u1 = uniform01(gen), u2 = 2 * M_PI * uniform01(gen), u3 = 2 * M_PI * uniform01(gen);
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  return Eigen::Quaterniond(b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3))
+      .toRotationMatrix();
 }
 
 }  // namespace bonnet

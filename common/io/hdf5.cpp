@@ -139,6 +139,44 @@ Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& 
   return t;
 }
 
+std::vector<int64_t> H5File::shape(const std::string& name) const {
+  if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
+  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw InvalidInputError(file_message(path_, "bad dataspace for '" + name + "'"));
+  std::vector<hsize_t> dims(rank);
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return {dims.begin(), dims.end()};
+}
+
+Tensor H5File::read_rows(const std::string& name, int64_t first, int64_t count) const {
+  const std::vector<int64_t> full = shape(name);
+  if (full.empty() || first < 0 || count < 1 || first + count > full[0])
+    throw InvalidInputError(file_message(path_, "rows " + std::to_string(first) + " + " +
+                                                    std::to_string(count) + " are outside '" +
+                                                    name + "'"));
+  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  std::vector<hsize_t> start(full.size(), 0), dims(full.begin(), full.end());
+  start[0] = static_cast<hsize_t>(first);
+  dims[0] = static_cast<hsize_t>(count);
+  Tensor t;
+  t.shape.assign(dims.begin(), dims.end());
+  t.data.resize(static_cast<size_t>(t.size()));
+  Handle mem(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, dims.data(),
+                          nullptr) < 0 ||
+      H5Dread(ds.get(), H5T_NATIVE_FLOAT, mem.get(), space.get(), H5P_DEFAULT, t.data.data()) < 0)
+    throw InvalidInputError(file_message(path_, "cannot read dataset '" + name + "' (truncated?)"));
+  for (size_t i = 0; i < t.data.size(); ++i)
+    if (!std::isfinite(t.data[i]))
+      throw InvalidInputError(file_message(
+          path_, "dataset '" + name + "' has a non-finite value in row " +
+                     std::to_string(first + static_cast<int64_t>(i) / (t.size() / count))));
+  return t;
+}
+
 void H5File::write_strings(const std::string& name, const std::vector<std::string>& values) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);

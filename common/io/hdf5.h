@@ -40,6 +40,11 @@ class H5File {
   /// extent. Non-finite values are rejected unless allow_nonfinite.
   Tensor read_tensor(const std::string& name, const std::vector<int64_t>& expected_shape = {},
                      bool allow_nonfinite = false) const;
+  /// The shape of a dataset without reading it.
+  std::vector<int64_t> shape(const std::string& name) const;
+  /// Rows `first` … `first + count − 1` along the first axis of a dataset (a hyperslab: only
+  /// those chunks are read), shape [count, ...]. Non-finite values are rejected.
+  Tensor read_rows(const std::string& name, int64_t first, int64_t count) const;
 
   void write_strings(const std::string& name, const std::vector<std::string>& values);
   std::vector<std::string> read_strings(const std::string& name) const;

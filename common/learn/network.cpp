@@ -218,9 +218,12 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
     }
   }
   x = x.reshape({B, -1});
-  // log σ² is kept in [−12, 8]: one batch with an extreme variance otherwise sends the
-  // sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
-  torch::Tensor mu = mu_->forward(x), logvar = torch::clamp(logvar_->forward(x), -12.0, 8.0);
+  // log σ² is kept in (−12, 8) by softplus walls: one batch with an extreme variance
+  // otherwise sends the sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
+  // Soft, not a clamp: a clamp's zero gradient outside left a code stuck at the wall.
+  torch::Tensor mu = mu_->forward(x), logvar = logvar_->forward(x);
+  logvar = -12.0 + torch::nn::functional::softplus(logvar + 12.0);
+  logvar = 8.0 - torch::nn::functional::softplus(8.0 - logvar);
   record("FC -> mu", {mu.size(1)}, module_parameters(*mu_));
   record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_));
   return {mu, logvar};
@@ -300,12 +303,14 @@ std::string describe_vae(const VaeConfig& config) {
 }
 
 LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const torch::Tensor& mu,
-                   const torch::Tensor& logvar, double kl_weight) {
+                   const torch::Tensor& logvar, double kl_weight, double free_bits) {
   LossTerms t;
   t.recon = torch::mse_loss(x_hat, x);
-  t.kl = (-0.5 * torch::sum(1 + logvar - mu.pow(2) - logvar.exp(), 1)).mean();
+  const torch::Tensor kl_dim = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp())).mean(0);  // [Z]
+  t.kl = kl_dim.sum();
+  const torch::Tensor penalized = free_bits > 0 ? torch::clamp_min(kl_dim, free_bits).sum() : t.kl;
   const double n = static_cast<double>(x[0].numel());
-  t.loss = t.recon + (kl_weight / n) * t.kl;
+  t.loss = t.recon + (kl_weight / n) * penalized;
   return t;
 }
 

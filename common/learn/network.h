@@ -59,12 +59,14 @@ class VaeNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(VaeNet);
 
-/// Per-element MSE and per-shape KL (nats) of a batch; loss = recon + β·KL/n.
+/// Per-element MSE and per-shape KL (nats) of a batch; loss = recon + β·KL'/n, where KL'
+/// counts each latent dimension's batch-mean KL as at least `free_bits` nats (Kingma et al.
+/// 2016: a dimension below it is not pushed further toward the prior).
 struct LossTerms {
-  torch::Tensor loss, recon, kl;
+  torch::Tensor loss, recon, kl;  ///< kl: the true KL, without the free-bits floor
 };
 LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const torch::Tensor& mu,
-                   const torch::Tensor& logvar, double kl_weight);
+                   const torch::Tensor& logvar, double kl_weight, double free_bits);
 
 /// Normalizes [B, ...item] by the config's channel statistics, or undoes it.
 torch::Tensor normalize(const VaeConfig& config, const torch::Tensor& x);

@@ -8,11 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
 #include "cli/progress.h"
 #include "core/errors.h"
+#include "eval/cluster.h"
+#include "geometry/quaternion.h"
 #include "io/hdf5.h"
 #include "io/staged_outputs.h"
 #include "learn/network.h"
@@ -21,9 +24,20 @@
 namespace bonnet {
 
 void to_json(nlohmann::json& j, const TrainOptions& o) {
-  j = {{"epochs", o.epochs}, {"batch", o.batch},         {"latent", o.latent},
-       {"lr", o.lr},         {"kl_weight", o.kl_weight}, {"val_split", o.val_split},
-       {"seed", o.seed},     {"threads", o.threads}};
+  j = {{"epochs", o.epochs},
+       {"batch", o.batch},
+       {"latent", o.latent},
+       {"lr", o.lr},
+       {"lr_schedule", o.lr_schedule},
+       {"weight_decay", o.weight_decay},
+       {"kl_weight", o.kl_weight},
+       {"kl_warmup", o.kl_warmup},
+       {"free_bits", o.free_bits},
+       {"val_split", o.val_split},
+       {"augment", o.augment},
+       {"memory_budget", o.memory_budget},
+       {"seed", o.seed},
+       {"threads", o.threads}};
 }
 
 void to_json(nlohmann::json& j, const TrainResult& r) {
@@ -32,6 +46,8 @@ void to_json(nlohmann::json& j, const TrainResult& r) {
        {"train_count", r.train_names.size()},
        {"val_count", r.val_names.size()},
        {"val_names", r.val_names},
+       {"best_val_epoch", r.best_val_epoch},
+       {"streamed", r.streamed},
        {"resumed_from_epoch", r.resumed_from}};
 }
 
@@ -62,7 +78,8 @@ std::string tensor_bytes(const torch::Tensor& t) {
 nlohmann::json resumable(const TrainOptions& o, const std::string& dataset_sha256) {
   nlohmann::json j = o;
   j.erase("threads");
-  j.erase("epochs");
+  j.erase("memory_budget");
+  if (o.lr_schedule == LrSchedule::kConstant) j.erase("epochs");  // a cosine spans all epochs
   j["dataset_sha256"] = dataset_sha256;
   return j;
 }
@@ -72,7 +89,7 @@ struct Checkpoint {
   std::vector<EpochRecord> history;
 };
 
-void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
+void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::AdamW& opt,
                      const at::Generator& noise, const std::mt19937_64& order, const Checkpoint& ck,
                      const nlohmann::json& key) {
   torch::serialize::OutputArchive ar, model_ar, opt_ar;
@@ -94,7 +111,7 @@ void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& o
   if (ec) throw IOError(file_message(path, "cannot write the checkpoint: " + ec.message()));
 }
 
-Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::Adam& opt,
+Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::AdamW& opt,
                            at::Generator& noise, std::mt19937_64& order,
                            const nlohmann::json& key) {
   Checkpoint ck;
@@ -131,18 +148,114 @@ Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::A
   return ck;
 }
 
-// Channel mean and standard deviation over the items `idx` of `data` [N, ...].
-void channel_statistics(const torch::Tensor& data, const std::vector<int64_t>& idx,
-                        VaeConfig& config) {
-  const torch::Tensor x =
-      channels_first(config, data.index_select(0, torch::tensor(idx)).to(torch::kFloat64));
-  const torch::Tensor mean = x.mean(1), sd = x.std(1, /*unbiased=*/false);
-  config.channel_mean.clear();
-  config.channel_std.clear();
-  for (int64_t c = 0; c < x.size(0); ++c) {
-    config.channel_mean.push_back(mean[c].item<double>());
-    config.channel_std.push_back(std::max(sd[c].item<double>(), 1e-8));
+// The training items, held in memory when they fit the budget, else read batch by batch.
+class Items {
+ public:
+  Items(const StackRows& rows, const std::vector<int64_t>& keep, double budget_mib) : rows_(rows) {
+    const auto& item = rows.info().grid.tensor.shape;
+    int64_t per = 1;
+    for (int64_t d : item) per *= d;
+    if (static_cast<double>(per) * 4 * static_cast<double>(keep.size()) <= budget_mib * 1048576) {
+      std::vector<torch::Tensor> parts;
+      for (int64_t i : keep) {
+        parts.push_back(to_torch(rows.rows(i, 1)));
+        slot_[i] = static_cast<int64_t>(parts.size()) - 1;
+      }
+      held_ = torch::cat(parts, 0);
+    }
   }
+  bool streamed() const { return !held_.defined(); }
+  /// Raw (unnormalized) items `idx`: [n, ...item].
+  torch::Tensor get(const std::vector<int64_t>& idx) const {
+    if (streamed()) {
+      std::vector<torch::Tensor> parts;
+      for (int64_t i : idx) parts.push_back(to_torch(rows_.rows(i, 1)));
+      return torch::cat(parts, 0);
+    }
+    std::vector<int64_t> s;
+    for (int64_t i : idx) s.push_back(slot_.at(i));
+    return held_.index_select(0, torch::tensor(s));
+  }
+
+ private:
+  const StackRows& rows_;
+  torch::Tensor held_;
+  std::map<int64_t, int64_t> slot_;
+};
+
+// Channel mean and population standard deviation over the items `idx`, in chunks (Chan's
+// pairwise merge of per-chunk means and sums of squared deviations, in double).
+void channel_statistics(const Items& items, const std::vector<int64_t>& idx, VaeConfig& config) {
+  std::vector<double> mean, m2;
+  double count = 0;
+  for (size_t lo = 0; lo < idx.size(); lo += 16) {
+    const std::vector<int64_t> part(
+        idx.begin() + static_cast<std::ptrdiff_t>(lo),
+        idx.begin() + static_cast<std::ptrdiff_t>(std::min(idx.size(), lo + 16)));
+    const torch::Tensor x = channels_first(config, items.get(part).to(torch::kFloat64));
+    const torch::Tensor m = x.mean(1), d2 = (x - m.unsqueeze(1)).pow(2).sum(1);
+    const double n = static_cast<double>(x.size(1));
+    mean.resize(static_cast<size_t>(x.size(0)), 0.0);
+    m2.resize(mean.size(), 0.0);
+    for (size_t c = 0; c < mean.size(); ++c) {
+      const double mc = m[static_cast<int64_t>(c)].item<double>();
+      const double delta = mc - mean[c], total = count + n;
+      mean[c] += delta * n / total;
+      m2[c] += d2[static_cast<int64_t>(c)].item<double>() + delta * delta * count * n / total;
+    }
+    count += n;
+  }
+  config.channel_mean = mean;
+  config.channel_std.clear();
+  for (double v : m2) config.channel_std.push_back(std::max(std::sqrt(v / count), 1e-8));
+}
+
+// Turns each item of a normalized batch [B, ...item] by its own random rotation of the domain.
+// The rotations are drawn in order from `gen`; their resamplings are built in parallel.
+torch::Tensor rotate_batch(const VaeConfig& config, const torch::Tensor& x, std::mt19937_64& gen) {
+  const bool sphere = config.domain == "sphere";
+  const int64_t B = x.size(0), C = static_cast<int64_t>(config.channels.size());
+  std::vector<Eigen::Matrix3d> R(static_cast<size_t>(B));
+  std::vector<double> angle(static_cast<size_t>(B));
+  for (int64_t b = 0; b < B; ++b) {
+    if (sphere)
+      R[static_cast<size_t>(b)] = random_rotation(gen);
+    else
+      angle[static_cast<size_t>(b)] = 2 * M_PI * uniform01(gen);
+  }
+  std::vector<GridResampling> maps(static_cast<size_t>(B));
+  at::parallel_for(0, B, 1, [&](int64_t lo, int64_t hi) {
+    for (int64_t b = lo; b < hi; ++b)
+      maps[static_cast<size_t>(b)] =
+          sphere ? sphere_rotation_resampling(config.level, config.patch, R[static_cast<size_t>(b)])
+                 : disk_rotation_resampling(config.patch, angle[static_cast<size_t>(b)]);
+  });
+  std::vector<torch::Tensor> out;
+  for (int64_t b = 0; b < B; ++b) {
+    const GridResampling& r = maps[static_cast<size_t>(b)];
+    const torch::Tensor index =
+        torch::from_blob(const_cast<int32_t*>(r.index.data()), {4 * r.points}, torch::kInt32)
+            .to(torch::kInt64);
+    const torch::Tensor weight =
+        torch::from_blob(const_cast<float*>(r.weight.data()), {r.points, 4}, torch::kFloat32);
+    // [C, spatial]: the sphere's [F, C, P, P] item with the channel axis first.
+    torch::Tensor xs = sphere ? x[b].transpose(0, 1).reshape({C, -1}) : x[b].reshape({C, -1});
+    torch::Tensor y = (xs.index_select(1, index).view({C, r.points, 4}) * weight).sum(2);
+    if (sphere)
+      y = y.view({C, x.size(1), config.patch, config.patch}).transpose(0, 1);
+    else
+      y = y.view({C, config.patch, config.patch});
+    out.push_back(y);
+  }
+  return torch::stack(out, 0).contiguous();
+}
+
+// The learning rate of optimizer step t of T.
+double scheduled_lr(const TrainOptions& o, int64_t t, int64_t T) {
+  if (o.lr_schedule == LrSchedule::kConstant || T <= 1) return o.lr;
+  const double floor = 0.01,
+               c = 0.5 * (1 + std::cos(M_PI * static_cast<double>(t) / static_cast<double>(T - 1)));
+  return o.lr * (floor + (1 - floor) * c);
 }
 
 std::string duration(double s) {
@@ -203,7 +316,30 @@ void write_loss_plot(const std::string& path, const std::vector<EpochRecord>& h,
 
 }  // namespace
 
-TrainResult train_vae(const RepresentationStack& data, const std::string& dataset_sha256,
+std::vector<int64_t> stratified_holdout(const std::vector<std::string>& names, double share,
+                                        uint64_t seed) {
+  std::map<std::string, std::vector<int64_t>> by_name, classes;
+  for (size_t i = 0; i < names.size(); ++i)
+    by_name[class_from_name(names[i])].push_back(static_cast<int64_t>(i));
+  // Classes of one shape are split as one group (names without a class, e.g. cow, bull).
+  for (auto& [name, idx] : by_name) {
+    auto& group = classes[idx.size() > 1 ? name : std::string()];
+    group.insert(group.end(), idx.begin(), idx.end());
+  }
+  std::mt19937_64 gen(seed);
+  std::vector<int64_t> held;
+  for (auto& [name, idx] : classes) {
+    shuffle(idx, gen);
+    int64_t n = std::llround(share * static_cast<double>(idx.size()));
+    if (share > 0 && idx.size() >= 2) n = std::max<int64_t>(n, 1);
+    n = std::min<int64_t>(n, static_cast<int64_t>(idx.size()) - (idx.size() >= 2 ? 1 : 0));
+    held.insert(held.end(), idx.begin(), idx.begin() + std::max<int64_t>(n, 0));
+  }
+  std::sort(held.begin(), held.end());
+  return held;
+}
+
+TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
                       const ModelFiles& files, const TrainOptions& o, const StageFile& stage) {
   if (o.epochs < 1) throw InvalidInputError("train-vae: --epochs must be at least 1");
   if (o.batch < 2) throw InvalidInputError("train-vae: --batch must be at least 2 (batch norm)");
@@ -211,47 +347,56 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     throw InvalidInputError("train-vae: --val-split must be in [0, 1)");
   if (!(o.lr > 0) || !(o.kl_weight >= 0))
     throw InvalidInputError("train-vae: --lr must be > 0 and --kl-weight >= 0");
+  if (!(o.weight_decay >= 0) || !(o.kl_warmup >= 0) || !(o.free_bits >= 0))
+    throw InvalidInputError("train-vae: --weight-decay, --kl-warmup and --free-bits must be >= 0");
   if (o.threads > 0) torch::set_num_threads(o.threads);
   keep_freed_memory();
 
+  const RepresentationStack& info = data.info();
   TrainResult res;
-  res.config = vae_config_for(data.grid, o.latent);
+  res.config = vae_config_for(info.grid, o.latent);
   VaeConfig& config = res.config;
   config.dataset_sha256 = dataset_sha256;
 
-  // Split, deterministic given the seed.
-  const int64_t N = data.count();
-  std::vector<int64_t> order(static_cast<size_t>(N));
-  for (int64_t i = 0; i < N; ++i) order[static_cast<size_t>(i)] = i;
-  std::mt19937_64 split_rng(o.seed);
-  shuffle(order, split_rng);
-  int64_t n_val = o.val_split > 0 ? std::max<int64_t>(1, std::llround(o.val_split * N)) : 0;
-  if (N - n_val < 2)
+  // Split, stratified by class, deterministic given the seed.
+  const int64_t N = info.count();
+  const std::vector<int64_t> val_idx = stratified_holdout(info.names, o.val_split, o.seed);
+  std::vector<int64_t> train_idx;
+  for (int64_t i = 0, k = 0; i < N; ++i)
+    if (k < static_cast<int64_t>(val_idx.size()) && val_idx[static_cast<size_t>(k)] == i)
+      ++k;
+    else
+      train_idx.push_back(i);
+  if (train_idx.size() < 2)
     throw InvalidInputError("train-vae: " + std::to_string(N) +
                             " shapes leave fewer than 2 to "
                             "train on after the validation split");
-  std::vector<int64_t> val_idx(order.begin(), order.begin() + n_val);
-  std::vector<int64_t> train_idx(order.begin() + n_val, order.end());
-  std::sort(val_idx.begin(), val_idx.end());
-  std::sort(train_idx.begin(), train_idx.end());
-  for (auto i : train_idx) res.train_names.push_back(data.names[static_cast<size_t>(i)]);
-  for (auto i : val_idx) res.val_names.push_back(data.names[static_cast<size_t>(i)]);
+  for (auto i : train_idx) res.train_names.push_back(info.names[static_cast<size_t>(i)]);
+  for (auto i : val_idx) res.val_names.push_back(info.names[static_cast<size_t>(i)]);
 
-  const torch::Tensor raw = to_torch(data.data);
-  channel_statistics(raw, train_idx, config);
+  std::vector<int64_t> all(static_cast<size_t>(N));
+  for (int64_t i = 0; i < N; ++i) all[static_cast<size_t>(i)] = i;
+  const Items items(data, all, o.memory_budget);
+  res.streamed = items.streamed();
+  channel_statistics(items, train_idx, config);
   config.mean_surface_area = config.mean_vertex_count = 0;
   for (auto i : train_idx) {
-    config.mean_surface_area += data.surface_area[static_cast<size_t>(i)];
-    config.mean_vertex_count += data.vertex_count[static_cast<size_t>(i)];
+    config.mean_surface_area += info.surface_area[static_cast<size_t>(i)];
+    config.mean_vertex_count += info.vertex_count[static_cast<size_t>(i)];
   }
   config.mean_surface_area /= static_cast<double>(train_idx.size());
   config.mean_vertex_count /= static_cast<double>(train_idx.size());
-  const torch::Tensor x_all = normalize(config, raw);
+  auto batch_of = [&](const std::vector<int64_t>& idx, size_t lo, size_t hi) {
+    return normalize(
+        config, items.get(std::vector<int64_t>(idx.begin() + static_cast<std::ptrdiff_t>(lo),
+                                               idx.begin() + static_cast<std::ptrdiff_t>(hi))));
+  };
 
   torch::manual_seed(o.seed);
   VaeNet net(config);
   for (const auto& p : net->parameters()) config.parameters += p.numel();
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.lr));
+  torch::optim::AdamW opt(net->parameters(),
+                          torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay));
   at::Generator noise = at::detail::createCPUGenerator(o.seed + 1);
   std::mt19937_64 order_rng(o.seed + 2);
 
@@ -269,6 +414,7 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
   const int64_t n_train = static_cast<int64_t>(train_idx.size());
   // Batches of batch..2·batch−1 shapes, so none has a single one (batch norm needs two).
   const int64_t n_batches = std::max<int64_t>(1, n_train / o.batch);
+  const int64_t steps_total = n_batches * o.epochs;
   const auto t_start = std::chrono::steady_clock::now();
   int64_t batches_done = 0;
   const int64_t batches_total = n_batches * (o.epochs - ck.epoch);
@@ -280,14 +426,22 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     std::vector<int64_t> perm = train_idx;
     shuffle(perm, order_rng);
     for (int64_t b = 0; b < n_batches; ++b) {
-      const int64_t lo = b * n_train / n_batches, hi = (b + 1) * n_train / n_batches;
-      const torch::Tensor idx =
-          torch::tensor(std::vector<int64_t>(perm.begin() + lo, perm.begin() + hi));
-      const torch::Tensor x = x_all.index_select(0, idx);
+      const int64_t step = static_cast<int64_t>(epoch - 1) * n_batches + b;
+      const double lr = scheduled_lr(o, step, steps_total);
+      for (auto& g : opt.param_groups())
+        static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+      const double beta = o.kl_warmup > 0
+                              ? o.kl_weight * std::min(1.0, static_cast<double>(step + 1) /
+                                                                (o.kl_warmup * n_batches))
+                              : o.kl_weight;
+      const size_t lo = static_cast<size_t>(b * n_train / n_batches),
+                   hi = static_cast<size_t>((b + 1) * n_train / n_batches);
+      torch::Tensor x = batch_of(perm, lo, hi);
+      if (o.augment == Augment::kRotate) x = rotate_batch(config, x, order_rng);
       auto [mu, logvar] = net->encode(x);
       const torch::Tensor eps = torch::randn(mu.sizes(), noise, torch::kFloat32);
       const torch::Tensor x_hat = net->decode(mu + torch::exp(0.5 * logvar) * eps);
-      const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight);
+      const LossTerms t = vae_loss(x, x_hat, mu, logvar, beta, o.free_bits);
       opt.zero_grad();
       t.loss.backward();
       opt.step();
@@ -316,14 +470,13 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     if (!val_idx.empty()) {
       torch::NoGradGuard no_grad;
       net->eval();
-      const int64_t n = static_cast<int64_t>(val_idx.size());
-      for (int64_t lo = 0; lo < n; lo += o.batch) {
-        const int64_t hi = std::min(n, lo + o.batch);
-        const torch::Tensor x = x_all.index_select(
-            0, torch::tensor(std::vector<int64_t>(val_idx.begin() + lo, val_idx.begin() + hi)));
+      const size_t n = val_idx.size();
+      for (size_t lo = 0; lo < n; lo += static_cast<size_t>(o.batch)) {
+        const size_t hi = std::min(n, lo + static_cast<size_t>(o.batch));
+        const torch::Tensor x = batch_of(val_idx, lo, hi);
         auto [mu, logvar] = net->encode(x);
         const torch::Tensor x_hat = net->decode(mu);
-        const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight);
+        const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight, 0);
         const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
         const torch::Tensor per = channels_first(config, (x_hat - x).pow(2)).mean(1);
         rec.val_recon_channels.resize(static_cast<size_t>(per.size(0)), 0.0);
@@ -346,14 +499,21 @@ TrainResult train_vae(const RepresentationStack& data, const std::string& datase
     Log::info(line);
   }
   res.history = ck.history;
+  if (!val_idx.empty())
+    res.best_val_epoch =
+        std::min_element(res.history.begin(), res.history.end(), [](const auto& a, const auto& b) {
+          return a.val_recon < b.val_recon;
+        })->epoch;
 
   net->eval();
   torch::save(net, stage(files.weights()));
   {  // The training shapes' latent means, for the fitted prior of bonnet-sample.
-    const torch::Tensor mu =
-        encode_means(net, x_all.index_select(0, torch::tensor(train_idx)), o.batch);
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> mu;
+    for (size_t lo = 0; lo < train_idx.size(); lo += 16)
+      mu.push_back(net->encode(batch_of(train_idx, lo, std::min(train_idx.size(), lo + 16))).first);
     H5File f = H5File::create(stage(files.latent()));
-    f.write_tensor("mu", from_torch(mu), false);
+    f.write_tensor("mu", from_torch(torch::cat(mu, 0)), false);
     f.write_strings("names", res.train_names);
   }
   {

@@ -64,14 +64,32 @@ VaeConfig vae_config_for(const Representation& grid, int latent);
 /// One line per layer: name, output shape (batch of one), parameters; then the total.
 std::string describe_vae(const VaeConfig& config);
 
+/// The learning rate over the run: constant, or a cosine from lr down to lr / 100 over all
+/// optimizer steps (so --epochs is part of what a resumed run must match).
+enum class LrSchedule { kConstant, kCosine };
+NLOHMANN_JSON_SERIALIZE_ENUM(LrSchedule,
+                             {{LrSchedule::kConstant, "constant"}, {LrSchedule::kCosine, "cosine"}})
+
+/// Training-time augmentation: none, or every training item turned by a random rotation of
+/// its domain (SO(3) on the sphere, an angle on the disk) each time it is drawn, resampled
+/// bilinearly on the grid (GridResampling).
+enum class Augment { kNone, kRotate };
+NLOHMANN_JSON_SERIALIZE_ENUM(Augment, {{Augment::kNone, "none"}, {Augment::kRotate, "rotate"}})
+
 struct TrainOptions {
   int epochs = 40;
   int batch = 4;
   int latent = 0;
   double lr = 1e-3;
+  LrSchedule lr_schedule = LrSchedule::kCosine;
+  double weight_decay = 0;  ///< decoupled (AdamW), per step: p -= lr · wd · p
   double kl_weight = 1.0;
-  double val_split = 0.1;
-  uint64_t seed = 0;    ///< the stage's --seed
+  double kl_warmup = 0;  ///< epochs over which β ramps linearly from 0 to kl_weight
+  double free_bits = 0;  ///< nats per latent dimension below which its KL is not penalized
+  double val_split = 0.15;
+  Augment augment = Augment::kNone;
+  double memory_budget = 1024;  ///< MiB of the stack held in memory; larger stacks stream
+  uint64_t seed = 0;            ///< the stage's --seed
   int threads = 0;      ///< LibTorch intra-op threads (0: its default; the stage's --threads)
   bool resume = false;  ///< continue from MODEL_DIR/checkpoint.pt when it exists
   bool quiet = false;
@@ -84,9 +102,17 @@ void for_each_option(TrainOptions& o, F&& f) {
   f("epochs", o.epochs, "training epochs");
   f("batch", o.batch, "shapes per batch (>= 2)");
   f("latent", o.latent, "latent size (0: 200 on the sphere, 100 on the disk)");
-  f("lr", o.lr, "Adam learning rate");
+  f("lr", o.lr, "Adam learning rate (the peak of the schedule)");
+  f("lr-schedule", o.lr_schedule, "constant | cosine (lr -> lr/100 over all steps)");
+  f("weight-decay", o.weight_decay, "decoupled weight decay (AdamW); 0 = Adam");
   f("kl-weight", o.kl_weight, "beta, the weight of the KL term");
-  f("val-split", o.val_split, "share of the shapes held out for validation (>= 1 when > 0)");
+  f("kl-warmup", o.kl_warmup, "epochs over which beta ramps linearly from 0");
+  f("free-bits", o.free_bits, "KL nats per latent dimension left unpenalized (batch mean)");
+  f("val-split", o.val_split,
+    "share of each class held out for validation (class = name less trailing digits)");
+  f("augment", o.augment, "none | rotate (a random rotation of the domain per drawn item)");
+  f("memory-budget", o.memory_budget,
+    "MiB of the stack to hold in memory; a larger stack is read batch by batch");
 }
 
 struct EpochRecord {
@@ -103,7 +129,9 @@ struct TrainResult {
   VaeConfig config;
   std::vector<EpochRecord> history;  ///< every epoch, resumed ones included
   std::vector<std::string> train_names, val_names;
-  int resumed_from = 0;  ///< epochs taken from the checkpoint (0: fresh start)
+  int resumed_from = 0;    ///< epochs taken from the checkpoint (0: fresh start)
+  int best_val_epoch = 0;  ///< the epoch of the lowest validation recon (0: no split)
+  bool streamed = false;   ///< items read batch by batch (over --memory-budget)
 };
 void to_json(nlohmann::json& j, const TrainResult& r);
 
@@ -126,8 +154,15 @@ using StageFile = std::function<std::string(const std::string&)>;
 /// weights, config, history CSV and loss plot through `stage`. Throws InvalidInputError (too
 /// few shapes, corrupt checkpoint, checkpoint of another dataset or options) or SolverError
 /// (non-finite loss).
-TrainResult train_vae(const RepresentationStack& data, const std::string& dataset_sha256,
+TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
                       const ModelFiles& files, const TrainOptions& options, const StageFile& stage);
+
+/// The stratified split of train_vae: per class (class_from_name; the classes of a single
+/// shape pooled into one), a seeded shuffle of its items and the first round(share · n) of
+/// them held out (at least one, and never all, of a group of two or more when share > 0).
+/// Returns the held-out indices, sorted; the rest train.
+std::vector<int64_t> stratified_holdout(const std::vector<std::string>& names, double share,
+                                        uint64_t seed);
 
 enum class SampleMode { kRandom, kReconstruct, kInterpolate, kEncode };
 NLOHMANN_JSON_SERIALIZE_ENUM(SampleMode, {{SampleMode::kRandom, "random"},

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <nanoflann.hpp>
 
@@ -399,6 +400,49 @@ Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& 
 }
 
 namespace {
+void add_stencil(GridResampling& r, const Stencil& st, int32_t offset) {
+  for (int k = 0; k < 4; ++k) {
+    r.index.push_back(offset + st.index[k]);
+    r.weight.push_back(static_cast<float>(st.weight[k]));
+  }
+}
+}  // namespace
+
+GridResampling sphere_rotation_resampling(int level, int patch, const Eigen::Matrix3d& R) {
+  const IcosphereGrid& grid = IcosphereGrid::get(level, patch);
+  const Eigen::MatrixXd& pts = grid.grid_points();
+  const int P = patch;
+  GridResampling r;
+  r.points = pts.rows();
+  r.index.reserve(static_cast<size_t>(4 * r.points));
+  r.weight.reserve(static_cast<size_t>(4 * r.points));
+  for (Eigen::Index q = 0; q < pts.rows(); ++q) {
+    const Eigen::Vector3d p = (R.transpose() * pts.row(q).transpose()).normalized();
+    const int f = grid.locate(p);
+    const Eigen::Vector2d x = grid_position(grid.patch_coordinates(f, p), grid.half_width(), P);
+    add_stencil(r, bilinear_stencil(P, x[0], x[1]), f * P * P);
+  }
+  return r;
+}
+
+GridResampling disk_rotation_resampling(int n, double angle) {
+  const DiskGrid& grid = DiskGrid::get(n);
+  const Eigen::MatrixXd& pts = grid.disk_points();
+  const Eigen::Matrix2d back = Eigen::Rotation2Dd(-angle).toRotationMatrix();
+  GridResampling r;
+  r.points = pts.rows();
+  r.index.reserve(static_cast<size_t>(4 * r.points));
+  r.weight.reserve(static_cast<size_t>(4 * r.points));
+  for (Eigen::Index q = 0; q < pts.rows(); ++q) {
+    Eigen::Vector2d z = back * pts.row(q).head<2>().transpose();
+    if (z.norm() > 1) z.normalize();  // rounding on the rim
+    const Eigen::Vector2d x = grid_position(grid.square_coordinates(z), 1, n);
+    add_stencil(r, bilinear_stencil(n, x[0], x[1]), 0);
+  }
+  return r;
+}
+
+namespace {
 // The grid attributes of /representation (shared by single files and stacks).
 void write_grid_attributes(H5File& f, const Representation& rep) {
   const std::string ds = "representation";
@@ -497,8 +541,9 @@ Representation read_representation(const std::string& path) {
   return read_representation(H5File::open(path), path);
 }
 
-RepresentationStack read_representation_stack(const std::string& path) {
-  const H5File f = H5File::open(path);
+namespace {
+// Everything of a stack file; its data only when `with_data`.
+RepresentationStack read_stack(const H5File& f, const std::string& path, bool with_data) {
   std::vector<int64_t> shape;
   RepresentationStack s;
   if (!f.has("names")) {  // a single representation: a stack of one
@@ -511,12 +556,20 @@ RepresentationStack read_representation_stack(const std::string& path) {
     return s;
   }
   s.grid = read_grid_attributes(f, path, &shape);
-  std::vector<int64_t> stacked = {-1};
-  stacked.insert(stacked.end(), shape.begin(), shape.end());
-  s.data = f.read_tensor("representation", stacked);
+  std::vector<int64_t> stacked = f.shape("representation");
+  if (stacked.size() != shape.size() + 1 ||
+      !std::equal(shape.begin(), shape.end(), stacked.begin() + 1)) {
+    Tensor got, want;
+    got.shape = stacked;
+    want.shape = shape;
+    throw InvalidInputError(file_message(path, "dataset 'representation' has shape " +
+                                                   got.shape_string() + ", expected [N] + " +
+                                                   want.shape_string()));
+  }
+  if (with_data) s.data = f.read_tensor("representation", stacked);
   read_half_width(f, path, s.grid);
   s.names = f.read_strings("names");
-  const int64_t n = s.data.shape[0];
+  const int64_t n = stacked[0];
   if (n == 0) throw InvalidInputError(file_message(path, "the stack has no items"));
   if (static_cast<int64_t>(s.names.size()) != n)
     throw InvalidInputError(file_message(path, "names and items differ in count"));
@@ -525,6 +578,23 @@ RepresentationStack read_representation_stack(const std::string& path) {
   s.vertex_count.assign(c.data.begin(), c.data.end());
   s.grid.tensor.shape = shape;
   return s;
+}
+}  // namespace
+
+RepresentationStack read_representation_stack(const std::string& path) {
+  return read_stack(H5File::open(path), path, true);
+}
+
+StackRows::StackRows(const std::string& path)
+    : path_(path), file_(H5File::open(path)), info_(read_stack(file_, path, false)) {
+  if (!file_.has("names")) std::swap(single_, info_.data);
+}
+
+Tensor StackRows::rows(int64_t first, int64_t count) const {
+  if (single_.data.empty()) return file_.read_rows("representation", first, count);
+  if (first != 0 || count != 1)
+    throw InvalidInputError(file_message(path_, "a single representation has only row 0"));
+  return single_;
 }
 
 void stack_representations(const std::vector<std::string>& inputs,

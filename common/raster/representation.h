@@ -139,6 +139,23 @@ Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& po
 /// lookup_sphere or lookup_disk by rep.domain.
 Eigen::MatrixXd lookup(const Representation& rep, const Eigen::MatrixXd& points);
 
+/// A linear resampling of a grid onto itself, the same for every channel and every shape of
+/// a grid: out[s] = Σ_k weight[4s + k] · in[index[4s + k]] over the spatial positions s of one
+/// channel (sphere: F·P·P, ordered face, row, column; disk: n·n, row-major).
+struct GridResampling {
+  int64_t points = 0;
+  std::vector<int32_t> index;  ///< 4 per position (bilinear stencil)
+  std::vector<float> weight;   ///< 4 per position, summing to 1
+};
+
+/// The grid of the shape turned by the rotation R: the value at grid point p is the input's
+/// value at Rᵀ·p (bilinear lookup). Rotations are isometries of the sphere, so h and log 𝔡
+/// stay what they are, only moved.
+GridResampling sphere_rotation_resampling(int level, int patch, const Eigen::Matrix3d& R);
+
+/// The disk grid of size n turned by `angle` (radians, counter-clockwise) about the centre.
+GridResampling disk_rotation_resampling(int n, double angle);
+
 /// Writes `/representation` with the attributes of docs/design.md#representation (domain, level,
 /// patch, patch_half_width, channels, vertex_count, surface_area, provenance JSON).
 void write_representation(const std::string& path, const Representation& rep);
@@ -178,6 +195,24 @@ struct RepresentationStack {
 /// InvalidInputError naming the file: no items, shapes inconsistent with the attributes,
 /// non-finite values.
 RepresentationStack read_representation_stack(const std::string& path);
+
+/// A stack whose items are read on demand, for training sets larger than memory: `info` is
+/// read_representation_stack's result with `data` left empty, and rows() reads items by index
+/// (one HDF5 chunk per item). Throws InvalidInputError naming the file, as the full reader
+/// does (non-finite values when the row holding them is read).
+class StackRows {
+ public:
+  explicit StackRows(const std::string& path);
+  const RepresentationStack& info() const { return info_; }
+  /// Items `first` … `first + count − 1`: [count, ...item].
+  Tensor rows(int64_t first, int64_t count) const;
+
+ private:
+  std::string path_;
+  H5File file_;
+  RepresentationStack info_;
+  Tensor single_;  ///< a single representation file: its one item
+};
 
 /// Gathers representations of one domain and shape into `/representation` [N, ...] with a
 /// `/names` string dataset. Throws InvalidInputError if they disagree.

@@ -14,14 +14,6 @@
 
 namespace bonnet {
 
-std::string class_from_name(const std::string& name) {
-  size_t end = name.size();
-  while (end > 0 && (std::isdigit(static_cast<unsigned char>(name[end - 1])) ||
-                     name[end - 1] == '_' || name[end - 1] == '-'))
-    --end;
-  return end == 0 ? name : name.substr(0, end);
-}
-
 std::map<std::string, std::string> read_class_map(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InvalidInputError(file_message(path, "cannot open the class map"));

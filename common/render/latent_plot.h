@@ -8,13 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "eval/cluster.h"
 #include "render/render.h"
 
 namespace bonnet {
-
-/// The class of a shape named without a class map: the name less its trailing digits, '_'
-/// and '-' ("four-lobed_07" → "four-lobed", "cow" → "cow").
-std::string class_from_name(const std::string& name);
 
 struct LatentPanel {
   std::string path, title;

@@ -1,4 +1,5 @@
 // bonnet-generate-family -o OUT_DIR [--per-class N] [--classes a,b,...] [--level L] [--seed S]
+//   [--random-pose]
 // A generated dataset of genus-0 shapes for training on a CPU in minutes: star-shaped bodies
 // r(u) = exp(Σ c_lm Y_lm(u)) on an icosphere (real orthonormal spherical harmonics), with
 // class-specific mean coefficients and per-shape noise on the low degrees:
@@ -20,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "geometry/quaternion.h"
 #include "mesh/primitives.h"
 
 namespace {
@@ -88,6 +90,10 @@ int main(int argc, char** argv) {
   app.add_option("--sulcal-amplitude", sulcal_amplitude,
                  "sulcal: std of the exponent of r over the sphere")
       ->capture_default_str();
+  bool random_pose = false;
+  app.add_flag("--random-pose", random_pose,
+               "each shape under a uniform random rotation, a translation ~ N(0, 1) per axis "
+               "and a scale log-uniform in [1/2, 2], as scans arrive");
   CLI11_PARSE(app, argc, argv);
   if (per_class < 1 || level < 1 || level > 7) {
     std::fprintf(stderr, "bonnet-generate-family: error: --per-class >= 1 and 1 <= --level <= 7\n");
@@ -115,6 +121,18 @@ int main(int argc, char** argv) {
           for (int l = 10; l <= 24; ++l)
             for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
         }
+        // The pose from its own stream, so a shape is the same with and without it.
+        std::mt19937_64 pose_gen(gen() ^ 0x9e3779b97f4a7c15ull);
+        Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+        Eigen::Vector3d t = Eigen::Vector3d::Zero();
+        double scale = 1;
+        if (random_pose) {
+          R = bonnet::random_rotation(pose_gen);
+          for (int a = 0; a < 3; ++a)  // Box–Muller from the platform-independent uniforms
+            t[a] = std::sqrt(-2 * std::log(1 - bonnet::uniform01(pose_gen))) *
+                   std::cos(2 * M_PI * bonnet::uniform01(pose_gen));
+          scale = std::exp(std::log(2.0) * (2 * bonnet::uniform01(pose_gen) - 1));
+        }
         std::ostringstream path;
         char id[16];
         std::snprintf(id, sizeof(id), "%03d", k);
@@ -127,7 +145,7 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d u = U.row(v).transpose();
           double s = 0;
           for (const auto& t : c) s += t.c * real_sh(t.l, t.m, u);
-          const Eigen::Vector3d p = std::exp(s) * u;
+          const Eigen::Vector3d p = scale * (R * (std::exp(s) * u)) + t;
           f << p.x() << " " << p.y() << " " << p.z() << "\n";
         }
         for (Eigen::Index i = 0; i < F.rows(); ++i)

@@ -1,5 +1,5 @@
-// bonnet-train-vae TRAIN.h5 -o MODEL_DIR [--epochs E] [--batch B] [--latent Z] [--lr R]
-//   [--kl-weight β] [--val-split 0.1] [--seed S] [--threads T] [--resume] [--describe]
+// bonnet-train-vae TRAIN.h5 -o MODEL_DIR [--epochs E] [--batch B] [--lr R] [--augment rotate]
+//   ... [--seed S] [--threads T] [--resume] [--describe]   (--help lists every option)
 // Trains the VAE of common/learn/vae.h on a stack of representation tensors (bonnet-stack).
 // MODEL_DIR gets model.pt, config.json, history.csv, loss.png and checkpoint.pt.
 #include <cstdio>
@@ -21,9 +21,9 @@ int main(int argc, char** argv) {
   app.cli().get_option("--output")->required(false);  // checked below: --describe needs none
 
   return app.run(argc, argv, [&](StageRun& run) {
-    const RepresentationStack data = read_representation_stack(input);
+    const StackRows data(input);
     if (describe) {
-      std::fputs(describe_vae(vae_config_for(data.grid, opt.latent)).c_str(), stdout);
+      std::fputs(describe_vae(vae_config_for(data.info().grid, opt.latent)).c_str(), stdout);
       run.output.clear();  // nothing written
       return;
     }

@@ -5,6 +5,7 @@
 #include "../helpers.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
+#include "geometry/quaternion.h"
 #include "io/sha256.h"
 #include "mesh/primitives.h"
 #include "mesh/topology.h"
@@ -265,6 +266,17 @@ TEST_CASE("representation files: round trip, stacking and bad files", "[raster]"
   const H5File s = H5File::open(dir + "/s.h5");
   CHECK(s.read_tensor("representation", {2, 320, 2, 32, 32}).data.size() == 2 * 320 * 2 * 32 * 32);
   CHECK(s.read_strings("names") == std::vector<std::string>{"a", "b"});
+  // Item by item, as training streams a stack: the same values as the full read.
+  const StackRows rows(dir + "/s.h5");
+  CHECK(rows.info().count() == 2);
+  CHECK(rows.info().data.data.empty());
+  CHECK(rows.info().grid.tensor.shape == std::vector<int64_t>{320, 2, 32, 32});
+  CHECK(rows.rows(1, 1).data == rep.tensor.data);
+  CHECK(rows.rows(0, 2).shape == std::vector<int64_t>{2, 320, 2, 32, 32});
+  CHECK_THROWS_WITH(rows.rows(1, 2), Catch::Contains("s.h5") && Catch::Contains("outside"));
+  const StackRows single(dir + "/a.h5");
+  CHECK(single.info().count() == 1);
+  CHECK(single.rows(0, 1).data == rep.tensor.data);
   {
     H5File f = H5File::create(dir + "/wrong.h5");
     Tensor t{{320, 2, 16, 16}, std::vector<float>(320 * 2 * 16 * 16, 0.f)};
@@ -354,4 +366,54 @@ TEST_CASE("blend: channels, area and count interpolate linearly; other grids are
   b.channels = a.channels;
   b.domain = "sphere";
   CHECK_THROWS_AS(blend_representations(a, b, 0.5), InvalidInputError);
+}
+
+TEST_CASE("rotation resampling: moves a function with the rotation, identity is a no-op",
+          "[raster]") {
+  const int L = 2, P = 16;
+  const IcosphereGrid& g = IcosphereGrid::get(L, P);
+  const Eigen::MatrixXd& pts = g.grid_points();
+  auto fn = [](const Eigen::Vector3d& p) { return std::sin(2 * p.x()) + p.y() * p.z(); };
+  std::vector<float> in(static_cast<size_t>(pts.rows()));
+  for (Eigen::Index q = 0; q < pts.rows(); ++q) in[q] = static_cast<float>(fn(pts.row(q)));
+  auto apply = [&](const GridResampling& r) {
+    std::vector<double> out(static_cast<size_t>(r.points), 0.0);
+    for (int64_t s = 0; s < r.points; ++s)
+      for (int k = 0; k < 4; ++k) out[s] += r.weight[4 * s + k] * in[r.index[4 * s + k]];
+    return out;
+  };
+  // The identity reads every grid value back: exactly inside a face's own triangle, within
+  // the bilinear error where a patch's margin is read from the neighbouring face's patch.
+  const std::vector<double> same =
+      apply(sphere_rotation_resampling(L, P, Eigen::Matrix3d::Identity()));
+  double err0 = 0;
+  for (size_t q = 0; q < same.size(); ++q) err0 = std::max(err0, std::abs(same[q] - in[q]));
+  CHECK(err0 < 2e-3);
+  // A rotation: the value at p is f(Rᵀ p), within the bilinear error of a P = 16 grid.
+  std::mt19937_64 gen(3);
+  const Eigen::Matrix3d R = random_rotation(gen);
+  CHECK((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+  CHECK(R.determinant() == Approx(1).epsilon(1e-12));
+  const GridResampling r = sphere_rotation_resampling(L, P, R);
+  const std::vector<double> moved = apply(r);
+  double err = 0;
+  for (Eigen::Index q = 0; q < pts.rows(); ++q)
+    err = std::max(err, std::abs(moved[q] - fn(R.transpose() * pts.row(q).transpose())));
+  CHECK(err < 0.02);
+  for (int64_t s = 0; s < r.points; ++s)
+    CHECK(r.weight[4 * s] + r.weight[4 * s + 1] + r.weight[4 * s + 2] + r.weight[4 * s + 3] ==
+          Approx(1).epsilon(1e-6));
+  // The disk: a quarter turn moves (x, y) to (−y, x).
+  const int n = 32;
+  const DiskGrid& d = DiskGrid::get(n);
+  std::vector<float> dv(static_cast<size_t>(n * n));
+  for (int q = 0; q < n * n; ++q) dv[q] = static_cast<float>(d.disk_points()(q, 0));  // f = x
+  const GridResampling quarter = disk_rotation_resampling(n, M_PI / 2);
+  double derr = 0;
+  for (int q = 0; q < n * n; ++q) {
+    double v = 0;
+    for (int k = 0; k < 4; ++k) v += quarter.weight[4 * q + k] * dv[quarter.index[4 * q + k]];
+    derr = std::max(derr, std::abs(v - d.disk_points()(q, 1)));  // f(R⁻¹ p) = y
+  }
+  CHECK(derr < 0.05);
 }

@@ -10,6 +10,25 @@ MESHES=$2
 export GLOG_minloglevel=2 PYTHONPATH="$(dirname "$0")"
 
 "$BIN/bonnet-generate-family" -o "$T/raw" --per-class 2 --level 3 --seed 1 2>/dev/null || bad "generate"
+# --random-pose moves, turns and scales each shape and changes nothing else: distance ratios
+# between vertices are those of the shape without it.
+"$BIN/bonnet-generate-family" -o "$T/posed" --per-class 2 --level 3 --seed 1 --random-pose 2>/dev/null &&
+  python3 - "$T" <<'PY' && ok || bad "generate --random-pose"
+import math, sys
+t = sys.argv[1]
+def verts(p):
+    L = open(p).read().split("\n")
+    n = int(L[1].split()[0])
+    return [tuple(map(float, l.split())) for l in L[2:2 + n]]
+a, b = verts(t + "/raw/folded_001.off"), verts(t + "/posed/folded_001.off")
+assert len(a) == len(b) == 642
+d = lambda P, i, j: math.dist(P[i], P[j])
+s = d(b, 0, 1) / d(a, 0, 1)
+assert 0.49 < s < 2.01, s
+for i, j in ((0, 300), (5, 641), (100, 200)):
+    assert abs(d(b, i, j) / d(a, i, j) - s) < 1e-6 * s, (i, j)
+assert max(abs(x - y) for p, q in zip(a, b) for x, y in zip(p, q)) > 1e-3, "not moved"
+PY
 for m in "$T"/raw/*.off; do
   n=$(basename "$m" .off)
   "$BIN/bonnet-remesh" "$m" -o "$T/$n.ply" --target-vertices 600 --quiet &&
@@ -44,10 +63,33 @@ for shape in "128 x 128 x 4" "64 x 64 x 8" "32 x 32 x 16" "16 x 16 x 32" "8192" 
 done
 grep -q "FC -> mu  *100 " "$T/describe_disk.txt" && ok || bad "disk latent is not 100"
 
-# Training; resume after 2 of 4 epochs reproduces the uninterrupted curve (one thread).
+# Training; resume after 2 of 4 epochs reproduces the uninterrupted curve (one thread; a
+# constant learning rate, since a cosine schedule spans --epochs and so is refused below).
 train() { "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 --quiet "$@"; }
-train -o "$T/full" --epochs 4 && ok || bad "train"
-train -o "$T/part" --epochs 2 && train -o "$T/part" --epochs 4 --resume && ok || bad "train + resume"
+train -o "$T/full" --epochs 4 --lr-schedule constant && ok || bad "train"
+train -o "$T/part" --epochs 2 --lr-schedule constant &&
+  train -o "$T/part" --epochs 4 --lr-schedule constant --resume && ok || bad "train + resume"
+train -o "$T/cos" --epochs 2 && ok || bad "train (cosine)"
+expect_exit 3 "other options" train -o "$T/cos" --epochs 4 --resume
+# Streamed from the file (no memory budget) gives the in-memory run's losses exactly; rotation
+# augmentation and the KL options train too.
+train -o "$T/stream" --epochs 2 --memory-budget 0 && ok || bad "train streamed"
+train -o "$T/aug" --epochs 2 --augment rotate --kl-warmup 1 --free-bits 0.5 --weight-decay 1e-4 &&
+  ok || bad "train augmented"
+python3 - "$T" <<'PY' && ok || bad "streamed / augmented / stratified training"
+import json, sys
+t = sys.argv[1]
+q = {r: json.load(open("%s/%s/model.pt.manifest.json" % (t, r)))["quality"] for r in ("cos", "stream", "aug")}
+assert q["stream"]["streamed"] and not q["cos"]["streamed"], q
+assert q["stream"]["history"] == q["cos"]["history"] or all(
+    a[k] == b[k] for a, b in zip(q["stream"]["history"], q["cos"]["history"]) for k in ("train_loss", "val_loss")), "streamed differs"
+h = q["aug"]["history"]
+assert len(h) == 2 and all(x["train_loss"] == x["train_loss"] for x in h), h
+# The split is stratified: one of each class's two shapes held out.
+val = q["cos"]["val_names"]
+assert sorted(v.rsplit("_", 1)[0] for v in val) == ["elongated", "flattened", "folded", "four-lobed"], val
+assert 1 <= q["cos"]["best_val_epoch"] <= 2, q["cos"]
+PY
 python3 - "$T" <<'PY' && ok || bad "resumed loss curve differs"
 import csv, json, sys
 t = sys.argv[1]
@@ -90,6 +132,19 @@ set -- $names
   [ "$(ls "$T"/tri/interp_*.h5 | wc -l)" -eq 6 ] && ok || bad "interpolate triangle (6 samples)"
 "$BIN/bonnet-sample" "$T/full" -o "$T/enc" --mode encode --inputs "$T/train.h5" --quiet &&
   [ "$(wc -l <"$T/enc/latent.csv")" -eq 9 ] && ok || bad "encode (8 rows + header)"
+# Class separation of the codes beside the histogram reference of the same tensors.
+"$BIN/bonnet-evaluate-latent" "$T/enc/latent.h5" --stack "$T/train.h5" -o "$T/sep.json" --quiet && ok ||
+  bad "evaluate-latent"
+python3 - "$T" <<'PY' && ok || bad "evaluate-latent figures"
+import json, sys
+j = json.load(open(sys.argv[1] + "/sep.json"))
+assert j["classes"] == ["elongated", "flattened", "folded", "four-lobed"] and j["counts"]["folded"] == 2, j
+for e in j["codes"] + [j["histogram_reference"]]:
+    assert e["count"] == 8 and 0 <= e["knn_accuracy"] <= 1 and 0 <= e["probe_accuracy"] <= 1, e
+    assert -1 <= e["silhouette"] <= 1, e
+assert j["codes"][0]["dimension"] == 16 and j["histogram_reference"]["dimension"] == 32, j
+PY
+expect_exit 3 "train.h5" "$BIN/bonnet-evaluate-latent" "$T/train.h5"
 for i in 000 001 002; do
   "$BIN/bonnet-cvt" "$T/rand/random_$i.h5" -o "$T/g$i.cvt.ply" --quiet &&
     "$BIN/bonnet-dirac-reconstruct" "$T/g$i.cvt.ply" -o "$T/g$i.rec.ply" --quiet &&
@@ -123,9 +178,9 @@ expect_exit 3 "empty.h5" "$BIN/bonnet-train-vae" "$T/empty.h5" -o "$T/bad3"
 expect_exit 3 "fewer than 2" "$BIN/bonnet-train-vae" "$T/$1.h5" -o "$T/bad4"
 before=$(sha256sum <"$T/part/model.pt")
 head -c 2000 "$T/part/checkpoint.pt" >"$T/trunc" && mv "$T/trunc" "$T/part/checkpoint.pt"
-expect_exit 3 "corrupt or truncated checkpoint" train -o "$T/part" --epochs 6 --resume
+expect_exit 3 "corrupt or truncated checkpoint" train -o "$T/part" --epochs 6 --lr-schedule constant --resume
 [ "$before" = "$(sha256sum <"$T/part/model.pt")" ] && [ ! -e "$T/part/model.pt.tmp."* ] && ok || bad "model overwritten"
-expect_exit 3 "another dataset" "$BIN/bonnet-train-vae" "$T/train.h5" -o "$T/full" --epochs 6 --resume --batch 4 --latent 16 --val-split 0.25
+expect_exit 3 "another dataset" "$BIN/bonnet-train-vae" "$T/train.h5" -o "$T/full" --epochs 6 --resume --batch 4 --latent 16 --val-split 0.25 --lr-schedule constant
 cp "$T/full/model.pt" "$T/model.bak"; head -c 100 "$T/model.bak" >"$T/full/model.pt"
 expect_exit 3 "cannot load the weights" "$BIN/bonnet-sample" "$T/full" -o "$T/bad5"
 [ ! -e "$T/bad5/samples.json" ] && ok || bad "output written on error"

@@ -1,0 +1,167 @@
+#!/usr/bin/env python3
+"""Does the generative model generalize? Held-out figures on a generated family (issue 31).
+
+A family of star-shaped genus-0 bodies (bonnet-generate-family --random-pose: every shape
+under a random rotation, translation and scale) goes through remesh, conformal-map, align and
+rasterize (the make DAG, at --vertices and --patch). Every --test-every-th shape of each class
+is held out before anything is trained; train-vae sees only the rest (and holds out its own
+stratified validation split for the loss curves). Each model variant is trained, the held-out
+shapes are encoded, and bonnet-evaluate-latent scores their codes (silhouette, leave-one-out
+5-NN accuracy, a linear probe) beside the histogram reference (per-shape histograms of h and
+log density of the same held-out tensors).
+
+Variants (--variants, comma-separated):
+  curvature          h, log density; rotation left free (canonical alignment only)
+  curvature-rotate   the same with --augment rotate (a random SO(3) rotation per drawn item)
+  curvature-register every shape's free rotation registered to the first shape (align
+                     --reference), then rasterized again
+  coords             the coordinate baseline (x, y, z on the sphere), rotation free
+
+usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
+Prints one table and writes WORK/summary.json. Nothing here is a test: figures, not bounds.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(cmd, **kw):
+    r = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    if r.returncode != 0:
+        sys.exit("bench_learning: %s failed (exit %d): %s" % (" ".join(cmd[:2]), r.returncode,
+                                                           r.stderr.strip()[-600:]))
+    return r.stdout
+
+
+def log(msg):
+    print("bench_learning: " + msg, file=sys.stderr, flush=True)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "work", "bench-learning"))
+    ap.add_argument("--classes", default="elongated,flattened,four-lobed,folded,sulcal")
+    ap.add_argument("--per-class", type=int, default=120)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--vertices", type=int, default=1000)
+    ap.add_argument("--patch", type=int, default=16)
+    ap.add_argument("--test-every", type=int, default=5, help="every n-th shape of a class is held out")
+    ap.add_argument("--epochs", type=int, default=60)
+    ap.add_argument("--batch", type=int, default=16)
+    ap.add_argument("--lr", type=float, default=1e-3)
+    ap.add_argument("--train-args", default="", help="extra train-vae flags for every variant")
+    ap.add_argument("--variants", default="curvature,curvature-rotate,coords")
+    ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
+    a = ap.parse_args()
+    b = os.path.abspath(a.bin)
+    work = os.path.abspath(a.work)
+    meshes, pipe, out = os.path.join(work, "meshes"), os.path.join(work, "pipeline"), os.path.join(work, "runs")
+    os.makedirs(out, exist_ok=True)
+    t0 = time.time()
+
+    if not os.path.isdir(meshes):
+        run([b + "/bonnet-generate-family", "-o", meshes, "--per-class", str(a.per_class), "--classes",
+             a.classes, "--random-pose", "--seed", str(a.seed)])
+    overlay = os.path.join(work, "params")
+    os.makedirs(overlay, exist_ok=True)
+    json.dump({"target_vertices": a.vertices}, open(os.path.join(overlay, "remesh.json"), "w"))
+    json.dump({"patch": a.patch}, open(os.path.join(overlay, "rasterize-to-icosphere.json"), "w"))
+    log("pipeline to the tensors (%d shapes)" % len(os.listdir(meshes)))
+    run(["make", "-s", "-f", "Makefile.pipeline", "-j%d" % (os.cpu_count() or 2), "BIN=" + b, "WORK=" + pipe,
+         "DATASET=" + meshes, "PARAMS_OVERLAY=" + overlay, "rasterize", "rasterize-coords"])
+    t_pipe = time.time() - t0
+
+    names = sorted(os.path.splitext(f)[0] for f in os.listdir(meshes) if f.endswith(".off"))
+    test = [n for n in names if int(n.rsplit("_", 1)[1]) % a.test_every == a.test_every - 1]
+    train = [n for n in names if n not in test]
+    variants = a.variants.split(",")
+
+    raster = {"curvature": os.path.join(pipe, "rasterize-to-icosphere"),
+              "coords": os.path.join(pipe, "rasterize-to-icosphere-coords")}
+    if "curvature-register" in variants:
+        # Every shape's free rotation registered to the first training shape's aligned map.
+        reg = os.path.join(work, "registered")
+        os.makedirs(reg, exist_ok=True)
+        ref = os.path.join(pipe, "align", train[0] + ".ply")
+        todo = [n for n in names if not os.path.exists(os.path.join(reg, n + ".h5"))]
+        log("registering %d shapes to %s" % (len(todo), train[0]))
+        script = ("set -e; n=$1; %s/bonnet-align %s/conformal-map/$n.ply --surface %s/remesh/$n.ply "
+                  "--reference %s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
+                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (b, pipe, pipe, ref, reg, b, pipe, reg, reg, a.patch)
+        if todo:
+            subprocess.run(["xargs", "-P", str(os.cpu_count() or 2), "-n", "1", "bash", "-c", script, "_"],
+                           input="\n".join(todo), text=True, check=True)
+        raster["curvature-register"] = reg
+
+    def stack(channels, which, items):
+        path = os.path.join(out, "%s-%s.h5" % (channels, which))
+        if not os.path.exists(path):
+            run([b + "/bonnet-stack"] + [os.path.join(raster[channels], n + ".h5") for n in items] +
+                ["-o", path, "--quiet"])
+        return path
+
+    # Train the variants, --jobs at a time, one thread each.
+    procs, results = [], {}
+    for v in variants:
+        channels = "coords" if v == "coords" else ("curvature-register" if v == "curvature-register" else "curvature")
+        model = os.path.join(out, v)
+        cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
+               "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()
+        if v == "curvature-rotate":
+            cmd += ["--augment", "rotate"]
+        results[v] = {"channels": channels, "model": model, "test_stack": stack(channels, "test", test)}
+        if os.path.exists(os.path.join(model, "model.pt")):
+            continue
+        while len([p for p in procs if p.poll() is None]) >= a.jobs:
+            time.sleep(2)
+        log("training " + v)
+        procs.append(subprocess.Popen(cmd, cwd=ROOT, stderr=open(model + ".log", "w")))
+    for p in procs:
+        if p.wait() != 0:
+            sys.exit("bench_learning: a training failed (see %s/*.log)" % out)
+    t_train = time.time() - t0 - t_pipe
+
+    latents = []
+    for v, r in results.items():
+        enc = os.path.join(out, v + "-test-encode")
+        if not os.path.exists(os.path.join(enc, "latent.h5")):
+            run([b + "/bonnet-sample", r["model"], "-o", enc, "--mode", "encode", "--inputs", r["test_stack"],
+                 "--quiet"])
+        latents.append(os.path.join(enc, "latent.h5"))
+        hist = json.load(open(os.path.join(r["model"], "model.pt.manifest.json")))["quality"]["history"]
+        r["val_recon_first"], r["val_recon_best"] = hist[0]["val_recon"], min(h["val_recon"] for h in hist)
+        r["val_recon_channels_first"] = hist[0]["val_recon_channels"]
+        r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
+        r["seconds_per_epoch"] = sum(h["seconds"] for h in hist) / len(hist)
+    sep = json.loads(run([b + "/bonnet-evaluate-latent"] + latents + ["--stack", results[variants[0]]["test_stack"],
+                                                                     "--quiet"]))
+    for v, e in zip(variants, sep["codes"]):
+        results[v]["separation"] = e
+
+    summary = {"shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
+               "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),
+               "variants": results, "histogram_reference": sep["histogram_reference"]}
+    json.dump(summary, open(os.path.join(work, "summary.json"), "w"), indent=2)
+    print("held-out shapes: %d of %d (%d classes), %d epochs of batch %d, P = %d, %d vertices" %
+          (len(test), len(names), len(sep["classes"]), a.epochs, a.batch, a.patch, a.vertices))
+    print("%-20s %10s %8s %8s %8s %14s %9s" % ("codes", "silhouette", "5-NN", "probe", "dims", "val recon 1st>best", "s/epoch"))
+    for v in variants:
+        e, r = results[v]["separation"], results[v]
+        print("%-20s %10.3f %7.1f%% %7.1f%% %8d %7.3f>%.3f %9.1f" % (
+            v, e["silhouette"], 100 * e["knn_accuracy"], 100 * e["probe_accuracy"], e["dimension"],
+            r["val_recon_first"], r["val_recon_best"], r["seconds_per_epoch"]))
+    h = sep["histogram_reference"]
+    print("%-20s %10.3f %7.1f%% %7.1f%% %8d" % ("histogram (h, log d)", h["silhouette"], 100 * h["knn_accuracy"],
+                                               100 * h["probe_accuracy"], h["dimension"]))
+    print("pipeline %.0f s, training %.0f s" % (t_pipe, t_train))
+
+
+if __name__ == "__main__":
+    main()

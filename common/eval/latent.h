@@ -1,0 +1,52 @@
+#pragma once
+// How well a model's latent codes of held-out shapes separate their classes (the
+// `evaluate-latent` stage), beside a trivial rotation-invariant reference: per-shape
+// histograms of the tensor's channels (eval/cluster.h). A latent space that separates worse
+// than its own input's histogram has learned little about the classes.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/cluster.h"
+
+namespace bonnet {
+
+struct LatentEvalOptions {
+  int k = 5;            ///< neighbours of the k-NN accuracy
+  int bins = 16;        ///< per channel, of the histogram reference
+  std::string classes;  ///< class map JSON {"name": "class"}; empty: class_from_name
+};
+
+/// The flags of LatentEvalOptions with their help: the one place they are described.
+template <class F>
+void for_each_option(LatentEvalOptions& o, F&& f) {
+  f("k", o.k, "neighbours of the leave-one-out k-NN accuracy");
+  f("bins", o.bins, "histogram reference: bins per channel");
+  f("classes", o.classes, "class map JSON {\"name\": \"class\"} (empty: name less its digits)");
+}
+
+struct LatentEvaluation {
+  std::vector<std::string> classes;   ///< sorted
+  std::map<std::string, int> counts;  ///< shapes per class
+  struct Entry {
+    std::string path;
+    int64_t count = 0, dimension = 0;
+    Separation scores;
+  };
+  std::vector<Entry> codes;  ///< one per latent file
+  bool has_reference = false;
+  Entry reference;  ///< the channel histograms of `stack`
+};
+
+/// Scores every latent file (latent.h5 of `bonnet-sample --mode encode`: /mu [N, Z], /names)
+/// and, when `stack` is not empty, the channel histograms of that stack's items, on the shapes
+/// all of them share (by name). Throws InvalidInputError naming the file: not a latent file,
+/// fewer than 3 shared shapes, fewer than 2 classes, a name missing from the class map.
+LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
+                                 const std::string& stack, const LatentEvalOptions& options);
+
+nlohmann::json to_json(const LatentEvaluation& e);
+
+}  // namespace bonnet
