@@ -15,6 +15,10 @@ Variants (--variants, comma-separated):
   curvature-rotate   the same with --augment rotate (a random SO(3) rotation per drawn item)
   curvature-register every shape's free rotation registered to the first shape (align
                      --reference), then rasterized again
+  curvature-pooled   --invariant 192 --augment rotate: 192 of the 200 latent dimensions from
+                     features pooled over the faces (a rotation only permutes them), scored
+                     on those 192
+  curvature-pooled-norotate   the same without the augmentation
   coords             the coordinate baseline (x, y, z on the sphere), rotation free
 
 usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
@@ -57,7 +61,8 @@ def main():
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--train-args", default="", help="extra train-vae flags for every variant")
-    ap.add_argument("--variants", default="curvature,curvature-rotate,coords")
+    ap.add_argument("--variants", default="curvature,curvature-rotate,curvature-pooled,coords")
+    ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     a = ap.parse_args()
     b = os.path.abspath(a.bin)
@@ -71,8 +76,11 @@ def main():
              a.classes, "--random-pose", "--seed", str(a.seed)])
     overlay = os.path.join(work, "params")
     os.makedirs(overlay, exist_ok=True)
-    json.dump({"target_vertices": a.vertices}, open(os.path.join(overlay, "remesh.json"), "w"))
-    json.dump({"patch": a.patch}, open(os.path.join(overlay, "rasterize-to-icosphere.json"), "w"))
+    for stage, values in (("remesh", {"target_vertices": a.vertices}),
+                          ("rasterize-to-icosphere", {"patch": a.patch})):
+        path = os.path.join(overlay, stage + ".json")  # rewritten only when it changes (the DAG hashes it)
+        if not os.path.exists(path) or json.load(open(path)) != values:
+            json.dump(values, open(path, "w"))
     log("pipeline to the tensors (%d shapes)" % len(os.listdir(meshes)))
     run(["make", "-s", "-f", "Makefile.pipeline", "-j%d" % (os.cpu_count() or 2), "BIN=" + b, "WORK=" + pipe,
          "DATASET=" + meshes, "PARAMS_OVERLAY=" + overlay, "rasterize", "rasterize-coords"])
@@ -114,8 +122,10 @@ def main():
         model = os.path.join(out, v)
         cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
                "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()
-        if v == "curvature-rotate":
+        if v in ("curvature-rotate", "curvature-pooled"):
             cmd += ["--augment", "rotate"]
+        if v.startswith("curvature-pooled"):
+            cmd += ["--invariant", str(a.invariant)]
         results[v] = {"channels": channels, "model": model, "test_stack": stack(channels, "test", test)}
         if os.path.exists(os.path.join(model, "model.pt")):
             continue
@@ -128,23 +138,21 @@ def main():
             sys.exit("bench_learning: a training failed (see %s/*.log)" % out)
     t_train = time.time() - t0 - t_pipe
 
-    latents = []
     for v, r in results.items():
         enc = os.path.join(out, v + "-test-encode")
         if not os.path.exists(os.path.join(enc, "latent.h5")):
             run([b + "/bonnet-sample", r["model"], "-o", enc, "--mode", "encode", "--inputs", r["test_stack"],
                  "--quiet"])
-        latents.append(os.path.join(enc, "latent.h5"))
+        dims = a.invariant if v.startswith("curvature-pooled") else 0
+        sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
+                              r["test_stack"], "--dims", str(dims), "--quiet"]))
+        r["separation"], r["scored_dims"] = sep["codes"][0], dims
         hist = json.load(open(os.path.join(r["model"], "model.pt.manifest.json")))["quality"]["history"]
         r["val_recon_first"], r["val_recon_best"] = hist[0]["val_recon"], min(h["val_recon"] for h in hist)
         r["val_recon_channels_first"] = hist[0]["val_recon_channels"]
         r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
         r["seconds_per_epoch"] = sum(h["seconds"] for h in hist) / len(hist)
-    sep = json.loads(run([b + "/bonnet-evaluate-latent"] + latents + ["--stack", results[variants[0]]["test_stack"],
-                                                                     "--quiet"]))
-    for v, e in zip(variants, sep["codes"]):
-        results[v]["separation"] = e
-
+    sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
     summary = {"shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
                "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),
                "variants": results, "histogram_reference": sep["histogram_reference"]}

@@ -1,6 +1,7 @@
 #include "eval/latent.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "core/errors.h"
@@ -41,6 +42,72 @@ Codes read_histograms(const std::string& path, int bins) {
   return c;
 }
 
+// Euclidean distances between the rows of A and B.
+Eigen::MatrixXd distances(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  Eigen::MatrixXd D(A.rows(), B.rows());
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < B.rows(); ++j) D(i, j) = (A.row(i) - B.row(j)).norm();
+  return D;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Samples S against reference R (rows: codes); labels: R's classes.
+LatentEvaluation::Generated judge_samples(const Eigen::MatrixXd& S, const Eigen::MatrixXd& R,
+                                          const std::vector<int>& labels,
+                                          const std::vector<std::string>& classes, int k) {
+  LatentEvaluation::Generated g;
+  g.count = S.rows();
+  const Eigen::MatrixXd SR = distances(S, R), RR = distances(R, R), SS = distances(S, S);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double ns = static_cast<double>(S.rows()), nr = static_cast<double>(R.rows());
+  std::vector<bool> covered(static_cast<size_t>(R.rows()), false);
+  std::vector<double> s_near, r_near;
+  for (const auto& c : classes) g.class_mix[c] = 0;
+  const int kk = static_cast<int>(std::min<Eigen::Index>(k, R.rows()));
+  for (Eigen::Index i = 0; i < S.rows(); ++i) {
+    std::vector<std::pair<double, Eigen::Index>> d;
+    for (Eigen::Index j = 0; j < R.rows(); ++j) d.emplace_back(SR(i, j), j);
+    std::partial_sort(d.begin(), d.begin() + kk, d.end());
+    covered[static_cast<size_t>(d[0].second)] = true;
+    s_near.push_back(d[0].first);
+    std::vector<int> votes(classes.size(), 0);
+    for (int r = 0; r < kk; ++r) ++votes[static_cast<size_t>(labels[d[r].second])];
+    const int top = *std::max_element(votes.begin(), votes.end());
+    for (int r = 0; r < kk; ++r)  // the majority; a tie to the tied class with the nearest member
+      if (votes[static_cast<size_t>(labels[d[r].second])] == top) {
+        g.class_mix[classes[static_cast<size_t>(labels[d[r].second])]] += 1 / ns;
+        break;
+      }
+  }
+  g.coverage = static_cast<double>(std::count(covered.begin(), covered.end(), true)) / nr;
+  for (Eigen::Index j = 0; j < R.rows(); ++j) {
+    g.mmd += SR.col(j).minCoeff() / nr;
+    double m = inf;
+    for (Eigen::Index i = 0; i < R.rows(); ++i)
+      if (i != j) m = std::min(m, RR(i, j));
+    r_near.push_back(m);
+  }
+  g.sample_to_reference = median(s_near);
+  g.reference_to_reference = median(r_near);
+  // 1-NNA: each pooled point classified by the origin of its nearest other point.
+  int right = 0;
+  for (Eigen::Index i = 0; i < S.rows(); ++i) {
+    double same = inf;
+    for (Eigen::Index j = 0; j < S.rows(); ++j)
+      if (j != i) same = std::min(same, SS(i, j));
+    right += same < SR.row(i).minCoeff();
+  }
+  for (Eigen::Index j = 0; j < R.rows(); ++j)
+    right += r_near[static_cast<size_t>(j)] < SR.col(j).minCoeff();
+  g.one_nna = right / (ns + nr);
+  return g;
+}
+
 }  // namespace
 
 LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
@@ -52,7 +119,15 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
   const std::map<std::string, std::string> class_of =
       o.classes.empty() ? std::map<std::string, std::string>{} : read_class_map(o.classes);
   std::vector<std::pair<std::string, Codes>> sets;
-  for (const auto& p : latent_paths) sets.emplace_back(p, read_codes(p));
+  if (o.dims < 0) throw InvalidInputError("evaluate-latent: --dims must be >= 0");
+  for (const auto& p : latent_paths) {
+    Codes c = read_codes(p);
+    if (o.dims > c.X.cols())
+      throw InvalidInputError(file_message(
+          p, "has " + std::to_string(c.X.cols()) + " latent dimensions, fewer than --dims"));
+    if (o.dims > 0) c.X = c.X.leftCols(o.dims).eval();
+    sets.emplace_back(p, std::move(c));
+  }
   if (!stack.empty()) sets.emplace_back(stack, read_histograms(stack, o.bins));
 
   // The shapes every set has, in the first set's order.
@@ -100,6 +175,31 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
       e.codes.push_back(entry);
     }
   }
+  if (!o.samples.empty()) {
+    if (stack.empty()) throw InvalidInputError("evaluate-latent: --samples needs --stack");
+    const RepresentationStack ref = read_representation_stack(stack),
+                              gen = read_representation_stack(o.samples);
+    if (ref.grid.domain != gen.grid.domain || ref.grid.tensor.shape != gen.grid.tensor.shape ||
+        ref.grid.channels != gen.grid.channels)
+      throw InvalidInputError(file_message(o.samples, "the samples' grid differs from " + stack));
+    // One histogram range for both: the reference's and the samples' items together.
+    Tensor both = ref.data;
+    both.shape[0] += gen.data.shape[0];
+    both.data.insert(both.data.end(), gen.data.data.begin(), gen.data.data.end());
+    const Eigen::MatrixXd H =
+        channel_histograms(both.shape, both.data, ref.grid.domain == "disk" ? 0 : 1, o.bins);
+    std::vector<int> ref_labels;
+    for (const auto& n : ref.names) {
+      const auto it = std::lower_bound(e.classes.begin(), e.classes.end(), class_name(n));
+      if (it == e.classes.end() || *it != class_name(n))
+        throw InvalidInputError(
+            file_message(stack, "shape '" + n + "' has a class the codes lack"));
+      ref_labels.push_back(static_cast<int>(it - e.classes.begin()));
+    }
+    e.has_samples = true;
+    e.generated = judge_samples(H.bottomRows(gen.count()), H.topRows(ref.count()), ref_labels,
+                                e.classes, o.k);
+  }
   return e;
 }
 
@@ -117,6 +217,17 @@ nlohmann::json to_json(const LatentEvaluation& e) {
       {"classes", e.classes}, {"counts", e.counts}, {"codes", nlohmann::json::array()}};
   for (const auto& c : e.codes) j["codes"].push_back(entry(c));
   if (e.has_reference) j["histogram_reference"] = entry(e.reference);
+  if (e.has_samples) {
+    const auto& g = e.generated;
+    j["samples"] = {{"count", g.count},
+                    {"class_mix", g.class_mix},
+                    {"coverage", g.coverage},
+                    {"mmd", g.mmd},
+                    {"one_nna", g.one_nna},
+                    {"sample_to_reference_median", g.sample_to_reference},
+                    {"reference_to_reference_median", g.reference_to_reference},
+                    {"space", "channel histograms (Euclidean), not Chamfer distance"}};
+  }
   return j;
 }
 

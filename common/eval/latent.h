@@ -17,6 +17,8 @@ struct LatentEvalOptions {
   int k = 5;            ///< neighbours of the k-NN accuracy
   int bins = 16;        ///< per channel, of the histogram reference
   std::string classes;  ///< class map JSON {"name": "class"}; empty: class_from_name
+  std::string samples;  ///< a stack of generated tensors, judged against `stack`
+  int dims = 0;         ///< score the first `dims` latent dimensions only (0: all)
 };
 
 /// The flags of LatentEvalOptions with their help: the one place they are described.
@@ -25,6 +27,11 @@ void for_each_option(LatentEvalOptions& o, F&& f) {
   f("k", o.k, "neighbours of the leave-one-out k-NN accuracy");
   f("bins", o.bins, "histogram reference: bins per channel");
   f("classes", o.classes, "class map JSON {\"name\": \"class\"} (empty: name less its digits)");
+  f("dims", o.dims,
+    "score only the first DIMS latent dimensions, e.g. a model's --invariant part (0: all)");
+  f("samples", o.samples,
+    "a stack of generated tensors: class mix, coverage, MMD and 1-NNA against --stack, in the "
+    "histogram space");
 }
 
 struct LatentEvaluation {
@@ -38,6 +45,20 @@ struct LatentEvaluation {
   std::vector<Entry> codes;  ///< one per latent file
   bool has_reference = false;
   Entry reference;  ///< the channel histograms of `stack`
+  /// Generated tensors against the stack's, both as channel histograms (Euclidean): a
+  /// rotation-invariant stand-in for the Chamfer-distance figures of Achlioptas et al. 2018
+  /// and Yang et al. 2019 that needs no meshes.
+  struct Generated {
+    int64_t count = 0;
+    std::map<std::string, double> class_mix;  ///< share of samples per nearest-neighbour class
+    double coverage = 0;  ///< share of reference shapes nearest to some sample (COV)
+    double mmd = 0;       ///< mean over the reference of the distance to the nearest sample
+    double one_nna = 0;   ///< leave-one-out 1-NN accuracy of sample vs reference (0.5 ideal)
+    double sample_to_reference = 0;     ///< median distance of a sample to its nearest reference
+    double reference_to_reference = 0;  ///< median of the same among the reference shapes
+  };
+  bool has_samples = false;
+  Generated generated;
 };
 
 /// Scores every latent file (latent.h5 of `bonnet-sample --mode encode`: /mu [N, Z], /names)

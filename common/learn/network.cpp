@@ -45,6 +45,7 @@ void to_json(nlohmann::json& j, const VaeConfig& c) {
        {"patch_half_width", c.half_width},
        {"channels", c.channels},
        {"latent", c.latent},
+       {"invariant", c.invariant},
        {"channel_mean", c.channel_mean},
        {"channel_std", c.channel_std},
        {"mean_surface_area", c.mean_surface_area},
@@ -61,6 +62,7 @@ void from_json(const nlohmann::json& j, VaeConfig& c) {
   j.at("patch_half_width").get_to(c.half_width);
   j.at("channels").get_to(c.channels);
   j.at("latent").get_to(c.latent);
+  c.invariant = j.value("invariant", 0);
   j.at("channel_mean").get_to(c.channel_mean);
   j.at("channel_std").get_to(c.channel_std);
   j.at("mean_surface_area").get_to(c.mean_surface_area);
@@ -69,7 +71,7 @@ void from_json(const nlohmann::json& j, VaeConfig& c) {
   j.at("parameters").get_to(c.parameters);
 }
 
-VaeConfig vae_config_for(const Representation& grid, int latent) {
+VaeConfig vae_config_for(const Representation& grid, int latent, int invariant) {
   VaeConfig c;
   c.domain = grid.domain;
   c.level = grid.level;
@@ -78,6 +80,9 @@ VaeConfig vae_config_for(const Representation& grid, int latent) {
   c.channels = grid.channels;
   if (latent < 0) throw InvalidInputError("train-vae: latent size must be positive");
   c.latent = latent > 0 ? latent : (c.domain == "disk" ? 100 : 200);
+  if (invariant < 0 || invariant > c.latent)
+    throw InvalidInputError("train-vae: --invariant must be in [0, latent]");
+  c.invariant = invariant;
   if (c.domain == "sphere" && (!is_power_of_two(c.patch) || c.patch < 2))
     throw InvalidInputError(
         "train-vae: the sphere network needs a patch size P that is a "
@@ -105,8 +110,9 @@ VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
     int64_t d = c;  // per-face width at the finest level (4P)
     for (int l = 0; l < config.level; ++l, d *= 2)
       enc_fc_.push_back(dense("enc_merge" + std::to_string(l), 4 * d, 2 * d, true));
-    mu_ = register_module("enc_mu", torch::nn::Linear(20 * d, Z));
-    logvar_ = register_module("enc_logvar", torch::nn::Linear(20 * d, Z));
+    mu_ = register_module("enc_mu", torch::nn::Linear(20 * d, Z - config.invariant));
+    logvar_ = register_module("enc_logvar", torch::nn::Linear(20 * d, Z - config.invariant));
+    pooled_width_ = 2 * c;  // mean and max over the faces of the finest per-face features
     // Decoder: widths twice the encoder's at every level.
     int64_t w = 2 * d;
     dec_in_ = dense("dec_fc", Z, 20 * w, false);
@@ -128,8 +134,9 @@ VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
       c = out;
     }
     const int64_t s = size_ / 16, flat = c * s * s;
-    mu_ = register_module("enc_mu", torch::nn::Linear(flat, Z));
-    logvar_ = register_module("enc_logvar", torch::nn::Linear(flat, Z));
+    mu_ = register_module("enc_mu", torch::nn::Linear(flat, Z - config.invariant));
+    logvar_ = register_module("enc_logvar", torch::nn::Linear(flat, Z - config.invariant));
+    pooled_width_ = 2 * c;  // mean and max over the positions of the last map
     dec_in_ = dense("dec_fc", Z, flat, false);
     dec_in_map_bn_ = register_module("dec_fc_bn", torch::nn::BatchNorm2d(c));
     dec_start_ = {c, s, s};
@@ -137,6 +144,16 @@ VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
       dec_conv_.push_back(conv("dec_upconv" + std::to_string(i), c, c / 2, 3, 1, true, true));
     dec_conv_.push_back(conv("dec_out", c, channels_, 3, 1, true, false));
   }
+  add_invariant_heads();
+}
+
+void VaeNetImpl::add_invariant_heads() {
+  if (config_.invariant == 0) return;
+  inv_fc_ = dense("enc_pooled_fc", pooled_width_, 2 * pooled_width_, true);
+  inv_mu_ =
+      register_module("enc_pooled_mu", torch::nn::Linear(2 * pooled_width_, config_.invariant));
+  inv_logvar_ =
+      register_module("enc_pooled_logvar", torch::nn::Linear(2 * pooled_width_, config_.invariant));
 }
 
 VaeNetImpl::Conv VaeNetImpl::conv(const std::string& name, int64_t in, int64_t out, int kernel,
@@ -206,6 +223,19 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
     record("Conv2D 4x4" + std::string(i == 0 && sphere_ ? " same" : " stride 2") + " + BN + LReLU",
            conv_shape(x, faces_, sphere_), module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn));
   }
+  // The pooled branch: mean and max over the faces (disk: positions) of the conv features.
+  torch::Tensor inv_mu, inv_logvar;
+  if (config_.invariant > 0) {
+    const torch::Tensor f = sphere_ ? x.reshape({B, faces_, -1})
+                                    : x.reshape({B, x.size(1), -1}).transpose(1, 2);  // [B, n, D]
+    torch::Tensor pooled = torch::cat({f.mean(1), std::get<0>(f.max(1))}, 1);
+    record("Mean, max over " + std::string(sphere_ ? "faces" : "positions"), {pooled.size(1)}, 0);
+    pooled = apply(inv_fc_, pooled);
+    record("FC + BN + LReLU (pooled)", {pooled.size(1)},
+           module_parameters(*inv_fc_.fc, inv_fc_.bn));
+    inv_mu = inv_mu_->forward(pooled);
+    inv_logvar = inv_logvar_->forward(pooled);
+  }
   if (sphere_) {
     int64_t n = faces_, d = x.size(1);
     for (const Dense& fc : enc_fc_) {
@@ -222,10 +252,17 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
   // otherwise sends the sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
   // Soft, not a clamp: a clamp's zero gradient outside left a code stuck at the wall.
   torch::Tensor mu = mu_->forward(x), logvar = logvar_->forward(x);
-  logvar = -12.0 + torch::nn::functional::softplus(logvar + 12.0);
-  logvar = 8.0 - torch::nn::functional::softplus(8.0 - logvar);
   record("FC -> mu", {mu.size(1)}, module_parameters(*mu_));
   record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_));
+  if (config_.invariant > 0) {  // the invariant dimensions first
+    mu = torch::cat({inv_mu, mu}, 1);
+    logvar = torch::cat({inv_logvar, logvar}, 1);
+    record("FC -> mu (pooled part first)", {mu.size(1)}, module_parameters(*inv_mu_));
+    record("FC -> log sigma^2 (pooled part first)", {logvar.size(1)},
+           module_parameters(*inv_logvar_));
+  }
+  logvar = -12.0 + torch::nn::functional::softplus(logvar + 12.0);
+  logvar = 8.0 - torch::nn::functional::softplus(8.0 - logvar);
   return {mu, logvar};
 }
 

@@ -55,6 +55,11 @@ class VaeNetImpl : public torch::nn::Module {
   torch::nn::BatchNorm1d dec_in_face_bn_{nullptr};  ///< sphere: per face of the 20
   torch::nn::BatchNorm2d dec_in_map_bn_{nullptr};   ///< disk: per channel of the first map
   torch::nn::Linear mu_{nullptr}, logvar_{nullptr};
+  // The pooled (rotation-invariant) part of the code: VaeConfig::invariant dimensions.
+  void add_invariant_heads();
+  int64_t pooled_width_ = 0;
+  Dense inv_fc_;
+  torch::nn::Linear inv_mu_{nullptr}, inv_logvar_{nullptr};
   std::vector<int64_t> dec_start_;  ///< shape the decoder's first layer reshapes to
 };
 TORCH_MODULE(VaeNet);

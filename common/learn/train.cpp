@@ -27,6 +27,7 @@ void to_json(nlohmann::json& j, const TrainOptions& o) {
   j = {{"epochs", o.epochs},
        {"batch", o.batch},
        {"latent", o.latent},
+       {"invariant", o.invariant},
        {"lr", o.lr},
        {"lr_schedule", o.lr_schedule},
        {"weight_decay", o.weight_decay},
@@ -183,16 +184,14 @@ class Items {
   std::map<int64_t, int64_t> slot_;
 };
 
-// Channel mean and population standard deviation over the items `idx`, in chunks (Chan's
-// pairwise merge of per-chunk means and sums of squared deviations, in double).
+// Channel mean and population standard deviation over the items `idx`, one item at a time
+// (Chan's pairwise merge of per-item means and sums of squared deviations, in double), so the
+// pass over a streamed stack holds one item.
 void channel_statistics(const Items& items, const std::vector<int64_t>& idx, VaeConfig& config) {
   std::vector<double> mean, m2;
   double count = 0;
-  for (size_t lo = 0; lo < idx.size(); lo += 16) {
-    const std::vector<int64_t> part(
-        idx.begin() + static_cast<std::ptrdiff_t>(lo),
-        idx.begin() + static_cast<std::ptrdiff_t>(std::min(idx.size(), lo + 16)));
-    const torch::Tensor x = channels_first(config, items.get(part).to(torch::kFloat64));
+  for (int64_t i : idx) {
+    const torch::Tensor x = channels_first(config, items.get({i}).to(torch::kFloat64));
     const torch::Tensor m = x.mean(1), d2 = (x - m.unsqueeze(1)).pow(2).sum(1);
     const double n = static_cast<double>(x.size(1));
     mean.resize(static_cast<size_t>(x.size(0)), 0.0);
@@ -354,7 +353,7 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
 
   const RepresentationStack& info = data.info();
   TrainResult res;
-  res.config = vae_config_for(info.grid, o.latent);
+  res.config = vae_config_for(info.grid, o.latent, o.invariant);
   VaeConfig& config = res.config;
   config.dataset_sha256 = dataset_sha256;
 

@@ -44,6 +44,10 @@ struct VaeConfig {
   double half_width = 0;          ///< sphere: patch half-width l of the grid
   std::vector<std::string> channels = {"h", "log_density"};
   int latent = 200;
+  /// The first `invariant` latent dimensions come from features pooled over the grid (mean
+  /// and max over the faces, or over the disk's positions), which a rotation of the domain
+  /// only permutes: a code of the shape that its pose does not move. 0 = the paper's encoder.
+  int invariant = 0;
   std::vector<double> channel_mean, channel_std;  ///< normalization (training split)
   double mean_surface_area = 1;                   ///< of the training split (random samples)
   double mean_vertex_count = 0;
@@ -57,9 +61,10 @@ void to_json(nlohmann::json& j, const VaeConfig& c);
 void from_json(const nlohmann::json& j, VaeConfig& c);
 
 /// The architecture of a dataset's grid: domain, L, P and channels from `grid`, `latent`
-/// (0: 200 on the sphere, 100 on the disk). Throws InvalidInputError for grids the network
-/// cannot take (P not a power of two, n not divisible by 16).
-VaeConfig vae_config_for(const Representation& grid, int latent);
+/// (0: 200 on the sphere, 100 on the disk), `invariant` of them pooled. Throws
+/// InvalidInputError for grids the network cannot take (P not a power of two, n not divisible
+/// by 16) and for invariant > latent.
+VaeConfig vae_config_for(const Representation& grid, int latent, int invariant = 0);
 
 /// One line per layer: name, output shape (batch of one), parameters; then the total.
 std::string describe_vae(const VaeConfig& config);
@@ -80,6 +85,7 @@ struct TrainOptions {
   int epochs = 40;
   int batch = 4;
   int latent = 0;
+  int invariant = 0;  ///< VaeConfig::invariant
   double lr = 1e-3;
   LrSchedule lr_schedule = LrSchedule::kCosine;
   double weight_decay = 0;  ///< decoupled (AdamW), per step: p -= lr · wd · p
@@ -102,6 +108,9 @@ void for_each_option(TrainOptions& o, F&& f) {
   f("epochs", o.epochs, "training epochs");
   f("batch", o.batch, "shapes per batch (>= 2)");
   f("latent", o.latent, "latent size (0: 200 on the sphere, 100 on the disk)");
+  f("invariant", o.invariant,
+    "latent dimensions pooled over the grid, which a rotation of the domain does not move "
+    "(the first ones; 0: the paper's encoder)");
   f("lr", o.lr, "Adam learning rate (the peak of the schedule)");
   f("lr-schedule", o.lr_schedule, "constant | cosine (lr -> lr/100 over all steps)");
   f("weight-decay", o.weight_decay, "decoupled weight decay (AdamW); 0 = Adam");

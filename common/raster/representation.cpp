@@ -602,7 +602,8 @@ void stack_representations(const std::vector<std::string>& inputs,
                            const std::string& domain, std::vector<std::string>* skipped) {
   if (inputs.empty()) throw InvalidInputError("stack: no inputs");
   if (names.size() != inputs.size()) throw InvalidInputError("stack: one name per input is needed");
-  Tensor all;
+  // Item by item into an extendable dataset: one tensor in memory at a time.
+  H5File f = H5File::create(output);
   Representation first;
   std::vector<double> areas, counts;
   std::vector<std::string> kept;
@@ -616,10 +617,9 @@ void stack_representations(const std::vector<std::string>& inputs,
     kept.push_back(names[i]);
     if (kept.size() == 1) {
       first = r;
+      first.tensor.data.clear();
       first_path = inputs[i];
-      all.shape = {static_cast<int64_t>(inputs.size())};
-      all.shape.insert(all.shape.end(), r.tensor.shape.begin(), r.tensor.shape.end());
-      all.data.reserve(inputs.size() * r.tensor.data.size());
+      f.create_rows("representation", r.tensor.shape);
     } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain ||
                r.channels != first.channels) {
       auto what = [](const Representation& x) {
@@ -630,14 +630,11 @@ void stack_representations(const std::vector<std::string>& inputs,
       throw InvalidInputError(
           file_message(inputs[i], what(r) + " differs from " + first_path + " " + what(first)));
     }
-    all.data.insert(all.data.end(), r.tensor.data.begin(), r.tensor.data.end());
+    f.append_row("representation", r.tensor);
     areas.push_back(r.surface_area);
     counts.push_back(static_cast<double>(r.vertex_count));
   }
   if (kept.empty()) throw InvalidInputError("stack: no input has the domain '" + domain + "'");
-  all.shape[0] = static_cast<int64_t>(kept.size());
-  H5File f = H5File::create(output);
-  f.write_tensor("representation", all);
   f.write_strings("names", kept);
   Tensor a{{static_cast<int64_t>(areas.size())}, std::vector<float>(areas.begin(), areas.end())};
   Tensor c{{static_cast<int64_t>(counts.size())}, std::vector<float>(counts.begin(), counts.end())};

@@ -145,6 +145,23 @@ for e in j["codes"] + [j["histogram_reference"]]:
 assert j["codes"][0]["dimension"] == 16 and j["histogram_reference"]["dimension"] == 32, j
 PY
 expect_exit 3 "train.h5" "$BIN/bonnet-evaluate-latent" "$T/train.h5"
+# A code with a pooled (rotation-invariant) part, scored on that part; generated tensors
+# judged against the stack.
+train -o "$T/inv" --epochs 1 --invariant 8 && "$BIN/bonnet-train-vae" "$T/train.h5" --describe \
+  --latent 16 --invariant 8 | grep -q "Mean, max over faces" && ok || bad "train --invariant"
+"$BIN/bonnet-sample" "$T/inv" -o "$T/inv-enc" --mode encode --inputs "$T/train.h5" --quiet &&
+  "$BIN/bonnet-stack" "$T"/rand/random_00*.h5 -o "$T/rand.h5" --quiet &&
+  "$BIN/bonnet-evaluate-latent" "$T/inv-enc/latent.h5" --dims 8 --stack "$T/train.h5" \
+    --samples "$T/rand.h5" -o "$T/inv-sep.json" --quiet && ok || bad "evaluate-latent --dims --samples"
+python3 - "$T" <<'PY' && ok || bad "evaluate-latent --dims / --samples figures"
+import json, sys
+j = json.load(open(sys.argv[1] + "/inv-sep.json"))
+assert j["codes"][0]["dimension"] == 8, j["codes"]
+g = j["samples"]
+assert g["count"] == 3 and abs(sum(g["class_mix"].values()) - 1) < 1e-9, g
+assert 0 < g["coverage"] <= 3 / 8 and 0 <= g["one_nna"] <= 1 and g["mmd"] > 0, g
+PY
+expect_exit 3 "fewer than --dims" "$BIN/bonnet-evaluate-latent" "$T/inv-enc/latent.h5" --dims 17
 for i in 000 001 002; do
   "$BIN/bonnet-cvt" "$T/rand/random_$i.h5" -o "$T/g$i.cvt.ply" --quiet &&
     "$BIN/bonnet-dirac-reconstruct" "$T/g$i.cvt.ply" -o "$T/g$i.rec.ply" --quiet &&
