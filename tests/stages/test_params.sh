@@ -20,16 +20,17 @@ declare -A CMD=(
   [area-calibrate]="$T/d.ply -o $T/f.ply"
   [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
   [render]="$T/f.ply -o $T/p.png --size 64x64"
-  [stack]="$T/x.h5 $T/x.h5 --names a,b -o $T/s.h5"
+  [stack]="$T/x.h5 $T/x.h5 $T/x.h5 --names a,b,c -o $T/s.h5"
   [interpolate]="$T/x.h5 $T/x.h5 -o $T/i --steps 2"
   [train-vae]="$T/s.h5 -o $T/m --epochs 1 --batch 2 --val-split 0"
   [sample]="$T/m -o $T/g --count 2"
+  [evaluate-latent]="--stack $T/s.h5 -o $T/el.json"
 )
 ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
-  evaluate render stack interpolate train-vae sample"
+  evaluate render stack interpolate train-vae sample evaluate-latent"
 # Flags of --help that are not parameters: common ones and a few stage switches.
 NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe
-  latent classes"
+  latent classes stack"
 
 for s in $ORDER; do
   exe=$BIN/bonnet-$s
