@@ -64,6 +64,7 @@ def main():
     ap.add_argument("--variants", default="curvature,curvature-rotate,curvature-pooled,coords")
     ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
+    ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
     a = ap.parse_args()
     b = os.path.abspath(a.bin)
     work = os.path.abspath(a.work)
@@ -143,6 +144,19 @@ def main():
         if not os.path.exists(os.path.join(enc, "latent.h5")):
             run([b + "/bonnet-sample", r["model"], "-o", enc, "--mode", "encode", "--inputs", r["test_stack"],
                  "--quiet"])
+        # Generation: --samples codes from each prior, decoded, judged against the held-out
+        # tensors in the histogram space (curvature models: their channels are h, log density).
+        if a.samples > 0 and r["channels"] != "coords":
+            for prior in ("standard", "fitted"):
+                gen = os.path.join(out, "%s-%s-samples" % (v, prior))
+                if not os.path.exists(os.path.join(gen, "samples.json")):
+                    run([b + "/bonnet-sample", r["model"], "-o", gen, "--mode", "random", "--count", str(a.samples),
+                         "--prior", prior, "--seed", "1", "--quiet"])
+                files = sorted(f for f in os.listdir(gen) if f.startswith("random_") and f.endswith(".h5"))
+                run([b + "/bonnet-stack"] + [os.path.join(gen, f) for f in files] + ["-o", gen + ".h5", "--quiet"])
+                g = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", r["test_stack"], "--samples", gen + ".h5",
+                                    "--quiet"]))["samples"]
+                r["samples_" + prior] = g
         dims = a.invariant if v.startswith("curvature-pooled") else 0
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
@@ -165,6 +179,14 @@ def main():
         print("%-20s %10.3f %7.1f%% %7.1f%% %8d %7.3f>%.3f %9.1f" % (
             v, e["silhouette"], 100 * e["knn_accuracy"], 100 * e["probe_accuracy"], e["dimension"],
             r["val_recon_first"], r["val_recon_best"], r["seconds_per_epoch"]))
+    print("%-20s %-8s %s" % ("samples", "prior", "class mix (nearest held-out class, 5-NN) / COV / MMD / 1-NNA"))
+    for v in variants:
+        for prior in ("standard", "fitted"):
+            g = results[v].get("samples_" + prior)
+            if g:
+                mix = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in sorted(g["class_mix"].items()))
+                print("%-20s %-8s %s / %.0f%% / %.3f / %.0f%%" % (v, prior, mix, 100 * g["coverage"], g["mmd"],
+                                                               100 * g["one_nna"]))
     h = sep["histogram_reference"]
     print("%-20s %10.3f %7.1f%% %7.1f%% %8d" % ("histogram (h, log d)", h["silhouette"], 100 * h["knn_accuracy"],
                                                100 * h["probe_accuracy"], h["dimension"]))

@@ -90,6 +90,10 @@ if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
   set_tests_properties(stage_learn PROPERTIES LABELS fast COST 70)
+  # Held-out class separation of the generative model on a small generated family.
+  add_test(NAME learn_heldout COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_heldout.sh
+           ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(learn_heldout PROPERTIES LABELS fast COST 60)
   add_test(NAME pipeline_applications COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_applications.sh
            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
   set_tests_properties(pipeline_applications PROPERTIES LABELS fast COST 250)
