@@ -19,6 +19,7 @@ Variants (--variants, comma-separated):
                      features pooled over the faces (a rotation only permutes them), scored
                      on those 192
   curvature-pooled-norotate   the same without the augmentation
+  ...-betaB          any variant with --kl-weight B --kl-warmup 10
   coords             the coordinate baseline (x, y, z on the sphere), rotation free
 
 usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
@@ -127,6 +128,8 @@ def main():
             cmd += ["--augment", "rotate"]
         if v.startswith("curvature-pooled"):
             cmd += ["--invariant", str(a.invariant)]
+        if "-beta" in v:  # e.g. curvature-pooled-norotate-beta10: β = 10, warmed up over 10 epochs
+            cmd += ["--kl-weight", v.split("-beta")[1], "--kl-warmup", "10"]
         results[v] = {"channels": channels, "model": model, "test_stack": stack(channels, "test", test)}
         if os.path.exists(os.path.join(model, "model.pt")):
             continue
@@ -147,16 +150,29 @@ def main():
         # Generation: --samples codes from each prior, decoded, judged against the held-out
         # tensors in the histogram space (curvature models: their channels are h, log density).
         if a.samples > 0 and r["channels"] != "coords":
-            for prior in ("standard", "fitted"):
+            # The held-out shapes' own reconstructions (z = mu) are the reference: a decoded
+            # tensor is a posterior mean, smoother than any input, whatever its code.
+            for prior in ("standard", "fitted", "reconstruct"):
                 gen = os.path.join(out, "%s-%s-samples" % (v, prior))
                 if not os.path.exists(os.path.join(gen, "samples.json")):
-                    run([b + "/bonnet-sample", r["model"], "-o", gen, "--mode", "random", "--count", str(a.samples),
-                         "--prior", prior, "--seed", "1", "--quiet"])
-                files = sorted(f for f in os.listdir(gen) if f.startswith("random_") and f.endswith(".h5"))
+                    mode = ["--mode", "reconstruct", "--inputs", r["test_stack"]] if prior == "reconstruct" else [
+                        "--mode", "random", "--count", str(a.samples), "--prior", prior]
+                    run([b + "/bonnet-sample", r["model"], "-o", gen, "--seed", "1", "--quiet"] + mode)
+                files = sorted(f for f in os.listdir(gen) if f.endswith(".h5"))
                 run([b + "/bonnet-stack"] + [os.path.join(gen, f) for f in files] + ["-o", gen + ".h5", "--quiet"])
                 g = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", r["test_stack"], "--samples", gen + ".h5",
                                     "--quiet"]))["samples"]
                 r["samples_" + prior] = g
+                if prior != "reconstruct":  # against the decoded held-out shapes: the prior alone
+                    rec = os.path.join(out, "%s-reconstruct-samples.h5" % v)
+                    if not os.path.exists(rec):
+                        rdir = rec[:-3]
+                        run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
+                             "reconstruct", "--inputs", r["test_stack"]])
+                        run([b + "/bonnet-stack"] + [os.path.join(rdir, f) for f in sorted(os.listdir(rdir))
+                                                     if f.endswith(".h5")] + ["-o", rec, "--quiet"])
+                    r["samples_%s_vs_decoded" % prior] = json.loads(run(
+                        [b + "/bonnet-evaluate-latent", "--stack", rec, "--samples", gen + ".h5", "--quiet"]))["samples"]
         dims = a.invariant if v.startswith("curvature-pooled") else 0
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
@@ -179,13 +195,14 @@ def main():
         print("%-20s %10.3f %7.1f%% %7.1f%% %8d %7.3f>%.3f %9.1f" % (
             v, e["silhouette"], 100 * e["knn_accuracy"], 100 * e["probe_accuracy"], e["dimension"],
             r["val_recon_first"], r["val_recon_best"], r["seconds_per_epoch"]))
-    print("%-20s %-8s %s" % ("samples", "prior", "class mix (nearest held-out class, 5-NN) / COV / MMD / 1-NNA"))
+    print("samples (histogram space): class mix by nearest held-out class (5-NN) / COV / MMD / 1-NNA;")
+    print("  *_vs_decoded: against the held-out shapes' own decoded tensors instead of their inputs")
     for v in variants:
-        for prior in ("standard", "fitted"):
+        for prior in ("standard", "fitted", "reconstruct", "standard_vs_decoded", "fitted_vs_decoded"):
             g = results[v].get("samples_" + prior)
             if g:
                 mix = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in sorted(g["class_mix"].items()))
-                print("%-20s %-8s %s / %.0f%% / %.3f / %.0f%%" % (v, prior, mix, 100 * g["coverage"], g["mmd"],
+                print("%-26s %-20s %s / %.0f%% / %.3f / %.0f%%" % (v, prior, mix, 100 * g["coverage"], g["mmd"],
                                                                100 * g["one_nna"]))
     h = sep["histogram_reference"]
     print("%-20s %10.3f %7.1f%% %7.1f%% %8d" % ("histogram (h, log d)", h["silhouette"], 100 * h["knn_accuracy"],

@@ -139,15 +139,13 @@ Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& 
   return t;
 }
 
-void H5File::create_rows(const std::string& name, const std::vector<int64_t>& row) {
-  std::vector<hsize_t> dims = {0}, maxdims = {H5S_UNLIMITED}, chunk = {1};
+void H5File::create_rows(const std::string& name, int64_t count, const std::vector<int64_t>& row) {
+  std::vector<hsize_t> dims = {static_cast<hsize_t>(count)}, chunk = {1};
   for (int64_t d : row) {
     dims.push_back(static_cast<hsize_t>(d));
-    maxdims.push_back(static_cast<hsize_t>(d));
     chunk.push_back(static_cast<hsize_t>(d));
   }
-  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
-               H5Sclose);
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle dcpl(no_time_tracking(H5Pcreate(H5P_DATASET_CREATE)), H5Pclose);
   H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
   H5Pset_deflate(dcpl.get(), 4);
@@ -157,27 +155,24 @@ void H5File::create_rows(const std::string& name, const std::vector<int64_t>& ro
   if (!ds.ok()) throw IOError(file_message(path_, "cannot create dataset '" + name + "'"));
 }
 
-void H5File::append_row(const std::string& name, const Tensor& row) {
-  std::vector<int64_t> full = shape(name);
+void H5File::write_row(const std::string& name, int64_t index, const Tensor& row) {
+  const std::vector<int64_t> full = shape(name);
   int64_t per = 1;
   for (size_t i = 1; i < full.size(); ++i) per *= full[i];
-  if (static_cast<int64_t>(row.data.size()) != per)
-    throw InvalidInputError(file_message(path_, "a row of " + std::to_string(row.data.size()) +
-                                                    " values for '" + name + "' (rows of " +
-                                                    std::to_string(per) + ")"));
+  if (full.empty() || index < 0 || index >= full[0] || static_cast<int64_t>(row.data.size()) != per)
+    throw InvalidInputError(file_message(path_, "row " + std::to_string(index) + " of " +
+                                                    std::to_string(row.data.size()) +
+                                                    " values does not fit '" + name + "'"));
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
-  std::vector<hsize_t> dims(full.begin(), full.end()), start(full.size(), 0);
-  start[0] = dims[0];
-  dims[0] += 1;
-  if (H5Dset_extent(ds.get(), dims.data()) < 0)
-    throw IOError(file_message(path_, "cannot extend dataset '" + name + "'"));
   Handle space(H5Dget_space(ds.get()), H5Sclose);
-  std::vector<hsize_t> count(dims);
+  std::vector<hsize_t> start(full.size(), 0), count(full.begin(), full.end());
+  start[0] = static_cast<hsize_t>(index);
   count[0] = 1;
   Handle mem(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
   if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                           nullptr) < 0 ||
-      H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, mem.get(), space.get(), H5P_DEFAULT, row.data.data()) < 0)
+      H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, mem.get(), space.get(), H5P_DEFAULT, row.data.data()) <
+          0)
     throw IOError(file_message(path_, "cannot write dataset '" + name + "'"));
 }
 

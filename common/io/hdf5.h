@@ -46,11 +46,11 @@ class H5File {
   /// those chunks are read), shape [count, ...]. Non-finite values are rejected.
   Tensor read_rows(const std::string& name, int64_t first, int64_t count) const;
 
-  /// Starts an extendable float32 dataset [0, ...row] (one chunk per row, deflate(4)) that
-  /// append_row() grows by one row at a time, so a stack never has to be held in memory.
-  void create_rows(const std::string& name, const std::vector<int64_t>& row);
-  /// Appends one row (shape `row` of create_rows, or [1, ...row]).
-  void append_row(const std::string& name, const Tensor& row);
+  /// Creates a float32 dataset [count, ...row] (one chunk per row, deflate(4)) that
+  /// write_row() fills one row at a time, so a stack never has to be held in memory.
+  void create_rows(const std::string& name, int64_t count, const std::vector<int64_t>& row);
+  /// Writes row `index` (the values of one row, any shape of that size).
+  void write_row(const std::string& name, int64_t index, const Tensor& row);
 
   void write_strings(const std::string& name, const std::vector<std::string>& values);
   std::vector<std::string> read_strings(const std::string& name) const;

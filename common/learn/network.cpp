@@ -250,7 +250,7 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
   x = x.reshape({B, -1});
   // log σ² is kept in (−12, 8) by softplus walls: one batch with an extreme variance
   // otherwise sends the sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
-  // Soft, not a clamp: a clamp's zero gradient outside left a code stuck at the wall.
+  // Soft, not a clamp: a clamp has no gradient outside its range, so nothing pulls back.
   torch::Tensor mu = mu_->forward(x), logvar = logvar_->forward(x);
   record("FC -> mu", {mu.size(1)}, module_parameters(*mu_));
   record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_));

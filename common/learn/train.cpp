@@ -157,12 +157,15 @@ class Items {
     int64_t per = 1;
     for (int64_t d : item) per *= d;
     if (static_cast<double>(per) * 4 * static_cast<double>(keep.size()) <= budget_mib * 1048576) {
-      std::vector<torch::Tensor> parts;
-      for (int64_t i : keep) {
-        parts.push_back(to_torch(rows.rows(i, 1)));
-        slot_[i] = static_cast<int64_t>(parts.size()) - 1;
+      std::vector<int64_t> shape = {static_cast<int64_t>(keep.size())};
+      shape.insert(shape.end(), item.begin(), item.end());
+      held_ = torch::empty(shape, torch::kFloat32);  // filled in place: no second copy
+      for (size_t k = 0; k < keep.size(); ++k) {
+        const Tensor t = rows.rows(keep[k], 1);
+        std::memcpy(held_[static_cast<int64_t>(k)].data_ptr<float>(), t.data.data(),
+                    t.data.size() * sizeof(float));
+        slot_[keep[k]] = static_cast<int64_t>(k);
       }
-      held_ = torch::cat(parts, 0);
     }
   }
   bool streamed() const { return !held_.defined(); }

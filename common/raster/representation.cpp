@@ -602,24 +602,30 @@ void stack_representations(const std::vector<std::string>& inputs,
                            const std::string& domain, std::vector<std::string>* skipped) {
   if (inputs.empty()) throw InvalidInputError("stack: no inputs");
   if (names.size() != inputs.size()) throw InvalidInputError("stack: one name per input is needed");
-  // Item by item into an extendable dataset: one tensor in memory at a time.
+  // Item by item: the domains first (attributes only), then one tensor in memory at a time.
+  std::vector<size_t> keep;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    std::vector<int64_t> shape;
+    if (domain.empty() ||
+        read_grid_attributes(H5File::open(inputs[i]), inputs[i], &shape).domain == domain)
+      keep.push_back(i);
+    else if (skipped)
+      skipped->push_back(inputs[i]);
+  }
+  if (keep.empty()) throw InvalidInputError("stack: no input has the domain '" + domain + "'");
   H5File f = H5File::create(output);
   Representation first;
   std::vector<double> areas, counts;
   std::vector<std::string> kept;
   std::string first_path;
-  for (size_t i = 0; i < inputs.size(); ++i) {
+  for (size_t i : keep) {
     const Representation r = read_representation(inputs[i]);
-    if (!domain.empty() && r.domain != domain) {
-      if (skipped) skipped->push_back(inputs[i]);
-      continue;
-    }
     kept.push_back(names[i]);
     if (kept.size() == 1) {
       first = r;
       first.tensor.data.clear();
       first_path = inputs[i];
-      f.create_rows("representation", r.tensor.shape);
+      f.create_rows("representation", static_cast<int64_t>(keep.size()), r.tensor.shape);
     } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain ||
                r.channels != first.channels) {
       auto what = [](const Representation& x) {
@@ -630,11 +636,10 @@ void stack_representations(const std::vector<std::string>& inputs,
       throw InvalidInputError(
           file_message(inputs[i], what(r) + " differs from " + first_path + " " + what(first)));
     }
-    f.append_row("representation", r.tensor);
+    f.write_row("representation", static_cast<int64_t>(kept.size()) - 1, r.tensor);
     areas.push_back(r.surface_area);
     counts.push_back(static_cast<double>(r.vertex_count));
   }
-  if (kept.empty()) throw InvalidInputError("stack: no input has the domain '" + domain + "'");
   f.write_strings("names", kept);
   Tensor a{{static_cast<int64_t>(areas.size())}, std::vector<float>(areas.begin(), areas.end())};
   Tensor c{{static_cast<int64_t>(counts.size())}, std::vector<float>(counts.begin(), counts.end())};

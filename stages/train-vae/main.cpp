@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   return app.run(argc, argv, [&](StageRun& run) {
     const StackRows data(input);
     if (describe) {
-      std::fputs(describe_vae(vae_config_for(data.info().grid, opt.latent, opt.invariant)).c_str(), stdout);
+      std::fputs(describe_vae(vae_config_for(data.info().grid, opt.latent, opt.invariant)).c_str(),
+                 stdout);
       run.output.clear();  // nothing written
       return;
     }
