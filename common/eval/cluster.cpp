@@ -2,13 +2,18 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <string>
 
 #include <Eigen/Dense>
 
+#include <nlohmann/json.hpp>
+
 #include "core/errors.h"
+#include "io/hdf5.h"
 
 namespace bonnet {
 
@@ -18,6 +23,44 @@ std::string class_from_name(const std::string& name) {
                      name[end - 1] == '_' || name[end - 1] == '-'))
     --end;
   return end == 0 ? name : name.substr(0, end);
+}
+
+std::map<std::string, std::string> read_class_map(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInputError(file_message(path, "cannot open the class map"));
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return j.get<std::map<std::string, std::string>>();
+  } catch (const nlohmann::json::exception&) {
+    throw InvalidInputError(
+        file_message(path, "not a class map (expected {\"shape name\": \"class\", ...})"));
+  }
+}
+
+LatentCodes read_latent_codes(const std::string& path) {
+  LatentCodes f;
+  {
+    const H5File h = H5File::open(path);
+    if (!h.has("mu") || !h.has("names"))
+      throw InvalidInputError(file_message(path,
+                                           "no /mu and /names: not a latent file of "
+                                           "bonnet-sample --mode encode"));
+    const Tensor mu = h.read_tensor("mu");
+    f.names = h.read_strings("names");
+    if (mu.shape.size() != 2 || mu.shape[0] != static_cast<int64_t>(f.names.size()))
+      throw InvalidInputError(file_message(path, "/mu is " + mu.shape_string() + " for " +
+                                                     std::to_string(f.names.size()) + " names"));
+    f.mu.resize(mu.shape[0], mu.shape[1]);
+    for (int64_t i = 0; i < mu.shape[0]; ++i)
+      for (int64_t k = 0; k < mu.shape[1]; ++k) {
+        const double v = mu.data[static_cast<size_t>(i * mu.shape[1] + k)];
+        if (!std::isfinite(v))
+          throw InvalidInputError(file_message(path, "non-finite latent mean"));
+        f.mu(i, k) = v;
+      }
+  }
+  if (f.mu.rows() < 3) throw InvalidInputError(file_message(path, "fewer than 3 latent means"));
+  return f;
 }
 
 double silhouette_score(const Eigen::MatrixXd& X, const std::vector<int>& labels) {

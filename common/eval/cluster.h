@@ -1,6 +1,7 @@
 #pragma once
 // How well labelled points separate (the latent clustering figure): the silhouette score of
 // Rousseeuw 1987 with Euclidean distances.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,18 @@ namespace bonnet {
 /// The class of a shape named without a class map: the name less its trailing digits, '_'
 /// and '-' ("four-lobed_07" → "four-lobed", "cow" → "cow").
 std::string class_from_name(const std::string& name);
+
+/// A class map file: a JSON object {"shape name": "class", ...}. Throws InvalidInputError.
+std::map<std::string, std::string> read_class_map(const std::string& path);
+
+/// The latent means of a latent file (latent.h5 of `bonnet-sample --mode encode`).
+struct LatentCodes {
+  std::vector<std::string> names;
+  Eigen::MatrixXd mu;  ///< N x Z
+};
+/// Throws InvalidInputError naming the file: no /mu or /names, counts that differ, a
+/// non-finite mean, fewer than 3 means.
+LatentCodes read_latent_codes(const std::string& path);
 
 /// Mean over the points of s(i) = (b − a) / max(a, b), a the mean distance to the other
 /// points of its own class, b the smallest mean distance to another class; s(i) = 0 for a

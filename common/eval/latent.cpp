@@ -5,9 +5,7 @@
 #include <set>
 
 #include "core/errors.h"
-#include "io/hdf5.h"
 #include "raster/representation.h"
-#include "render/latent_plot.h"
 
 namespace bonnet {
 
@@ -19,19 +17,8 @@ struct Codes {
 };
 
 Codes read_codes(const std::string& path) {
-  const H5File f = H5File::open(path);
-  if (!f.has("mu") || !f.has("names"))
-    throw InvalidInputError(file_message(path, "not a latent file (needs /mu and /names)"));
-  const Tensor mu = f.read_tensor("mu", {-1, -1});
-  Codes c;
-  c.names = f.read_strings("names");
-  if (static_cast<int64_t>(c.names.size()) != mu.shape[0])
-    throw InvalidInputError(file_message(path, "names and codes differ in count"));
-  c.X.resize(mu.shape[0], mu.shape[1]);
-  for (int64_t i = 0; i < mu.shape[0]; ++i)
-    for (int64_t j = 0; j < mu.shape[1]; ++j)
-      c.X(i, j) = mu.data[static_cast<size_t>(i * mu.shape[1] + j)];
-  return c;
+  LatentCodes c = read_latent_codes(path);
+  return {std::move(c.names), std::move(c.mu)};
 }
 
 Codes read_histograms(const std::string& path, int bins) {

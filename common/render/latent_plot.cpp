@@ -14,59 +14,12 @@
 
 namespace bonnet {
 
-std::map<std::string, std::string> read_class_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InvalidInputError(file_message(path, "cannot open the class map"));
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    return j.get<std::map<std::string, std::string>>();
-  } catch (const nlohmann::json::exception&) {
-    throw InvalidInputError(
-        file_message(path, "not a class map (expected {\"shape name\": \"class\", ...})"));
-  }
-}
-
-namespace {
-
-struct LatentFile {
-  std::vector<std::string> names;
-  Eigen::MatrixXd mu;  ///< N x Z
-};
-
-LatentFile read_latent(const std::string& path) {
-  LatentFile f;
-  {
-    const H5File h = H5File::open(path);
-    if (!h.has("mu") || !h.has("names"))
-      throw InvalidInputError(file_message(path,
-                                           "no /mu and /names: not a latent file of "
-                                           "bonnet-sample --mode encode"));
-    const Tensor mu = h.read_tensor("mu");
-    f.names = h.read_strings("names");
-    if (mu.shape.size() != 2 || mu.shape[0] != static_cast<int64_t>(f.names.size()))
-      throw InvalidInputError(file_message(path, "/mu is " + mu.shape_string() + " for " +
-                                                     std::to_string(f.names.size()) + " names"));
-    f.mu.resize(mu.shape[0], mu.shape[1]);
-    for (int64_t i = 0; i < mu.shape[0]; ++i)
-      for (int64_t k = 0; k < mu.shape[1]; ++k) {
-        const double v = mu.data[static_cast<size_t>(i * mu.shape[1] + k)];
-        if (!std::isfinite(v))
-          throw InvalidInputError(file_message(path, "non-finite latent mean"));
-        f.mu(i, k) = v;
-      }
-  }
-  if (f.mu.rows() < 3) throw InvalidInputError(file_message(path, "fewer than 3 latent means"));
-  return f;
-}
-
-}  // namespace
-
 LatentPicture render_latent_files(const std::vector<std::string>& paths,
                                   const std::vector<std::string>& titles,
                                   const std::map<std::string, std::string>& class_of, int width,
                                   int height) {
   if (paths.empty()) throw InvalidInputError("render: --latent needs a file");
-  std::vector<LatentFile> files;
+  std::vector<LatentCodes> files;
   std::set<std::string> all;
   auto class_name = [&](const std::string& path, const std::string& n) {
     if (class_of.empty()) return class_from_name(n);
@@ -76,7 +29,7 @@ LatentPicture render_latent_files(const std::vector<std::string>& paths,
     return it->second;
   };
   for (const auto& p : paths) {
-    files.push_back(read_latent(p));
+    files.push_back(read_latent_codes(p));
     for (const auto& n : files.back().names) all.insert(class_name(p, n));
   }
   LatentPicture pic;
@@ -84,7 +37,7 @@ LatentPicture render_latent_files(const std::vector<std::string>& paths,
 
   std::vector<Image> images;
   for (size_t f = 0; f < files.size(); ++f) {
-    const LatentFile& lf = files[f];
+    const LatentCodes& lf = files[f];
     LatentPanel panel;
     panel.path = paths[f];
     panel.names = lf.names;

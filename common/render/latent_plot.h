@@ -38,7 +38,4 @@ LatentPicture render_latent_files(const std::vector<std::string>& paths,
                                   const std::map<std::string, std::string>& class_of, int width,
                                   int height);
 
-/// A class map file: a JSON object {"shape name": "class", ...}. Throws InvalidInputError.
-std::map<std::string, std::string> read_class_map(const std::string& path);
-
 }  // namespace bonnet
