@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -37,6 +38,12 @@ class Handle {
 hid_t no_time_tracking(hid_t plist) {
   H5Pset_obj_track_times(plist, 0);
   return plist;
+}
+
+// Index of the first non-finite value, or v.size().
+size_t first_nonfinite(const std::vector<float>& v) {
+  return static_cast<size_t>(
+      std::find_if(v.begin(), v.end(), [](float x) { return !std::isfinite(x); }) - v.begin());
 }
 
 }  // namespace
@@ -106,15 +113,9 @@ void H5File::write_tensor(const std::string& name, const Tensor& t, bool compres
 
 Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& expected,
                            bool allow_nonfinite) const {
-  if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
-  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
-  Handle space(H5Dget_space(ds.get()), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) throw InvalidInputError(file_message(path_, "bad dataspace for '" + name + "'"));
-  std::vector<hsize_t> dims(rank);
-  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   Tensor t;
-  t.shape.assign(dims.begin(), dims.end());
+  t.shape = shape(name);
+  Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!expected.empty()) {
     bool match = expected.size() == t.shape.size();
     for (size_t i = 0; match && i < expected.size(); ++i)
@@ -130,12 +131,13 @@ Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& 
   t.data.resize(static_cast<size_t>(t.size()));
   if (H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
     throw InvalidInputError(file_message(path_, "cannot read dataset '" + name + "' (truncated?)"));
-  if (!allow_nonfinite)
-    for (size_t i = 0; i < t.data.size(); ++i)
-      if (!std::isfinite(t.data[i]))
-        throw InvalidInputError(file_message(
-            path_,
-            "dataset '" + name + "' has a non-finite value at flat index " + std::to_string(i)));
+  if (!allow_nonfinite) {
+    const size_t i = first_nonfinite(t.data);
+    if (i < t.data.size())
+      throw InvalidInputError(file_message(
+          path_,
+          "dataset '" + name + "' has a non-finite value at flat index " + std::to_string(i)));
+  }
   return t;
 }
 
@@ -206,11 +208,11 @@ Tensor H5File::read_rows(const std::string& name, int64_t first, int64_t count) 
                           nullptr) < 0 ||
       H5Dread(ds.get(), H5T_NATIVE_FLOAT, mem.get(), space.get(), H5P_DEFAULT, t.data.data()) < 0)
     throw InvalidInputError(file_message(path_, "cannot read dataset '" + name + "' (truncated?)"));
-  for (size_t i = 0; i < t.data.size(); ++i)
-    if (!std::isfinite(t.data[i]))
-      throw InvalidInputError(file_message(
-          path_, "dataset '" + name + "' has a non-finite value in row " +
-                     std::to_string(first + static_cast<int64_t>(i) / (t.size() / count))));
+  const size_t i = first_nonfinite(t.data);
+  if (i < t.data.size())
+    throw InvalidInputError(file_message(
+        path_, "dataset '" + name + "' has a non-finite value in row " +
+                   std::to_string(first + static_cast<int64_t>(i) / (t.size() / count))));
   return t;
 }
 
