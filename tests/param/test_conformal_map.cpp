@@ -149,7 +149,7 @@ TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean val
 }
 
 TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
-  // Measured quality (see README): the issue's 1.5° mean is not reachable at this
+  // Measured quality (docs/results.md): the issue's 1.5° mean is not reachable at this
   // resolution for shapes with long protrusions (both FLASH and cMCF give the same figures);
   // the bounds below hold the measured values with a margin.
   const std::map<std::string, double> mean_bound = {

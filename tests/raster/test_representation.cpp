@@ -131,7 +131,7 @@ TEST_CASE("lookup reproduces a smooth function rasterized on the grid", "[raster
 }
 
 TEST_CASE("rasterize: density integrates to the vertex count, h back to W", "[raster][real]") {
-  // Measured (README): the issue's 2 % / 3 % hold where the conformal map distorts little
+  // Measured (docs/results.md): the issue's 2 % / 3 % hold where the conformal map distorts little
   // (hand); shapes whose limbs the map shrinks by orders of magnitude put many faces inside
   // one grid cell, which no 320 x 32 x 32 grid resolves. Bounds = measured with a margin.
   struct Case {

@@ -202,7 +202,7 @@ TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") 
 
 TEST_CASE("reconstruction from the parameterization with the original h (CGAL meshes, 5k)",
           "[recon][real]") {
-  // Measured (README table): after the face flow + prescribed calibration CD-L1 is
+  // Measured (docs/results.md): after the face flow + prescribed calibration CD-L1 is
   // 0.36–4.8 % (homer, hand, triceratops < 0.6 %; camel 4.8 %); calibration lowers the area
   // distortion on all six; the face operator beats the vertex baseline on most shapes.
   int face_wins_rw = 0, face_wins_cd = 0;
