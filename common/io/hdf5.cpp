@@ -12,9 +12,14 @@ namespace bonnet {
 
 namespace {
 
-// HDF5 prints its error stack by default; we report one line ourselves.
+// HDF5 prints its error stack by default; we report one line ourselves. Its exit-time cleanup
+// is off: after a failed close (a full disk) it would close the same file again and crash;
+// every file is closed by its H5File before exit.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5;
 
@@ -83,6 +88,15 @@ H5File::H5File(H5File&& other) noexcept : path_(std::move(other.path_)), id_(oth
 
 H5File::~H5File() {
   if (id_ >= 0) H5Fclose(id_);
+}
+
+void H5File::close() {
+  if (id_ < 0) return;
+  const hid_t id = id_;
+  id_ = -1;
+  const bool flushed = H5Fflush(id, H5F_SCOPE_LOCAL) >= 0;
+  if (H5Fclose(id) < 0 || !flushed)
+    throw IOError(file_message(path_, "cannot write HDF5 file (disk full or file size limit?)"));
 }
 
 bool H5File::has(const std::string& name) const {

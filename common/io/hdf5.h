@@ -29,7 +29,11 @@ class H5File {
   H5File(H5File&& other) noexcept;
   H5File& operator=(H5File&&) = delete;
   H5File(const H5File&) = delete;
+  /// Closes without checking (an error path); call close() to finish a written file.
   ~H5File();
+  /// Flushes and closes; IOError when the data cannot reach the disk. HDF5 caches writes, so
+  /// a full disk or a file size limit surfaces here rather than in write_tensor().
+  void close();
 
   const std::string& path() const { return path_; }
   bool has(const std::string& name) const;

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "core/errors.h"
+#include "core/files.h"
 
 namespace bonnet {
 
@@ -54,6 +54,19 @@ void make_parent(const std::string& path) {
   if (!parent.empty()) fs::create_directories(parent, ec);
   if (ec) throw IOError(file_message(parent.string(), "cannot create directory: " + ec.message()));
 }
+// Writes `text` to the temporary name of `path` and returns that name; nothing is left behind
+// when the write fails.
+std::string stage_text(const std::string& path, const std::string& text) {
+  make_parent(path);
+  const std::string tmp = temp_name(path);
+  try {
+    write_file(tmp, text);
+  } catch (const IOError&) {
+    std::remove(tmp.c_str());
+    throw IOError(file_message(path, "cannot write (disk full or file size limit?)"));
+  }
+  return tmp;
+}
 void rename_or_throw(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0)
     throw IOError(file_message(to, "cannot rename temporary into place"));
@@ -85,27 +98,25 @@ void StagedOutputs::commit(Manifest& manifest) {
     if (!fs::is_regular_file(temps_[i], ec) || fs::file_size(temps_[i], ec) == 0)
       throw IOError(file_message(finals_[i], "stage produced no output"));
   }
-  // A stale manifest from an earlier run must not vouch for the new outputs mid-rename.
-  std::remove(manifest_path().c_str());
   manifest.outputs.clear();
   for (size_t i = 0; i < temps_.size(); ++i) {
-    rename_or_throw(temps_[i], finals_[i]);
-    manifest.outputs.push_back(file_record(finals_[i]));
+    manifest.outputs.push_back(file_record(temps_[i]));
+    manifest.outputs.back().path = finals_[i];
   }
+  // The manifest reaches the disk before any output moves, so a full disk at this point
+  // leaves the previous outputs and their manifest as they were.
+  const std::string manifest_temp = stage_text(manifest_path(), manifest.to_json().dump(2) + "\n");
+  temps_.push_back(manifest_temp);
+  finals_.push_back(manifest_path());
+  track_temp(manifest_temp);
+  // A stale manifest from an earlier run must not vouch for the new outputs mid-rename.
+  std::remove(manifest_path().c_str());
+  for (size_t i = 0; i < temps_.size(); ++i) rename_or_throw(temps_[i], finals_[i]);
   committed_ = true;
-  write_text_atomically(manifest_path(), manifest.to_json().dump(2) + "\n");
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  make_parent(path);
-  const std::string tmp = temp_name(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IOError(file_message(tmp, "cannot open for writing"));
-    out << text;
-    if (!out) throw IOError(file_message(tmp, "write failed"));
-  }
-  rename_or_throw(tmp, path);
+  rename_or_throw(stage_text(path, text), path);
 }
 
 }  // namespace bonnet

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "eval/cluster.h"
 #include "io/hdf5.h"
@@ -184,11 +185,9 @@ SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
                                                                 : counts[static_cast<size_t>(i)])
                                   : std::llround(expected_point_count(r));
     r.provenance = {{"model_sha256", model_sha},
-                    {"mode", o.mode == SampleMode::kRandom        ? "random"
-                             : o.mode == SampleMode::kReconstruct ? "reconstruct"
-                                                                  : "interpolate"},
+                    {"mode", enum_name(o.mode)},
                     {"seed", o.seed},
-                    {"prior", o.prior == SamplePrior::kFitted ? "fitted" : "standard"},
+                    {"prior", enum_name(o.prior)},
                     {"z", s.z},
                     {"mix", s.mix},
                     {"inputs", o.inputs}};

@@ -1,8 +1,9 @@
 // write_samples(): the files of bonnet-sample (learn/vae.h). LibTorch-free.
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 #include "core/errors.h"
+#include "core/files.h"
 #include "io/hdf5.h"
 #include "learn/vae.h"
 
@@ -38,8 +39,9 @@ nlohmann::json write_samples(const std::string& dir, const SampleResult& r,
       f.write_tensor("mu", mu, false);
       f.write_tensor("pc", pc, false);
       f.write_strings("names", r.names);
+      f.close();
     }
-    std::ofstream csv(outputs.stage(dir + "/latent.csv"));
+    std::ostringstream csv;
     csv << "name,pc1,pc2";
     for (int64_t k = 0; k < Z; ++k) csv << ",z" << k;
     csv << "\n";
@@ -54,10 +56,10 @@ nlohmann::json write_samples(const std::string& dir, const SampleResult& r,
       }
       csv << "\n";
     }
-    if (!csv) throw IOError(file_message(dir + "/latent.csv", "cannot write"));
+    write_file(outputs.stage(dir + "/latent.csv"), csv.str());
     j = {{"names", r.names}, {"pc", r.pc}, {"pc_variance", r.pc_variance}};
   }
-  std::ofstream(index) << j.dump(2) << "\n";
+  write_file(index, j.dump(2) + "\n");
   nlohmann::json q = {{"count", r.samples.empty() ? r.names.size() : r.samples.size()}};
   if (!r.pc_variance.empty()) q["pc_variance"] = r.pc_variance;
   return q;

@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <random>
 #include <sstream>
 
 #include "cli/progress.h"
 #include "core/errors.h"
+#include "core/files.h"
 #include "eval/cluster.h"
 #include "geometry/quaternion.h"
 #include "io/hdf5.h"
@@ -90,6 +90,14 @@ struct Checkpoint {
   std::vector<EpochRecord> history;
 };
 
+// LibTorch's file writer throws from its destructor when the disk is full (std::terminate);
+// an archive serialized to memory is written by write_file, whose failures are reported.
+std::string archive_bytes(torch::serialize::OutputArchive& ar) {
+  std::ostringstream bytes;
+  ar.save_to(bytes);
+  return bytes.str();
+}
+
 void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::AdamW& opt,
                      const at::Generator& noise, const std::mt19937_64& order, const Checkpoint& ck,
                      const nlohmann::json& key) {
@@ -105,11 +113,7 @@ void save_checkpoint(const std::string& path, VaeNet& net, torch::optim::AdamW& 
   ar.write("order_rng", bytes_tensor(rng.str()));
   ar.write("history", bytes_tensor(nlohmann::json(ck.history).dump()));
   ar.write("key", bytes_tensor(canonical_json(key)));
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  ar.save_to(tmp);
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IOError(file_message(path, "cannot write the checkpoint: " + ec.message()));
+  write_text_atomically(path, archive_bytes(ar));
 }
 
 Checkpoint load_checkpoint(const std::string& path, VaeNet& net, torch::optim::AdamW& opt,
@@ -271,7 +275,7 @@ std::string duration(double s) {
 
 void write_history_csv(const std::string& path, const std::vector<EpochRecord>& h,
                        const std::vector<std::string>& channels) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "epoch,train_loss,train_recon,train_kl,val_loss,val_recon,val_kl,seconds";
   for (const auto& c : channels) out << ",val_recon_" << c;
   out << "\n";
@@ -288,7 +292,7 @@ void write_history_csv(const std::string& path, const std::vector<EpochRecord>& 
     }
     out << "\n";
   }
-  if (!out) throw IOError(file_message(path, "cannot write"));
+  write_file(path, out.str());
 }
 
 void write_loss_plot(const std::string& path, const std::vector<EpochRecord>& h, bool has_val) {
@@ -508,7 +512,11 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
         })->epoch;
 
   net->eval();
-  torch::save(net, stage(files.weights()));
+  {
+    torch::serialize::OutputArchive ar;
+    net->save(ar);
+    write_file(stage(files.weights()), archive_bytes(ar));
+  }
   {  // The training shapes' latent means, for the fitted prior of bonnet-sample.
     torch::NoGradGuard no_grad;
     std::vector<torch::Tensor> mu;
@@ -517,12 +525,9 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
     H5File f = H5File::create(stage(files.latent()));
     f.write_tensor("mu", from_torch(torch::cat(mu, 0)), false);
     f.write_strings("names", res.train_names);
+    f.close();
   }
-  {
-    std::ofstream out(stage(files.config()));
-    out << nlohmann::json(config).dump(2) << "\n";
-    if (!out) throw IOError(file_message(files.config(), "cannot write"));
-  }
+  { write_file(stage(files.config()), nlohmann::json(config).dump(2) + "\n"); }
   write_history_csv(stage(files.history()), res.history, config.channels);
   write_loss_plot(stage(files.loss_plot()), res.history, !val_idx.empty());
   return res;

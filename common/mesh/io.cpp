@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/files.h"
 #include "core/version.h"
 #include "mesh/io_formats.h"
 
@@ -592,10 +593,7 @@ void write_ply(const std::string& path, const Mesh& mesh, const MeshFields& fiel
     }
     for (const auto& fld : fields.face) put(&fld.values[f.idx()], sizeof(double));
   }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw IOError(file_message(path, "cannot open for writing"));
-  file.write(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!file) throw IOError(file_message(path, "write failed"));
+  write_file(path, out);
 }
 
 }  // namespace bonnet

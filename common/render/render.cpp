@@ -244,13 +244,13 @@ Image triangle_sheet(const std::vector<Image>& images) {
 
 void write_png(const std::string& path, const Image& im) {
   FILE* fp = std::fopen(path.c_str(), "wb");
-  if (!fp) throw IOError(path + ": cannot open for writing");
+  if (!fp) throw IOError(file_message(path, "cannot open for writing"));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     std::fclose(fp);
-    throw IOError(path + ": PNG write failed");
+    throw IOError(file_message(path, "cannot write PNG (disk full or file size limit?)"));
   }
   png_init_io(png, fp);
   png_set_IHDR(png, info, im.width, im.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
@@ -260,7 +260,8 @@ void write_png(const std::string& path, const Image& im) {
     png_write_row(png, const_cast<png_bytep>(&im.rgb[3 * static_cast<size_t>(y) * im.width]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(fp) != 0) throw IOError(path + ": write failed");
+  if (std::fclose(fp) != 0)
+    throw IOError(file_message(path, "cannot write (disk full or file size limit?)"));
 }
 
 }  // namespace bonnet

@@ -2,10 +2,10 @@
 // FILE.json] Class separation of latent codes (silhouette, leave-one-out k-NN accuracy, a linear
 // probe), beside the channel histograms of the same shapes' tensors (common/eval/latent.h).
 // Prints JSON to stdout; with -o writes it (and a manifest) instead.
-#include <fstream>
 #include <iostream>
 
 #include "cli/stage_app.h"
+#include "core/files.h"
 #include "eval/latent.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     if (run.output.empty())
       std::cout << j.dump(2) << std::endl;
     else
-      std::ofstream(run.outputs.stage(run.output)) << j.dump(2) << "\n";
+      write_file(run.outputs.stage(run.output), j.dump(2) + "\n");
     run.manifest.quality = j;
   });
 }

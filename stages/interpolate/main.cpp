@@ -5,9 +5,9 @@
 // format of rasterize-to-icosphere, so cvt -> dirac-reconstruct -> area-calibrate turn them
 // into meshes; see blend_representations in common/raster/representation.h.
 #include <cstdio>
-#include <fstream>
 
 #include "cli/stage_app.h"
+#include "core/files.h"
 #include "raster/representation.h"
 
 int main(int argc, char** argv) {
@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
                         {"vertex_count", r.vertex_count},
                         {"surface_area", r.surface_area}});
     }
-    std::ofstream(index) << nlohmann::json{{"inputs", {a_path, b_path}}, {"blends", blends}}.dump(2)
-                         << "\n";
+    write_file(index,
+               nlohmann::json{{"inputs", {a_path, b_path}}, {"blends", blends}}.dump(2) + "\n");
     run.manifest.quality = {{"count", opt.steps}, {"blends", blends}};
   });
 }

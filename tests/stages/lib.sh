@@ -18,7 +18,8 @@ expect_exit() {
   ok
 }
 
+# A script that checked nothing has not passed.
 report() {
   echo "$passes passed, $fails failed"
-  [ "$fails" -eq 0 ]
+  [ "$fails" -eq 0 ] && [ "$passes" -gt 0 ]
 }

@@ -9,32 +9,19 @@ ROOT=$1 BIN=$2 MESHES=$3
 . "$(dirname "$0")/lib.sh"
 P=$ROOT/pipelines/params
 
-# The command of each stage (inputs and outputs; the parameters come from its params file).
-declare -A CMD=(
-  [remesh]="$MESHES/hand.off -o $T/r.ply --target-vertices 400"
-  [conformal-map]="$T/r.ply -o $T/c.ply"
-  [align]="$T/c.ply --surface $T/r.ply -o $T/a.ply"
-  [rasterize-to-icosphere]="$T/r.ply $T/a.ply -o $T/x.h5"
-  [cvt]="$T/x.h5 -o $T/v.ply"
-  [dirac-reconstruct]="$T/v.ply -o $T/d.ply --steps 1"
-  [area-calibrate]="$T/d.ply -o $T/f.ply"
-  [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
-  [render]="$T/f.ply -o $T/p.png --size 64x64"
-  [stack]="$T/x.h5 $T/x.h5 $T/x.h5 --names a,b,c -o $T/s.h5"
-  [interpolate]="$T/x.h5 $T/x.h5 -o $T/i --steps 2"
-  [train-vae]="$T/s.h5 -o $T/m --epochs 1 --batch 2 --val-split 0"
-  [sample]="$T/m -o $T/g --count 2"
-  [evaluate-latent]="--stack $T/s.h5 -o $T/el.json"
-)
-ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
-  evaluate render stack interpolate train-vae sample evaluate-latent"
+. "$(dirname "$0")/stage_commands.sh"
 # Flags of --help that are not parameters: common ones and a few stage switches.
 NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe
   latent classes stack"
 
 for s in $ORDER; do
   exe=$BIN/bonnet-$s
-  [ -x "$exe" ] || { echo "skip $s: $exe not built"; continue; }
+  if [ ! -x "$exe" ]; then
+    # Only the learning stages may be missing, and only from a build without LibTorch.
+    case "$s" in train-vae | sample) [ "${BONNET_WITH_LEARN:-ON}" = OFF ] && continue ;; esac
+    bad "$s: $exe not built"
+    continue
+  fi
   [ -f "$P/$s.json" ] && ok || { bad "$s: no pipelines/params/$s.json"; continue; }
   # shellcheck disable=SC2086
   $exe ${CMD[$s]} --params "$P/$s.json" --quiet || { bad "$s: run failed"; continue; }

@@ -1,0 +1,21 @@
+# Sourced: CMD[stage] runs each stage once on small real inputs (the hand, 400 vertices) in $T,
+# in ORDER, each stage reading what the ones before it wrote. Needs T and MESHES.
+# shellcheck disable=SC2034
+declare -A CMD=(
+  [remesh]="$MESHES/hand.off -o $T/r.ply --target-vertices 400"
+  [conformal-map]="$T/r.ply -o $T/c.ply"
+  [align]="$T/c.ply --surface $T/r.ply -o $T/a.ply"
+  [rasterize-to-icosphere]="$T/r.ply $T/a.ply -o $T/x.h5"
+  [cvt]="$T/x.h5 -o $T/v.ply"
+  [dirac-reconstruct]="$T/v.ply -o $T/d.ply --steps 1"
+  [area-calibrate]="$T/d.ply -o $T/f.ply"
+  [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
+  [render]="$T/f.ply -o $T/p.png --size 64x64"
+  [stack]="$T/x.h5 $T/x.h5 $T/x.h5 --names a,b,c -o $T/s.h5"
+  [interpolate]="$T/x.h5 $T/x.h5 -o $T/i --steps 2"
+  [train-vae]="$T/s.h5 -o $T/m --epochs 1 --batch 2 --val-split 0"
+  [sample]="$T/m -o $T/g --count 2"
+  [evaluate-latent]="--stack $T/s.h5 -o $T/el.json"
+)
+ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
+  evaluate render stack interpolate train-vae sample evaluate-latent"
