@@ -36,6 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)  # GIFTI and .gii.gz
+find_package(CGAL REQUIRED)  # self-intersection test of eval/validity.h only
 if(BONNET_WITH_LEARN)
   find_package(Torch REQUIRED)  # Debian's libtorch-dev (CPU)
 endif()

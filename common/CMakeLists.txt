@@ -62,6 +62,11 @@ target_link_libraries(bonnet_common PUBLIC
   PNG::PNG
   ZLIB::ZLIB)
 
+# The validity check's self-intersection test (CGAL, ~20 s to compile): its own library, so
+# only the stages that check validity compile and link it.
+add_library(bonnet_validity STATIC eval/validity.cpp)
+target_link_libraries(bonnet_validity PUBLIC bonnet_common PRIVATE CGAL::CGAL)
+
 # The learning code: the only place that includes <torch/torch.h> (each such file costs ~20 s
 # to compile). Its public header learn/vae.h is LibTorch-free.
 if(BONNET_WITH_LEARN)

@@ -20,6 +20,7 @@ PACKAGES=(
   libpng-dev                # PNG output of render
   zlib1g-dev                # GIFTI GZipBase64Binary and .gii.gz
   libcgal-demo              # real test meshes (data.tar.gz)
+  libcgal-dev               # self-intersection test of evaluate's validity check
   python3                   # small helper scripts (bench, report)
   chromium                  # headless browser: the HTML report test opens the page
   slurm-wlm munge           # the localhost Slurm test of pipelines/slurm (ctest -L slurm)

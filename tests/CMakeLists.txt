@@ -24,8 +24,9 @@ add_executable(bonnet_tests
   render/test_render.cpp
   eval/test_cluster.cpp
   eval/test_metrics.cpp
+  eval/test_validity.cpp
 )
-target_link_libraries(bonnet_tests PRIVATE bonnet_common Catch2::Catch2 ZLIB::ZLIB)
+target_link_libraries(bonnet_tests PRIVATE bonnet_common bonnet_validity Catch2::Catch2 ZLIB::ZLIB)
 target_precompile_headers(bonnet_tests PRIVATE ${BONNET_PRECOMPILED_HEADERS} <catch2/catch.hpp>)
 # main.cpp defines CATCH_CONFIG_MAIN before including Catch, so it cannot take the header.
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
@@ -86,6 +87,15 @@ set_tests_properties(teeth PROPERTIES LABELS real SKIP_RETURN_CODE 77 COST 500)
 add_test(NAME stage_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_params.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_options PROPERTIES LABELS fast COST 35)
+# Every stage on a full disk: exit 1, one line, the older output intact.
+add_test(NAME stage_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_faults.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_faults PROPERTIES LABELS fast COST 30)
+if(BONNET_WITH_LEARN)
+  set_tests_properties(stage_options stage_faults PROPERTIES ENVIRONMENT BONNET_WITH_LEARN=ON)
+else()
+  set_tests_properties(stage_options stage_faults PROPERTIES ENVIRONMENT BONNET_WITH_LEARN=OFF)
+endif()
 if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
