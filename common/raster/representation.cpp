@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Geometry>
@@ -294,6 +295,28 @@ bool is_coords(const Representation& rep) {
   return rep.channels == channel_names(RasterChannels::kCoords);
 }
 
+std::vector<std::pair<double, double>> channel_ranges(const Representation& rep) {
+  // The channel axis is the second of [F, C, P, P] and the first of [C, n, n].
+  const auto& s = rep.tensor.shape;
+  const bool sphere = rep.domain == "sphere";
+  const int64_t C = static_cast<int64_t>(rep.channels.size());
+  const int64_t outer = sphere ? s[0] : 1;
+  const int64_t inner = rep.tensor.size() / (outer * C);
+  std::vector<std::pair<double, double>> r;
+  for (int64_t c = 0; c < C; ++c) {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (int64_t o = 0; o < outer; ++o) {
+      const float* p = rep.tensor.data.data() + (o * C + c) * inner;
+      for (int64_t i = 0; i < inner; ++i) {
+        lo = std::min(lo, p[i]);
+        hi = std::max(hi, p[i]);
+      }
+    }
+    r.emplace_back(lo, hi);
+  }
+  return r;
+}
+
 Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
                               const RasterOptions& o) {
   if (D.rows() != static_cast<Eigen::Index>(surface.n_vertices()))
@@ -476,6 +499,7 @@ void write_representation(const std::string& path, const Representation& rep) {
   f.set_attribute("representation", "vertex_count", rep.vertex_count);
   f.set_attribute("representation", "surface_area", rep.surface_area);
   f.set_attribute("representation", "provenance", rep.provenance.dump());
+  f.close();
 }
 
 namespace {
@@ -646,6 +670,7 @@ void stack_representations(const std::vector<std::string>& inputs,
   f.write_tensor("surface_area", a);
   f.write_tensor("vertex_count", c);
   write_grid_attributes(f, first);
+  f.close();
 }
 
 Representation blend_representations(const Representation& a, const Representation& b, double t) {

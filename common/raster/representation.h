@@ -3,11 +3,12 @@
 // and log vertex density log 𝔡 of a shape, resampled on the fixed icosphere grid.
 //
 // Sphere: float32 [F0·4^L, 2, P, P] (default L = 2, P = 32: [320, 2, 32, 32]); channel 0 = h,
-// channel 1 = log 𝔡 with 𝔡_v = 1 / (vertex area of the aligned sphere mesh), so ∫ 𝔡 dA over
-// the sphere is the vertex count. Functions reach the grid by inverse-distance weighting of
-// the k nearest samples (face barycentres for h, vertices for log 𝔡; k-d tree), and come back
-// by locating the icosphere face, projecting to its patch and interpolating bilinearly.
+// channel 1 = log 𝔡 (domain_log_density below), whose integral over the domain is the vertex
+// count. Values reach the grid by a least-squares fit or by inverse-distance weighting
+// (RasterOptions::h_fit, density_fit), and come back by locating the icosphere face,
+// projecting to its patch and interpolating bilinearly.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,7 +42,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(RasterFit, {{RasterFit::kAuto, "auto"},
 /// log 𝔡 per vertex of the parameterization uv: 𝔡_v = (a_v / ā) / A_v with a_v and A_v the
 /// barycentric vertex areas on the surface and on the domain (docs/design.md#representation).
 /// For an equal-area remesh this is 1/A_v; where the remesh is not equal-area (a folded
-/// surface's has std log(A/Ā) 0.10) it still carries the surface's area element, which cvt
+/// surface's is not) it still carries the surface's area element, which cvt
 /// turns into the target areas the calibration imposes, and on a disk's rim it does not
 /// double as 1/A_v does (a boundary vertex's A_v is half a cell, and so is its a_v).
 Eigen::VectorXd domain_log_density(const Mesh& surface, const Eigen::MatrixXd& uv);
@@ -129,6 +130,9 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
 
 /// True when the channels are the coordinate baseline's x, y, z.
 bool is_coords(const Representation& rep);
+
+/// Each channel's minimum and maximum over the tensor, in channel order.
+std::vector<std::pair<double, double>> channel_ranges(const Representation& rep);
 
 /// Values at unit vectors `points` (#N x 3): #N x C, one column per channel (h, log 𝔡).
 Eigen::MatrixXd lookup_sphere(const Representation& rep, const Eigen::MatrixXd& points);

@@ -63,7 +63,7 @@ bool is_sphere(const Representation& rep) {
   return rep.domain == "sphere";
 }
 
-// Density m·𝔡 and h at points of the domain (disk points are clamped into the disk).
+// (h, log 𝔡) at points of the domain, one row each (disk points are clamped into the disk).
 Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
   if (!is_sphere(rep))
     for (Eigen::Index i = 0; i < P.rows(); ++i) {

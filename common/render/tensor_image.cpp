@@ -89,17 +89,6 @@ int channel_of(const Representation& rep, size_t i) {
   return static_cast<int>((i / block) % C);
 }
 
-// Each channel's stored minimum and maximum, in one pass.
-std::vector<std::pair<double, double>> channel_ranges(const Representation& rep) {
-  std::vector<std::pair<double, double>> r(rep.channels.size(), {INFINITY, -INFINITY});
-  for (size_t i = 0; i < rep.tensor.data.size(); ++i) {
-    auto& [lo, hi] = r[channel_of(rep, i)];
-    lo = std::min<double>(lo, rep.tensor.data[i]);
-    hi = std::max<double>(hi, rep.tensor.data[i]);
-  }
-  return r;
-}
-
 // The 98th percentile of |h| over the tensor's values (1 without an h channel).
 double h_percentile(const Representation& rep) {
   const auto it = std::find(rep.channels.begin(), rep.channels.end(), "h");

@@ -37,7 +37,6 @@ int main(int argc, char** argv) {
 
     const DiracResult r = dirac_reconstruct(
         domain, target.h, opt, [](const DiracStepReport& s) { Log::info(describe(s)); });
-    if (!r.vertices.allFinite()) throw SolverError("dirac: non-finite vertex positions");
     const Mesh out = mesh_from_matrices(r.vertices, face_matrix(domain));
     MeshFields of;
     of.set_face("h", mean_curvature_half_density(out));

@@ -32,15 +32,18 @@ int main(int argc, char** argv) {
     for (const auto& in : run.manifest.inputs)
       rep.provenance["inputs"].push_back({{"path", in.path}, {"sha256", in.sha256}});
     write_representation(run.outputs.stage(run.output), rep);
-    run.manifest.quality = {
-        {"shape", rep.tensor.shape},
-        {"patch_half_width", rep.half_width},
-        {"h_min", *std::min_element(rep.tensor.data.begin(), rep.tensor.data.end())},
-        {"vertex_count", rep.vertex_count},
-        {"surface_area", rep.surface_area},
-        {"compressed_face_share", rep.compressed_face_share},
-        {"density_grid", is_coords(rep)       ? "none"
-                         : rep.density_fitted ? "fit"
-                                              : "idw"}};
+    Json range = Json::object();
+    const auto ranges = channel_ranges(rep);
+    for (size_t c = 0; c < ranges.size(); ++c)
+      range[rep.channels[c]] = {ranges[c].first, ranges[c].second};
+    run.manifest.quality = {{"shape", rep.tensor.shape},
+                            {"patch_half_width", rep.half_width},
+                            {"channel_range", range},
+                            {"vertex_count", rep.vertex_count},
+                            {"surface_area", rep.surface_area},
+                            {"compressed_face_share", rep.compressed_face_share},
+                            {"density_grid", is_coords(rep)       ? "none"
+                                             : rep.density_fitted ? "fit"
+                                                                  : "idw"}};
   });
 }

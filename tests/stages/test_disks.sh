@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # The disk shapes of the CGAL data at 5k (issue 12's disk row): the round trip through the
 # 256² tensor, CD-L1 of the bounding-box diagonal against the remesh. mushroom is held to the
-# issue's 1 % (measured 0.35 %). lion-head and mannequin-devil miss it (measured 1.04 % and
-# 1.08 %; cvt seeds 1 and 2: 0.96 / 0.97 % and 1.15 / 1.12 %): 10 % and 23 % of their faces
-# are compressed 100-fold by the disk map, like a limbed shape's (docs/notes.md), so they are
-# held at their measured level plus the seed noise. Also the direct reconstruction from the
-# aligned disk map with the original h (measured 0.066 / 0.344 / 1.71 %: mannequin-devil's
-# direct flow stalls at r.W/W 0.45 on its compressed head). Each shape goes through
-# reconstruct_one.sh; about 100 s in all.
+# issue's 1 %. lion-head and mannequin-devil miss it: a large share of their faces is
+# compressed 100-fold by the disk map, like a limbed shape's (docs/notes.md), so they are held
+# at their measured level plus the seed noise (the bounds below; the figures are in
+# docs/results.md). Also the direct reconstruction from the aligned disk map with the original
+# h (mannequin-devil's direct flow stalls on its compressed head). Each shape goes through
+# reconstruct_one.sh.
 # usage: test_disks.sh BIN_DIR MESH_DIR
 set -u
 BIN=$1 MESHES=$2

@@ -3,9 +3,8 @@
 # displaced by band-limited noise of degrees 10..24, 10k vertices): reconstruction directly
 # from the aligned parameterization with the original h (asserted: r.W/W <= 0.01, CD-L1 <=
 # 0.25 % after calibration), and the full round trip through the L = 2, P = 32 tensor
-# (asserted: the CD-L1 <= 0.75 % and Hausdorff <= 3 %; measured 0.33-0.43 % and
-# 1.96-2.40 %, docs/results.md#the-density-fit; 0.34-0.40 % and 2.05-2.42 % since the sphere
-# map's intrinsic Delaunay Laplacian, 2026-12-18). Each member goes through reconstruct_one.sh.
+# (asserted: the CD-L1 <= 0.75 % and Hausdorff <= 3 %; the figures are in
+# docs/results.md#the-density-fit). Each member goes through reconstruct_one.sh.
 # Prints a table. --direct-only skips the round trip.
 # usage: test_folded.sh BIN_DIR [MEMBERS] [--direct-only]
 set -u

@@ -2,8 +2,8 @@
 # Fidelity on the paper's own disk data: N teeth (spread over the pnas and hdm collections) at
 # 5k vertices, directly from the disk map with the original h and through the 256² tensor
 # (reconstruct_one.sh). Asserts the direct targets (median CD-L1 <= 0.5 %, worst <= 1 %, median
-# r.W/W <= 0.01; measured 0.16 % / 0.41 % / 0.0002) and the round trip's (median <= 1 %, worst
-# <= 2 %; measured 0.97 % / 1.52 %, docs/results.md). Skips (exit 77) without the data.
+# r.W/W <= 0.01) and the round trip's (median <= 1 %, worst <= 2 %); the figures are in
+# docs/results.md. Skips (exit 77) without the data.
 # usage: test_teeth.sh BIN_DIR TEETH_DIR [N]
 set -u
 BIN=$1 TEETH=$2 N=${3:-10}
