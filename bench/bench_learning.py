@@ -26,9 +26,11 @@ usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epo
 Prints one table and writes WORK/summary.json. Nothing here is a test: figures, not bounds.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -46,6 +48,61 @@ def run(cmd, **kw):
 
 def log(msg):
     print("bench_learning: " + msg, file=sys.stderr, flush=True)
+
+
+def rebuild(b, tensor, mesh, reference, coords):
+    """tensor -> cvt -> dirac-reconstruct -> area-calibrate -> mesh (a coordinate tensor: cvt
+    alone); returns bonnet-evaluate's JSON against `reference` (distances, W of both and the
+    result's validity), or with reference None the result's validity alone."""
+    base = mesh[:-4]
+    steps = [[b + "/bonnet-cvt", tensor, "-o", mesh if coords else base + ".cvt.ply"]]
+    if not coords:
+        steps += [[b + "/bonnet-dirac-reconstruct", base + ".cvt.ply", "-o", base + ".dirac.ply"],
+                  [b + "/bonnet-area-calibrate", base + ".dirac.ply", "-o", mesh]]
+    steps.append([b + "/bonnet-evaluate"] + ([reference] if reference else []) + [mesh])
+    for cmd in steps:
+        r = subprocess.run(cmd + ["--quiet", "--threads", "1"], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            return {"failed": os.path.basename(cmd[0])}
+    return json.loads(r.stdout)
+
+
+def rebuild_all(b, jobs, items):
+    """items: (tensor, mesh, reference or None, coords); the evaluations in the same order, each
+    cached beside its mesh."""
+    def one(item):
+        cache = item[1] + ".json"
+        if not os.path.exists(cache):
+            json.dump(rebuild(b, *item), open(cache, "w"))
+        return json.load(open(cache))
+    os.makedirs(os.path.dirname(items[0][1]), exist_ok=True)
+    with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
+        return list(ex.map(one, items))
+
+
+def validity_summary(evals):
+    """How many rebuilt meshes are valid, and why the others are not (counts dropped)."""
+    reasons = {}
+    for e in evals:
+        why = e["failed"] + " failed" if "failed" in e else e["validity"]["reason"].lstrip("0123456789 ")
+        if why:
+            reasons[why] = reasons.get(why, 0) + 1
+    valid = sum(1 for e in evals if "validity" in e and e["validity"]["valid"])
+    return {"count": len(evals), "valid": valid, "invalid_reasons": reasons}
+
+
+def fidelity_summary(names, evals):
+    """Medians over the held-out shapes of CD-L1 and Hausdorff, and of |W(rebuilt)/W(input) - 1|
+    per class."""
+    ok = [(n, e) for n, e in zip(names, evals) if "chamfer_l1" in e]
+    by_class = {}
+    for n, e in ok:
+        by_class.setdefault(n.rsplit("_", 1)[0], []).append(abs(e["willmore"] / e["willmore_reference"] - 1))
+    return {"rebuilt": len(ok), "chamfer_l1_median": statistics.median(e["chamfer_l1"] for _, e in ok),
+            "hausdorff_median": statistics.median(e["hausdorff"] for _, e in ok),
+            "willmore_error_median": {c: statistics.median(v) for c, v in sorted(by_class.items())},
+            "validity": validity_summary(evals)}
 
 
 def main():
@@ -66,6 +123,10 @@ def main():
     ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
+    ap.add_argument("--rebuild-bin", help="binaries of the rebuilds and their evaluation (default --bin)")
+    ap.add_argument("--rebuild", type=int, default=100,
+                    help="samples per prior rebuilt as meshes (cvt, dirac, calibrate) and checked for validity; "
+                         "the held-out reconstructions are all rebuilt and compared with their remesh (0: none)")
     a = ap.parse_args()
     b = os.path.abspath(a.bin)
     work = os.path.abspath(a.work)
@@ -173,6 +234,27 @@ def main():
                                                      if f.endswith(".h5")] + ["-o", rec, "--quiet"])
                     r["samples_%s_vs_decoded" % prior] = json.loads(run(
                         [b + "/bonnet-evaluate-latent", "--stack", rec, "--samples", gen + ".h5", "--quiet"]))["samples"]
+        if a.rebuild > 0:
+            # Meshes: the held-out shapes decoded at z = mu and their own tensors (the round
+            # trip's floor), against their remesh; and --rebuild samples of each prior, checked.
+            rb, coords = a.rebuild_bin or b, r["channels"] == "coords"
+            rdir = os.path.join(out, v + "-reconstruct-samples")
+            if not os.path.exists(os.path.join(rdir, "samples.json")):
+                run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
+                     "reconstruct", "--inputs", r["test_stack"]])
+            def items(src, dst, refs):
+                return [(os.path.join(src, n + ".h5"), os.path.join(out, "rebuilt", dst, n + ".ply"),
+                         os.path.join(pipe, "remesh", n + ".ply") if refs else None, coords) for n in refs or []]
+            log("rebuilding the held-out shapes of " + v)
+            r["rebuilt_network"] = fidelity_summary(test, rebuild_all(rb, a.jobs, items(rdir, v, test)))
+            r["rebuilt_own"] = fidelity_summary(
+                test, rebuild_all(rb, a.jobs, items(raster[r["channels"]], "own-" + r["channels"], test)))
+            for prior in ("standard", "fitted") if not coords else ():
+                gen = os.path.join(out, "%s-%s-samples" % (v, prior))
+                ids = sorted(f[:-3] for f in os.listdir(gen) if f.endswith(".h5"))[:a.rebuild]
+                todo = [(os.path.join(gen, i + ".h5"), os.path.join(out, "rebuilt", v + "-" + prior, i + ".ply"),
+                         None, False) for i in ids]
+                r["rebuilt_" + prior] = validity_summary(rebuild_all(rb, a.jobs, todo))
         dims = a.invariant if v.startswith("curvature-pooled") else 0
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
@@ -204,6 +286,21 @@ def main():
                 mix = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in sorted(g["class_mix"].items()))
                 print("%-26s %-20s %s / %.0f%% / %.3f / %.0f%%" % (v, prior, mix, 100 * g["coverage"], g["mmd"],
                                                                100 * g["one_nna"]))
+    if a.rebuild > 0:
+        print("rebuilt meshes (cvt, dirac, calibrate): held-out decoded at z = mu against their remesh, and their own")
+        print("tensors' round trip; median CD-L1 / Hausdorff (%% of the diagonal), median |W/W_in - 1| per class; valid")
+        for v in variants:
+            r = results[v]
+            for kind in ("network", "own"):
+                f = r["rebuilt_" + kind]
+                w = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in f["willmore_error_median"].items())
+                print("%-26s %-8s %.2f%% / %.2f%%  W: %s  valid %d/%d" % (
+                    v, kind, 100 * f["chamfer_l1_median"], 100 * f["hausdorff_median"], w,
+                    f["validity"]["valid"], f["validity"]["count"]))
+            for prior in ("standard", "fitted"):
+                g = r.get("rebuilt_" + prior)
+                if g:
+                    print("%-26s %-8s samples valid %d/%d %s" % (v, prior, g["valid"], g["count"], g["invalid_reasons"]))
     h = sep["histogram_reference"]
     print("%-20s %10.3f %7.1f%% %7.1f%% %8d" % ("histogram (h, log d)", h["silhouette"], 100 * h["knn_accuracy"],
                                                100 * h["probe_accuracy"], h["dimension"]))

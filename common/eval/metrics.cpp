@@ -306,8 +306,10 @@ ShapeMetrics evaluate_shapes(const Mesh& a, const Mesh& b, const EvalOptions& o)
   m.chamfer_l1 = 0.5 * (ab.mean + ba.mean) / diag;
   m.chamfer_l2 = 0.5 * (ab.mean2 + ba.mean2) / (diag * diag);
   m.hausdorff = std::max(ab.max, ba.max) / diag;
+  const Eigen::VectorXd ha = mean_curvature_half_density(a), hb = mean_curvature_half_density(b);
+  m.willmore_a = ha.squaredNorm();
+  m.willmore_b = hb.squaredNorm();
   if (al.same) {
-    const Eigen::VectorXd ha = mean_curvature_half_density(a), hb = mean_curvature_half_density(b);
     m.willmore_difference = (ha - hb).squaredNorm();
     m.relative_willmore = relative_willmore(hb, ha);
   }
@@ -326,6 +328,8 @@ nlohmann::json to_json(const ShapeMetrics& m) {
       {"area_log_std_reference", m.area_log_std_a},
       {"area_log_std", m.area_log_std_b},
       {"scale_applied", m.scale},
+      {"willmore_reference", m.willmore_a},
+      {"willmore", m.willmore_b},
       {"note",
        "after centring, RMS-radius scaling and rigid alignment of B onto A; distances relative "
        "to A's bounding-box diagonal; CD-L1 = (mean NN A->B + B->A)/2, CD-L2 the squared "

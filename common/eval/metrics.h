@@ -37,7 +37,8 @@ struct ShapeMetrics {
   double relative_willmore = -1;    ///< Σ(h_A − h_B)² / Σ h_A² (same connectivity), else −1
   double willmore_difference = -1;  ///< r.W = Σ(h_A − h_B)² (same connectivity), else −1
   double area_log_std_a = 0, area_log_std_b = 0;  ///< std log(A_i/Ā) of each mesh
-  double scale = 1;                               ///< factor applied to B to match A's RMS radius
+  double willmore_a = 0, willmore_b = 0;  ///< W = Σ h² (h: mean curvature half-density) of each
+  double scale = 1;                       ///< factor applied to B to match A's RMS radius
 };
 
 /// A is the reference (e.g. the remeshed input), B the reconstruction.
