@@ -8,6 +8,10 @@
 //   folded      fixed random coefficients of degrees 8..12 (a bumpy, folded surface)
 //   sulcal      per-shape random coefficients of degrees 10..24 with std(Σ c Y) =
 //               --sulcal-amplitude: deep, cortex-like folds without limbs (the fidelity set)
+//   cortex      the sulcal field n (degrees 10..24, scaled to std 1) through
+//               −D·exp(−(n/w)²) + a·n: narrow valleys of depth D = --cortex-depth along the
+//               zero lines of n (width w = --cortex-width in units of n's std), walls nearly
+//               touching, between rounded gyral crowns (a = 0.03)
 // Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape. Deterministic given
 // the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not conformal and
 // is never used: the meshes go through the whole pipeline like any other input.
@@ -60,7 +64,7 @@ std::vector<Coefficient> class_mean(const std::string& name) {
   if (name == "elongated") return {{2, 0, 0.5}};
   if (name == "flattened") return {{2, 0, -0.45}};
   if (name == "four-lobed") return {{4, 4, 0.6}};
-  if (name == "sulcal") return {};  // all per shape
+  if (name == "sulcal" || name == "cortex") return {};  // all per shape
   if (name == "folded") {
     std::mt19937_64 gen(20261215);  // the class's own fixed coefficients
     std::normal_distribution<double> n(0, 0.06);
@@ -70,7 +74,7 @@ std::vector<Coefficient> class_mean(const std::string& name) {
     return c;
   }
   throw std::invalid_argument("unknown class '" + name +
-                              "' (elongated, flattened, four-lobed, folded, sulcal)");
+                              "' (elongated, flattened, four-lobed, folded, sulcal, cortex)");
 }
 
 }  // namespace
@@ -89,6 +93,12 @@ int main(int argc, char** argv) {
   double sulcal_amplitude = 0.15;
   app.add_option("--sulcal-amplitude", sulcal_amplitude,
                  "sulcal: std of the exponent of r over the sphere")
+      ->capture_default_str();
+  double cortex_depth = 0.12, cortex_width = 0.3;
+  app.add_option("--cortex-depth", cortex_depth, "cortex: depth of the sulci (in log r)")
+      ->capture_default_str();
+  app.add_option("--cortex-width", cortex_width,
+                 "cortex: width of the sulci, in units of the fold field's std")
       ->capture_default_str();
   bool random_pose = false;
   app.add_flag("--random-pose", random_pose,
@@ -115,11 +125,13 @@ int main(int argc, char** argv) {
           std::normal_distribution<double> n(0, 0.12 / l);
           for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
         }
-        if (name == "sulcal") {
+        std::vector<Coefficient> folds;  // the cortex class's field n, std 1
+        if (name == "sulcal" || name == "cortex") {
           // Σ over l = 10..24 of (2l + 1) = 525 coefficients; the mean of Y² is 1/(4π).
-          std::normal_distribution<double> n(0, sulcal_amplitude * std::sqrt(4 * M_PI / 525));
+          const double std_n = name == "sulcal" ? sulcal_amplitude : 1.0;
+          std::normal_distribution<double> n(0, std_n * std::sqrt(4 * M_PI / 525));
           for (int l = 10; l <= 24; ++l)
-            for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
+            for (int m = -l; m <= l; ++m) (name == "sulcal" ? c : folds).push_back({l, m, n(gen)});
         }
         // The pose from its own stream, so a shape is the same with and without it.
         std::mt19937_64 pose_gen(gen() ^ 0x9e3779b97f4a7c15ull);
@@ -145,6 +157,11 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d u = U.row(v).transpose();
           double s = 0;
           for (const auto& t : c) s += t.c * real_sh(t.l, t.m, u);
+          if (!folds.empty()) {
+            double n = 0;
+            for (const auto& t : folds) n += t.c * real_sh(t.l, t.m, u);
+            s += 0.03 * n - cortex_depth * std::exp(-(n / cortex_width) * (n / cortex_width));
+          }
           const Eigen::Vector3d p = scale * (R * (std::exp(s) * u)) + t;
           f << p.x() << " " << p.y() << " " << p.z() << "\n";
         }
