@@ -2,7 +2,9 @@
 # Disk full: every stage, rerun over its own complete output where writing fails (a file size
 # limit with SIGXFSZ ignored, so writes fail with EFBIG, as on a full disk), exits 1 with one
 # line, leaves no temporary behind, and leaves the older output and its manifest byte for byte
-# as they were.
+# as they were. Killed: every stage, SIGKILLed at random moments of a rerun, leaves no manifest
+# that disagrees with the files it lists (only temporaries, which the DAG removes), and a rerun
+# then completes.
 # usage: test_faults.sh BIN_DIR MESH_DIR
 set -u
 BIN=$1 MESHES=$2
@@ -10,6 +12,21 @@ BIN=$1 MESHES=$2
 . "$(dirname "$0")/stage_commands.sh"
 export GLOG_minloglevel=2
 
+# Every manifest under $1 lists files whose hashes match.
+manifests_agree() {
+  python3 - "$1" <<'PY'
+import glob, hashlib, json, os, sys
+out = sys.argv[1]
+found = glob.glob(out + "/**/*.manifest.json", recursive=True) if os.path.isdir(out) else \
+    glob.glob(out + ".manifest.json")
+for m in found:
+    for o in json.load(open(m))["outputs"]:
+        assert os.path.exists(o["path"]), (m, o["path"], "missing")
+        assert hashlib.sha256(open(o["path"], "rb").read()).hexdigest() == o["sha256"], (m, o["path"])
+PY
+}
+
+RANDOM=34  # the kill moments, the same every run
 # Every file of a stage's output (a file and its manifest, or a directory), with its hash.
 digest() {
   if [ -d "$1" ]; then find "$1" -type f; else ls "$1" "$1.manifest.json"; fi 2>/dev/null |
@@ -23,8 +40,10 @@ for s in $ORDER; do
     bad "$s: $exe not built"
     continue
   fi
+  t0=$(date +%s%N)
   # shellcheck disable=SC2086
   $exe ${CMD[$s]} --quiet || { bad "$s: run failed"; continue; }
+  ms=$((($(date +%s%N) - t0) / 1000000))
   out=$(echo ${CMD[$s]} | sed -E 's/.*-o ([^ ]+).*/\1/')
   before=$(digest "$out")
   # Limits (KiB) at 1/2 and 15/16 of the largest file the stage writes: the write fails midway,
@@ -43,5 +62,19 @@ for s in $ORDER; do
     left=$(find "$T" -name '*.tmp.*')
     [ -z "$left" ] && ok || { bad "$what: temporaries left: $left"; rm -f $left; }
   done
+  # SIGKILL at three moments within 1.2 times the run's own duration.
+  for _ in 1 2 3; do
+    delay=$((RANDOM % (ms * 12 / 10 + 1)))
+    # shellcheck disable=SC2086
+    $exe ${CMD[$s]} --quiet 2>/dev/null &
+    pid=$!
+    sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
+    kill -9 "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    manifests_agree "$out" && ok || bad "$s: killed after $delay ms: a manifest disagrees with its files"
+    find "$T" -name '*.tmp.*' -delete
+  done
+  # shellcheck disable=SC2086
+  $exe ${CMD[$s]} --quiet && manifests_agree "$out" && ok || bad "$s: the rerun after the kills"
 done
 report
