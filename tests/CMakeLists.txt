@@ -91,11 +91,17 @@ set_tests_properties(stage_options PROPERTIES LABELS fast COST 35)
 add_test(NAME stage_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_faults.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_faults PROPERTIES LABELS fast COST 30)
+# Every stage byte-identical at --threads 1 and 2 (the learning stages: see the script).
+add_test(NAME stage_determinism COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_determinism.sh
+         ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
+set_tests_properties(stage_determinism PROPERTIES LABELS fast COST 30)
 if(BONNET_WITH_LEARN)
-  set_tests_properties(stage_options stage_faults PROPERTIES ENVIRONMENT BONNET_WITH_LEARN=ON)
+  set(_learn ON)
 else()
-  set_tests_properties(stage_options stage_faults PROPERTIES ENVIRONMENT BONNET_WITH_LEARN=OFF)
+  set(_learn OFF)
 endif()
+set_tests_properties(stage_options stage_faults stage_determinism PROPERTIES ENVIRONMENT
+                     BONNET_WITH_LEARN=${_learn})
 if(BONNET_WITH_LEARN)
   add_test(NAME stage_learn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_learn_cli.sh
            ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})

@@ -64,7 +64,8 @@ std::vector<Coefficient> class_mean(const std::string& name) {
   if (name == "elongated") return {{2, 0, 0.5}};
   if (name == "flattened") return {{2, 0, -0.45}};
   if (name == "four-lobed") return {{4, 4, 0.6}};
-  if (name == "sulcal" || name == "cortex") return {};  // all per shape
+  if (name == "sulcal") return {};  // all per shape
+  if (name == "cortex") return {{2, 0, 0.3}};  // elongated, like a hemisphere
   if (name == "folded") {
     std::mt19937_64 gen(20261215);  // the class's own fixed coefficients
     std::normal_distribution<double> n(0, 0.06);
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
                  "sulcal: std of the exponent of r over the sphere")
       ->capture_default_str();
   double cortex_depth = 0.12, cortex_width = 0.3;
+  std::vector<int> cortex_degrees = {10, 24};
+  app.add_option("--cortex-degrees", cortex_degrees, "cortex: lowest and highest degree of the folds")
+      ->expected(2)
+      ->capture_default_str();
   app.add_option("--cortex-depth", cortex_depth, "cortex: depth of the sulci (in log r)")
       ->capture_default_str();
   app.add_option("--cortex-width", cortex_width,
@@ -127,11 +132,14 @@ int main(int argc, char** argv) {
         }
         std::vector<Coefficient> folds;  // the cortex class's field n, std 1
         if (name == "sulcal" || name == "cortex") {
-          // Σ over l = 10..24 of (2l + 1) = 525 coefficients; the mean of Y² is 1/(4π).
-          const double std_n = name == "sulcal" ? sulcal_amplitude : 1.0;
-          std::normal_distribution<double> n(0, std_n * std::sqrt(4 * M_PI / 525));
-          for (int l = 10; l <= 24; ++l)
-            for (int m = -l; m <= l; ++m) (name == "sulcal" ? c : folds).push_back({l, m, n(gen)});
+          // Σ over l = lo..hi of (2l + 1) = (hi + 1)² − lo² coefficients; the mean of Y² is 1/(4π).
+          const bool sulcal = name == "sulcal";
+          const int lo = sulcal ? 10 : cortex_degrees[0], hi = sulcal ? 24 : cortex_degrees[1];
+          const double count = (hi + 1) * (hi + 1) - lo * lo;
+          std::normal_distribution<double> n(
+              0, (sulcal ? sulcal_amplitude : 1.0) * std::sqrt(4 * M_PI / count));
+          for (int l = lo; l <= hi; ++l)
+            for (int m = -l; m <= l; ++m) (sulcal ? c : folds).push_back({l, m, n(gen)});
         }
         // The pose from its own stream, so a shape is the same with and without it.
         std::mt19937_64 pose_gen(gen() ^ 0x9e3779b97f4a7c15ull);

@@ -1,7 +1,7 @@
 # Shared helpers of the stage end-to-end scripts (sourced). Sets T (a temporary directory
 # removed on exit) and counts checks; finish with `report`.
 T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
 fails=0; passes=0
 ok() { passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
