@@ -109,13 +109,19 @@ double mean_edge_length(const Mesh& mesh) {
   return mesh.n_edges() ? sum / mesh.n_edges() : 0;
 }
 
-double compressed_face_share(const Eigen::VectorXd& domain_areas,
-                             const Eigen::VectorXd& surface_areas, double ratio) {
+Eigen::Array<bool, Eigen::Dynamic, 1> compressed_faces(const Eigen::VectorXd& domain_areas,
+                                                       const Eigen::VectorXd& surface_areas,
+                                                       double ratio) {
   if (domain_areas.size() != surface_areas.size() || domain_areas.size() == 0)
-    throw InvalidInputError("compressed_face_share: area counts differ or are empty");
+    throw InvalidInputError("compressed_faces: area counts differ or are empty");
   const Eigen::ArrayXd compression =
       (domain_areas / domain_areas.mean()).array() / (surface_areas / surface_areas.mean()).array();
-  return static_cast<double>((compression < ratio).count()) /
+  return compression < ratio;
+}
+
+double compressed_face_share(const Eigen::VectorXd& domain_areas,
+                             const Eigen::VectorXd& surface_areas, double ratio) {
+  return static_cast<double>(compressed_faces(domain_areas, surface_areas, ratio).count()) /
          static_cast<double>(domain_areas.size());
 }
 

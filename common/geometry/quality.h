@@ -48,8 +48,14 @@ struct SurfaceDistance {
 /// No alignment: both meshes are taken where they are.
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, double spacing);
 
-/// Share of faces compressed by a map: faces whose area relative to the mean on the domain
-/// is under `ratio` times their area relative to the mean on the surface (same face order).
+/// The faces compressed by a map, the one definition every report uses: a face is compressed
+/// when its area relative to the mean on the domain is under `ratio` times its area relative
+/// to the mean on the surface (same face order).
+Eigen::Array<bool, Eigen::Dynamic, 1> compressed_faces(const Eigen::VectorXd& domain_areas,
+                                                       const Eigen::VectorXd& surface_areas,
+                                                       double ratio = 0.01);
+
+/// The share of compressed_faces().
 double compressed_face_share(const Eigen::VectorXd& domain_areas,
                              const Eigen::VectorXd& surface_areas, double ratio = 0.01);
 

@@ -443,7 +443,6 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
 
   Mesh mesh = domain;
   const Eigen::VectorXd domain_areas = face_areas(domain);
-  const Eigen::VectorXd domain_share = domain_areas / domain_areas.mean();
   const double area = o.target_area > 0 ? o.target_area : domain_areas.sum();
   normalize_area(mesh, area);
   DiracResult result;
@@ -466,10 +465,10 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   StepTarget target{target_h, topology(domain).boundary_loops == 0, {}, smoothing};
   if (!target.closed && has_target_areas && o.density_weight > 0 && o.op == SpinOperator::kFace)
     target.areas = o.target_face_areas;
-  const bool limb_free =
-      compressed_face_share(domain_areas,
-                            has_target_areas ? o.target_face_areas : Eigen::VectorXd::Ones(F)) <
-      o.limb_free_below;
+  // Compressed against the target's areas where they are known, else against equal areas.
+  const Eigen::Array<bool, Eigen::Dynamic, 1> compressed = compressed_faces(
+      domain_areas, has_target_areas ? o.target_face_areas : Eigen::VectorXd::Ones(F));
+  const bool limb_free = compressed.cast<double>().mean() < o.limb_free_below;
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {
@@ -512,18 +511,12 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   }
   result.vertices = vertex_matrix(mesh);
   result.final_relative_willmore = rw;
-  const Eigen::VectorXd& a = domain_share;
   const Eigen::VectorXd err = (mean_curvature_half_density(mesh) - target_h).array().square();
   const double W = target_h.squaredNorm();
   result.final_face_relative_willmore = err.sum() / W;
-  int compressed = 0;
-  for (Eigen::Index i = 0; i < a.size(); ++i)
-    if (a[i] < 0.01) {
-      ++compressed;
-      if (W > 0) result.compressed_relative_willmore += err[i] / W;
-    }
-  result.compressed_face_fraction = static_cast<double>(compressed) / a.size();
-  result.min_domain_area_ratio = a.minCoeff();
+  if (W > 0) result.compressed_relative_willmore = compressed.select(err, 0.0).sum() / W;
+  result.compressed_face_share = compressed.cast<double>().mean();
+  result.min_domain_area_ratio = domain_areas.minCoeff() / domain_areas.mean();
   return result;
 }
 

@@ -178,7 +178,7 @@ struct DiracResult {
   /// Where the remaining r.W sits. Faces whose domain area is under 1 % of the mean are the
   /// conformally compressed regions (limbs, ears, horns: down to 1e-23 of the mean on cow),
   /// which a few flow steps cannot inflate; the paper names this limitation.
-  double compressed_face_fraction = 0;      ///< share of faces with A_domain < 0.01 · mean
+  double compressed_face_share = 0;         ///< of the domain (geometry/quality.h's rule)
   double compressed_relative_willmore = 0;  ///< their part of final r.W / W
   double min_domain_area_ratio = 0;         ///< min A_domain / mean A_domain
 };

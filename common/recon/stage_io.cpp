@@ -116,12 +116,12 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
           {"curvature_smoothing", r.curvature_smoothing},
           {"step_length", r.step_length},
           {"relative_willmore_faces", r.final_face_relative_willmore},
-          {"compressed_face_fraction", r.compressed_face_fraction},
+          {"compressed_face_share", r.compressed_face_share},
           {"compressed_relative_willmore", r.compressed_relative_willmore},
           {"min_domain_area_ratio", r.min_domain_area_ratio},
           {"compressed_note",
-           "faces whose domain area is under 1% of the mean (conformally compressed limbs) and "
-           "their part of the final r.W/W"},
+           "faces compressed 100-fold by the map, against the target areas where known "
+           "(conformally compressed limbs), and their part of the final r.W/W"},
           {"surface_area", face_areas(out).sum()},
           {"steps", steps}};
 }

@@ -64,7 +64,7 @@ std::vector<Coefficient> class_mean(const std::string& name) {
   if (name == "elongated") return {{2, 0, 0.5}};
   if (name == "flattened") return {{2, 0, -0.45}};
   if (name == "four-lobed") return {{4, 4, 0.6}};
-  if (name == "sulcal") return {};  // all per shape
+  if (name == "sulcal") return {};             // all per shape
   if (name == "cortex") return {{2, 0, 0.3}};  // elongated, like a hemisphere
   if (name == "folded") {
     std::mt19937_64 gen(20261215);  // the class's own fixed coefficients
@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   double cortex_depth = 0.12, cortex_width = 0.3;
   std::vector<int> cortex_degrees = {10, 24};
-  app.add_option("--cortex-degrees", cortex_degrees, "cortex: lowest and highest degree of the folds")
+  app.add_option("--cortex-degrees", cortex_degrees,
+                 "cortex: lowest and highest degree of the folds")
       ->expected(2)
       ->capture_default_str();
   app.add_option("--cortex-depth", cortex_depth, "cortex: depth of the sulci (in log r)")

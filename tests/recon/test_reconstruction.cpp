@@ -255,7 +255,7 @@ TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets ho
   o.target_area = face_areas(surface).sum();
   const DiracResult r = dirac_reconstruct(domain, h, o);
   CHECK(r.final_relative_willmore < 0.01);
-  CHECK(r.compressed_face_fraction == 0);
+  CHECK(r.compressed_face_share == 0);
   CHECK(r.min_domain_area_ratio > 0.01);
   const AreaCalibrationResult c =
       calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
