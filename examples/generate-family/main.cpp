@@ -8,7 +8,8 @@
 //   folded      fixed random coefficients of degrees 8..12 (a bumpy, folded surface)
 //   sulcal      per-shape random coefficients of degrees 10..24 with std(Σ c Y) =
 //               --sulcal-amplitude: deep, cortex-like folds without limbs (the fidelity set)
-//   cortex      the sulcal field n (degrees 10..24, scaled to std 1) through
+//   cortex      an elongated body (c_20 = 0.3) whose fold field n (degrees 8..16, std 1) goes
+//   through
 //               −D·exp(−(n/w)²) + a·n: narrow valleys of depth D = --cortex-depth along the
 //               zero lines of n (width w = --cortex-width in units of n's std), walls nearly
 //               touching, between rounded gyral crowns (a = 0.03)
@@ -95,8 +96,8 @@ int main(int argc, char** argv) {
   app.add_option("--sulcal-amplitude", sulcal_amplitude,
                  "sulcal: std of the exponent of r over the sphere")
       ->capture_default_str();
-  double cortex_depth = 0.12, cortex_width = 0.3;
-  std::vector<int> cortex_degrees = {10, 24};
+  double cortex_depth = 0.05, cortex_width = 0.25;
+  std::vector<int> cortex_degrees = {8, 16};
   app.add_option("--cortex-degrees", cortex_degrees,
                  "cortex: lowest and highest degree of the folds")
       ->expected(2)
