@@ -18,6 +18,7 @@ cmp -s "$T/cvt.ply" "$T/cvt2.ply" && ok || bad "cvt not deterministic"
 "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" -o "$T/rec.ply" --quiet && ok || bad "dirac-reconstruct"
 "$BIN/bonnet-area-calibrate" "$T/rec.ply" -o "$T/final.ply" --quiet && ok || bad "area-calibrate"
 "$BIN/bonnet-evaluate" "$T/hand.ply" "$T/final.ply" >"$T/eval.json" --quiet && ok || bad "evaluate"
+"$BIN/bonnet-evaluate" "$T/final.ply" >"$T/valid.json" --quiet && ok || bad "evaluate, one mesh"
 python3 - "$T" <<'PY' && ok || bad "round-trip figures"
 import json, sys
 t = sys.argv[1]
@@ -26,6 +27,10 @@ rec = json.load(open(t + "/rec.ply.manifest.json"))["quality"]
 cal = json.load(open(t + "/final.ply.manifest.json"))["quality"]
 cvt = json.load(open(t + "/cvt.ply.manifest.json"))["quality"]
 assert e["alignment"] == "pca+icp", e
+# The rebuilt hand is embedded: one genus-0 component, outward, no face crossing another.
+assert e["validity"]["valid"] and e["validity"]["self_intersections"] == 0, e["validity"]
+assert json.load(open(t + "/valid.json")) == {"validity": e["validity"]}
+assert 0.3 < e["willmore"] / e["willmore_reference"] < 1.5, e
 assert e["chamfer_l1"] < 0.05, e            # measured 1.1 % at 5000 vertices
 assert rec["relative_willmore"] < rec["relative_willmore_initial"], rec
 assert all(k in rec["steps"][0] for k in ("eigenvalue", "eigen_residual", "factorization_seconds")), rec
