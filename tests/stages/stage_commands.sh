@@ -1,5 +1,6 @@
-# Sourced: CMD[stage] runs each stage once on small real inputs (the hand, 400 vertices) in $T,
-# in ORDER, each stage reading what the ones before it wrote. Needs T and MESHES.
+# Sourced after lib.sh: CMD[stage] runs each stage once on small real inputs (the hand, 400
+# vertices) in $T, in ORDER, each stage reading what the ones before it wrote. Needs T, MESHES
+# and BIN.
 # shellcheck disable=SC2034
 declare -A CMD=(
   [remesh]="$MESHES/hand.off -o $T/r.ply --target-vertices 400"
@@ -19,3 +20,12 @@ declare -A CMD=(
 )
 ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
   evaluate render stack interpolate train-vae sample evaluate-latent"
+
+# stage_built STAGE: true when $BIN has the stage. A missing one is a failure, except a learning
+# stage of a build without LibTorch (BONNET_WITH_LEARN=OFF), which is skipped.
+stage_built() {
+  [ -x "$BIN/bonnet-$1" ] && return 0
+  case "$1" in train-vae | sample) [ "${BONNET_WITH_LEARN:-ON}" = OFF ] && return 1 ;; esac
+  bad "$1: $BIN/bonnet-$1 not built"
+  return 1
+}

@@ -14,8 +14,8 @@ export GLOG_minloglevel=2
 
 run_all() {
   for s in $ORDER; do
+    stage_built "$s" || continue
     exe=$BIN/bonnet-$s
-    [ -x "$exe" ] || continue
     # shellcheck disable=SC2086
     $exe ${CMD[$s]} --threads "$1" --quiet || bad "$s: run with --threads $1 failed"
   done

@@ -34,12 +34,8 @@ digest() {
 }
 
 for s in $ORDER; do
+  stage_built "$s" || continue
   exe=$BIN/bonnet-$s
-  if [ ! -x "$exe" ]; then
-    case "$s" in train-vae | sample) [ "${BONNET_WITH_LEARN:-ON}" = OFF ] && continue ;; esac
-    bad "$s: $exe not built"
-    continue
-  fi
   t0=$(date +%s%N)
   # shellcheck disable=SC2086
   $exe ${CMD[$s]} --quiet || { bad "$s: run failed"; continue; }

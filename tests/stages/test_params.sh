@@ -15,13 +15,8 @@ NOT_PARAMS="help version output params print-params threads quiet surface json i
   latent classes stack"
 
 for s in $ORDER; do
+  stage_built "$s" || continue
   exe=$BIN/bonnet-$s
-  if [ ! -x "$exe" ]; then
-    # Only the learning stages may be missing, and only from a build without LibTorch.
-    case "$s" in train-vae | sample) [ "${BONNET_WITH_LEARN:-ON}" = OFF ] && continue ;; esac
-    bad "$s: $exe not built"
-    continue
-  fi
   [ -f "$P/$s.json" ] && ok || { bad "$s: no pipelines/params/$s.json"; continue; }
   # shellcheck disable=SC2086
   $exe ${CMD[$s]} --params "$P/$s.json" --quiet || { bad "$s: run failed"; continue; }
