@@ -124,6 +124,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
     ap.add_argument("--rebuild-bin", help="binaries of the rebuilds and their evaluation (default --bin)")
+    ap.add_argument("--rebuild-heldout", type=int, default=0,
+                    help="held-out shapes rebuilt per class (0: all of them)")
     ap.add_argument("--rebuild", type=int, default=100,
                     help="samples per prior rebuilt as meshes (cvt, dirac, calibrate) and checked for validity; "
                          "the held-out reconstructions are all rebuilt and compared with their remesh (0: none)")
@@ -245,10 +247,12 @@ def main():
             def items(src, dst, refs):
                 return [(os.path.join(src, n + ".h5"), os.path.join(out, "rebuilt", dst, n + ".ply"),
                          os.path.join(pipe, "remesh", n + ".ply") if refs else None, coords) for n in refs or []]
-            log("rebuilding the held-out shapes of " + v)
-            r["rebuilt_network"] = fidelity_summary(test, rebuild_all(rb, a.jobs, items(rdir, v, test)))
+            held = [n for n in test if a.rebuild_heldout <= 0 or
+                    int(n.rsplit("_", 1)[1]) // a.test_every < a.rebuild_heldout]
+            log("rebuilding %d held-out shapes of %s" % (len(held), v))
+            r["rebuilt_network"] = fidelity_summary(held, rebuild_all(rb, a.jobs, items(rdir, v, held)))
             r["rebuilt_own"] = fidelity_summary(
-                test, rebuild_all(rb, a.jobs, items(raster[r["channels"]], "own-" + r["channels"], test)))
+                held, rebuild_all(rb, a.jobs, items(raster[r["channels"]], "own-" + r["channels"], held)))
             for prior in ("standard", "fitted") if not coords else ():
                 gen = os.path.join(out, "%s-%s-samples" % (v, prior))
                 ids = sorted(f[:-3] for f in os.listdir(gen) if f.endswith(".h5"))[:a.rebuild]
@@ -288,7 +292,7 @@ def main():
                                                                100 * g["one_nna"]))
     if a.rebuild > 0:
         print("rebuilt meshes (cvt, dirac, calibrate): held-out decoded at z = mu against their remesh, and their own")
-        print("tensors' round trip; median CD-L1 / Hausdorff (%% of the diagonal), median |W/W_in - 1| per class; valid")
+        print("tensors' round trip; median CD-L1 / Hausdorff (% of the diagonal), median |W/W_in - 1| per class; valid")
         for v in variants:
             r = results[v]
             for kind in ("network", "own"):
