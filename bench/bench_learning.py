@@ -22,6 +22,12 @@ Variants (--variants, comma-separated):
   ...-betaB          any variant with --kl-weight B --kl-warmup 10
   coords             the coordinate baseline (x, y, z on the sphere), rotation free
 
+--rebuild N turns tensors into meshes (cvt, dirac-reconstruct, area-calibrate; cvt alone for
+coordinates): the held-out shapes decoded at z = mu and their own tensors, against their
+remesh (CD-L1, Hausdorff, |W/W_in - 1| per class, validity), and N samples of each prior,
+checked for validity. --rebuild-bin runs those with other binaries than --bin (whose stamps
+keep the DAG's cached tensors).
+
 usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
 Prints one table and writes WORK/summary.json. Nothing here is a test: figures, not bounds.
 """
