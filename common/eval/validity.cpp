@@ -5,8 +5,8 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <boost/iterator/function_output_iterator.hpp>
-#include <cmath>
 
+#include "geometry/curvature.h"
 #include "mesh/topology.h"
 
 namespace bonnet {
@@ -37,8 +37,7 @@ int64_t count_self_intersections(const Mesh& mesh) {
 
 MeshValidity check_validity(const Mesh& mesh, int expected_boundary_loops) {
   MeshValidity r;
-  for (auto vh : mesh.vertices())
-    for (int k = 0; k < 3; ++k) r.finite = r.finite && std::isfinite(mesh.point(vh)[k]);
+  r.finite = vertex_matrix(mesh).allFinite();
   const TopologyInfo t = topology(mesh);
   r.components = t.components;
   r.genus = t.genus;
@@ -51,13 +50,13 @@ MeshValidity check_validity(const Mesh& mesh, int expected_boundary_loops) {
     return r;  // nothing geometric is meaningful
   }
   const double diag = bounding_box_diagonal(mesh);
-  double volume = 0;
+  r.degenerate_faces = (face_areas(mesh).array() < 1e-14 * diag * diag).count();
+  double volume = 0;  // Σ over faces of the signed tetrahedron to the origin
   for (auto f : mesh.faces()) {
     auto it = mesh.cfv_begin(f);
     const Eigen::Vector3d a = to_eigen(mesh.point(*it++)), b = to_eigen(mesh.point(*it++)),
                           c = to_eigen(mesh.point(*it));
     volume += a.dot(b.cross(c)) / 6;
-    if ((b - a).cross(c - a).norm() / 2 < 1e-14 * diag * diag) ++r.degenerate_faces;
   }
   if (t.boundary_loops == 0 && diag > 0) r.volume = volume / (diag * diag * diag);
   r.self_intersections = count_self_intersections(mesh);

@@ -1,6 +1,4 @@
 // train_vae(): the training loop, checkpoints and the model files (learn/vae.h).
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -527,7 +525,7 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
     f.write_strings("names", res.train_names);
     f.close();
   }
-  { write_file(stage(files.config()), nlohmann::json(config).dump(2) + "\n"); }
+  write_file(stage(files.config()), nlohmann::json(config).dump(2) + "\n");
   write_history_csv(stage(files.history()), res.history, config.channels);
   write_loss_plot(stage(files.loss_plot()), res.history, !val_idx.empty());
   return res;

@@ -468,7 +468,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   // Compressed against the target's areas where they are known, else against equal areas.
   const Eigen::Array<bool, Eigen::Dynamic, 1> compressed = compressed_faces(
       domain_areas, has_target_areas ? o.target_face_areas : Eigen::VectorXd::Ones(F));
-  const bool limb_free = compressed.cast<double>().mean() < o.limb_free_below;
+  const double compressed_share = compressed.cast<double>().mean();
+  const bool limb_free = compressed_share < o.limb_free_below;
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   int halvings = 0;
   auto stiffen = [&]() {
@@ -515,7 +516,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const double W = target_h.squaredNorm();
   result.final_face_relative_willmore = err.sum() / W;
   if (W > 0) result.compressed_relative_willmore = compressed.select(err, 0.0).sum() / W;
-  result.compressed_face_share = compressed.cast<double>().mean();
+  result.compressed_face_share = compressed_share;
   result.min_domain_area_ratio = domain_areas.minCoeff() / domain_areas.mean();
   return result;
 }
