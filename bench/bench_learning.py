@@ -111,6 +111,79 @@ def fidelity_summary(names, evals):
             "validity": validity_summary(evals)}
 
 
+def noise_floor(a, b, work, pipe, test, channels):
+    """The pipeline's noise floor: the first --noise held-out shapes of each class sampled again
+    (the same surfaces generated one icosphere level finer, then remeshed to the same vertex
+    count; the remesher itself has no randomness) and taken to a tensor as the DAG takes them
+    (canonical alignment; "curvature-register": registered to the shape's own registered map,
+    so only the sampling differs). Returns the stack's path."""
+    kind = "register" if channels == "curvature-register" else "canonical"
+    fine = os.path.join(work, "meshes-finer")
+    if not os.path.isdir(fine):  # the same seeds give the same first shapes of every class
+        run([b + "/bonnet-generate-family", "-o", fine, "--per-class", str(a.noise * a.test_every), "--classes",
+             a.classes, "--random-pose", "--seed", str(a.seed), "--level", "5"])
+    d = os.path.join(work, "noise-" + kind)
+    os.makedirs(d, exist_ok=True)
+    names = [n for n in test if int(n.rsplit("_", 1)[1]) // a.test_every < a.noise]
+    params = lambda s: ["--params", "pipelines/params/%s.json" % s] + (
+        ["--params", os.path.join(work, "params", s + ".json")]
+        if os.path.exists(os.path.join(work, "params", s + ".json")) else [])
+    coords = channels == "coords"
+    raster_name = "raster-coords" if coords else "raster"
+    def one(n):
+        p = lambda stage, ext: os.path.join(d, "%s.%s.%s" % (n, stage, ext))
+        if os.path.exists(p(raster_name, "h5")):
+            return
+        if not os.path.exists(p("align", "ply")):
+            run([b + "/bonnet-remesh", os.path.join(fine, n + ".off"), "-o", p("remesh", "ply"), "--quiet"] +
+                params("remesh"))
+            run([b + "/bonnet-conformal-map", p("remesh", "ply"), "-o", p("map", "ply"), "--quiet"] +
+                params("conformal-map"))
+            ref = ["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else []
+            run([b + "/bonnet-align", p("map", "ply"), "--surface", p("remesh", "ply"), "-o", p("align", "ply"),
+                 "--quiet"] + params("align") + ref)
+        run([b + "/bonnet-rasterize-to-icosphere", p("remesh", "ply"), p("align", "ply"), "-o", p(raster_name, "h5"),
+             "--quiet"] + params("rasterize-to-icosphere") + (["--channels", "coords"] if coords else []))
+    with concurrent.futures.ThreadPoolExecutor(os.cpu_count() or 2) as ex:
+        list(ex.map(one, names))
+    path = os.path.join(work, "noise-%s-%s.h5" % (kind, "coords" if coords else "curvature"))
+    if not os.path.exists(path):
+        run([b + "/bonnet-stack"] + [os.path.join(d, "%s.%s.h5" % (n, raster_name)) for n in names] +
+            ["--names", ",".join(names), "-o", path, "--quiet"])
+    return path
+
+
+def held_out_references(a, b, work, pipe, out, test, results, raster):
+    """Per channel set: the held-out MSE of the predictors that need no learning (training
+    mean, class mean, PCA per channel), of each variant's decoder (z = mu) and, with --noise,
+    of another remesh seed of the same shapes (the noise floor)."""
+    refs = {}
+    for channels in sorted({r["channels"] for r in results.values()}):
+        some = [v for v, r in results.items() if r["channels"] == channels]
+        compare = [os.path.join(out, "%s-reconstruct-samples.h5" % v) for v in some
+                   if os.path.exists(os.path.join(out, "%s-reconstruct-samples.h5" % v))]
+        train_stack = os.path.join(out, "%s-train.h5" % channels)
+        test_stack = results[some[0]]["test_stack"]
+        rows = []
+        if a.noise > 0:
+            # Only the noise shapes: the floor is judged on its own subset.
+            floor = noise_floor(a, b, work, pipe, test, channels)
+            sub = os.path.join(out, "%s-test-noise-subset.h5" % channels)
+            subset = [n for n in test if int(n.rsplit("_", 1)[1]) // a.test_every < a.noise]
+            if not os.path.exists(sub):
+                run([b + "/bonnet-stack"] + [os.path.join(raster[channels], n + ".h5") for n in subset] +
+                    ["--names", ",".join(subset), "-o", sub, "--quiet"])
+            j = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", sub, "--train", train_stack,
+                                "--pca-dims", "200", "--compare", floor, "--quiet"]))
+            rows += [dict(r, predictor="noise floor (sampled again, %d shapes)" % len(subset))
+                     for r in j["predictors"]["rows"] if r["predictor"] == floor]
+        j = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", test_stack, "--train", train_stack,
+                            "--pca-dims", "8,32,200,%d" % (10 ** 6)] +
+                           (["--compare", ",".join(compare)] if compare else []) + ["--quiet"]))
+        refs[channels] = j["predictors"]["rows"] + rows
+    return refs
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
@@ -132,6 +205,8 @@ def main():
     ap.add_argument("--rebuild-bin", help="binaries of the rebuilds and their evaluation (default --bin)")
     ap.add_argument("--rebuild-heldout", type=int, default=0,
                     help="held-out shapes rebuilt per class (0: all of them)")
+    ap.add_argument("--noise", type=int, default=4,
+                    help="held-out shapes per class sampled again: the noise floor (0: none)")
     ap.add_argument("--rebuild", type=int, default=100,
                     help="samples per prior rebuilt as meshes (cvt, dirac, calibrate) and checked for validity; "
                          "the held-out reconstructions are all rebuilt and compared with their remesh (0: none)")
@@ -274,8 +349,9 @@ def main():
         r["val_recon_channels_first"] = hist[0]["val_recon_channels"]
         r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
         r["seconds_per_epoch"] = sum(h["seconds"] for h in hist) / len(hist)
+    references = held_out_references(a, a.rebuild_bin or b, work, pipe, out, test, results, raster)
     sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
-    summary = {"shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
+    summary = {"references": references, "shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
                "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),
                "variants": results, "histogram_reference": sep["histogram_reference"]}
     json.dump(summary, open(os.path.join(work, "summary.json"), "w"), indent=2)
@@ -311,6 +387,13 @@ def main():
                 g = r.get("rebuilt_" + prior)
                 if g:
                     print("%-26s %-8s samples valid %d/%d %s" % (v, prior, g["valid"], g["count"], g["invalid_reasons"]))
+    print("held-out per-channel MSE (train-vae's normalized units; 1 = the channel's mean), per class:")
+    for channels, rows in references.items():
+        for row in rows:
+            classes = " ".join("%s %s" % (c[:5], "/".join("%.2f" % v for v in m.values()))
+                               for c, m in sorted(row["mse_by_class"].items()))
+            print("%-20s %-40s %s | %s" % (channels, os.path.basename(row["predictor"])[-40:],
+                                          " ".join("%.3f" % v for v in row["mse"].values()), classes))
     h = sep["histogram_reference"]
     print("%-20s %10.3f %7.1f%% %7.1f%% %8d" % ("histogram (h, log d)", h["silhouette"], 100 * h["knn_accuracy"],
                                                100 * h["probe_accuracy"], h["dimension"]))

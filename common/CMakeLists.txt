@@ -33,6 +33,7 @@ add_library(bonnet_common STATIC
   eval/metrics.cpp
   eval/cluster.cpp
   eval/latent.cpp
+  eval/predictors.cpp
   render/font.cpp
   render/render.cpp
   render/sheet.cpp

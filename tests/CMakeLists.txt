@@ -24,6 +24,7 @@ add_executable(bonnet_tests
   render/test_render.cpp
   eval/test_cluster.cpp
   eval/test_metrics.cpp
+  eval/test_predictors.cpp
   eval/test_validity.cpp
 )
 target_link_libraries(bonnet_tests PRIVATE bonnet_common bonnet_validity Catch2::Catch2 ZLIB::ZLIB)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include "core/errors.h"
 #include "raster/representation.h"
@@ -187,6 +188,24 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
     e.generated = judge_samples(H.bottomRows(gen.count()), H.topRows(ref.count()), ref_labels,
                                 e.classes, o.k);
   }
+  if (!o.train.empty()) {
+    if (stack.empty()) throw InvalidInputError("evaluate-latent: --train needs --stack");
+    PredictorOptions po;
+    po.classes = o.classes;
+    po.pca_dims.clear();
+    std::stringstream list(o.pca_dims);
+    for (std::string k; std::getline(list, k, ',');) {
+      try {
+        po.pca_dims.push_back(std::stoi(k));
+      } catch (const std::exception&) {
+        throw InvalidInputError("evaluate-latent: --pca-dims: '" + k + "' is not an integer");
+      }
+    }
+    std::stringstream stacks(o.compare);
+    for (std::string p; std::getline(stacks, p, ',');) po.compare.push_back(p);
+    e.has_predictors = true;
+    e.predictors = reference_predictors(o.train, stack, po);
+  }
   return e;
 }
 
@@ -215,6 +234,7 @@ nlohmann::json to_json(const LatentEvaluation& e) {
                     {"reference_to_reference_median", g.reference_to_reference},
                     {"space", "channel histograms (Euclidean), not Chamfer distance"}};
   }
+  if (e.has_predictors) j["predictors"] = to_json(e.predictors);
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/cluster.h"
+#include "eval/predictors.h"
 
 namespace bonnet {
 
@@ -19,6 +20,9 @@ struct LatentEvalOptions {
   std::string classes;  ///< class map JSON {"name": "class"}; empty: class_from_name
   std::string samples;  ///< a stack of generated tensors, judged against `stack`
   int dims = 0;         ///< score the first `dims` latent dimensions only (0: all)
+  std::string train;    ///< the training stack: reference predictors of `stack` fit on it
+  std::string pca_dims = "8,32,200";  ///< comma-separated, the PCA predictors' sizes
+  std::string compare;                ///< comma-separated stacks predicting `stack` item by item
 };
 
 /// The flags of LatentEvalOptions with their help: the one place they are described.
@@ -32,6 +36,13 @@ void for_each_option(LatentEvalOptions& o, F&& f) {
   f("samples", o.samples,
     "a stack of generated tensors: class mix, coverage, MMD and 1-NNA against --stack, in the "
     "histogram space");
+  f("train", o.train,
+    "the training stack: held-out MSE of --stack by predictors fit on it (training mean, class "
+    "mean, PCA), in train-vae's normalized units");
+  f("pca-dims", o.pca_dims, "comma-separated principal components of the PCA predictors");
+  f("compare", o.compare,
+    "with --train: comma-separated stacks whose items of the same names predict --stack's (a "
+    "decoder's reconstructions; another remesh seed's tensors: the noise floor)");
 }
 
 struct LatentEvaluation {
@@ -59,6 +70,8 @@ struct LatentEvaluation {
   };
   bool has_samples = false;
   Generated generated;
+  bool has_predictors = false;
+  PredictorReport predictors;  ///< `stack` predicted from `train` (eval/predictors.h)
 };
 
 /// Scores every latent file (latent.h5 of `bonnet-sample --mode encode`: /mu [N, Z], /names)

@@ -3,6 +3,7 @@
 // probe), beside the channel histograms of the same shapes' tensors (common/eval/latent.h).
 // Prints JSON to stdout; with -o writes it (and a manifest) instead.
 #include <iostream>
+#include <sstream>
 
 #include "cli/stage_app.h"
 #include "core/files.h"
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
   return app.run(argc, argv, [&](StageRun& run) {
     for (const auto& p : inputs) run.add_input(p);
     if (!stack.empty()) run.add_input(stack);
+    if (!opt.train.empty()) run.add_input(opt.train);
+    if (!opt.samples.empty()) run.add_input(opt.samples);
+    std::stringstream compared(opt.compare);
+    for (std::string p; std::getline(compared, p, ',');) run.add_input(p);
     const nlohmann::json j = to_json(evaluate_latent(inputs, stack, opt));
     if (run.output.empty())
       std::cout << j.dump(2) << std::endl;
