@@ -25,8 +25,13 @@ Variants (--variants, comma-separated):
 --rebuild N turns tensors into meshes (cvt, dirac-reconstruct, area-calibrate; cvt alone for
 coordinates): the held-out shapes decoded at z = mu and their own tensors, against their
 remesh (CD-L1, Hausdorff, |W/W_in - 1| per class, validity), and N samples of each prior,
-checked for validity. --rebuild-bin runs those with other binaries than --bin (whose stamps
-keep the DAG's cached tensors).
+checked for validity. --rebuild-bin runs those, the registration, the noise floor and the
+reference predictors with other binaries than --bin (whose stamps keep the DAG's cached
+tensors).
+
+The reference predictors (bonnet-evaluate-latent --train) give the held-out per-channel MSE of
+the training mean, the class mean, PCA per channel and each decoder, beside the noise floor
+(--noise shapes per class sampled again, see noise_floor).
 
 usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
 Prints one table and writes WORK/summary.json. Nothing here is a test: figures, not bounds.
@@ -111,23 +116,31 @@ def fidelity_summary(names, evals):
             "validity": validity_summary(evals)}
 
 
-def noise_floor(a, b, work, pipe, test, channels):
+def noise_floor(a, b, work, pipe, test, channels, sampling):
     """The pipeline's noise floor: the first --noise held-out shapes of each class sampled again
-    (the same surfaces generated one icosphere level finer, then remeshed to the same vertex
-    count; the remesher itself has no randomness) and taken to a tensor as the DAG takes them
-    (canonical alignment; "curvature-register": registered to the shape's own registered map,
-    so only the sampling differs). Returns the stack's path."""
+    and taken to a tensor as the DAG takes them (canonical alignment; "curvature-register":
+    registered to the shape's own registered map, so only the sampling differs). sampling
+    "remesh": the same input remeshed with one more remeshing iteration (the remesher has no
+    randomness; this moves every vertex by a fraction of an edge); "finer": the same surfaces
+    generated one icosphere level finer, then remeshed alike (also a finer input surface).
+    Returns the stack's path."""
     kind = "register" if channels == "curvature-register" else "canonical"
-    fine = os.path.join(work, "meshes-finer")
-    if not os.path.isdir(fine):  # the same seeds give the same first shapes of every class
-        run([b + "/bonnet-generate-family", "-o", fine, "--per-class", str(a.noise * a.test_every), "--classes",
-             a.classes, "--random-pose", "--seed", str(a.seed), "--level", "5"])
-    d = os.path.join(work, "noise-" + kind)
+    source = os.path.join(work, "meshes")
+    if sampling == "finer":
+        source = os.path.join(work, "meshes-finer")
+        if not os.path.isdir(source):  # the same seeds give the same first shapes of every class
+            run([b + "/bonnet-generate-family", "-o", source, "--per-class", str(a.noise * a.test_every),
+                 "--classes", a.classes, "--random-pose", "--seed", str(a.seed), "--level", "5"])
+    d = os.path.join(work, "noise-%s-%s" % (sampling, kind))
     os.makedirs(d, exist_ok=True)
     names = [n for n in test if int(n.rsplit("_", 1)[1]) // a.test_every < a.noise]
     params = lambda s: ["--params", "pipelines/params/%s.json" % s] + (
         ["--params", os.path.join(work, "params", s + ".json")]
         if os.path.exists(os.path.join(work, "params", s + ".json")) else [])
+    more = []
+    if sampling == "remesh":
+        resolved = json.loads(run([b + "/bonnet-remesh", "--print-params"] + params("remesh")))
+        more = ["--iterations", str(resolved["iterations"] + 1)]
     coords = channels == "coords"
     raster_name = "raster-coords" if coords else "raster"
     def one(n):
@@ -135,8 +148,8 @@ def noise_floor(a, b, work, pipe, test, channels):
         if os.path.exists(p(raster_name, "h5")):
             return
         if not os.path.exists(p("align", "ply")):
-            run([b + "/bonnet-remesh", os.path.join(fine, n + ".off"), "-o", p("remesh", "ply"), "--quiet"] +
-                params("remesh"))
+            run([b + "/bonnet-remesh", os.path.join(source, n + ".off"), "-o", p("remesh", "ply"), "--quiet"] +
+                params("remesh") + more)
             run([b + "/bonnet-conformal-map", p("remesh", "ply"), "-o", p("map", "ply"), "--quiet"] +
                 params("conformal-map"))
             ref = ["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else []
@@ -146,7 +159,7 @@ def noise_floor(a, b, work, pipe, test, channels):
              "--quiet"] + params("rasterize-to-icosphere") + (["--channels", "coords"] if coords else []))
     with concurrent.futures.ThreadPoolExecutor(os.cpu_count() or 2) as ex:
         list(ex.map(one, names))
-    path = os.path.join(work, "noise-%s-%s.h5" % (kind, "coords" if coords else "curvature"))
+    path = os.path.join(work, "noise-%s-%s-%s.h5" % (sampling, kind, "coords" if coords else "curvature"))
     if not os.path.exists(path):
         run([b + "/bonnet-stack"] + [os.path.join(d, "%s.%s.h5" % (n, raster_name)) for n in names] +
             ["--names", ",".join(names), "-o", path, "--quiet"])
@@ -167,16 +180,19 @@ def held_out_references(a, b, work, pipe, out, test, results, raster):
         rows = []
         if a.noise > 0:
             # Only the noise shapes: the floor is judged on its own subset.
-            floor = noise_floor(a, b, work, pipe, test, channels)
+            floors = {sampling: noise_floor(a, b, work, pipe, test, channels, sampling)
+                      for sampling in ("remesh", "finer")}
             sub = os.path.join(out, "%s-test-noise-subset.h5" % channels)
             subset = [n for n in test if int(n.rsplit("_", 1)[1]) // a.test_every < a.noise]
             if not os.path.exists(sub):
                 run([b + "/bonnet-stack"] + [os.path.join(raster[channels], n + ".h5") for n in subset] +
                     ["--names", ",".join(subset), "-o", sub, "--quiet"])
             j = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", sub, "--train", train_stack,
-                                "--pca-dims", "200", "--compare", floor, "--quiet"]))
-            rows += [dict(r, predictor="noise floor (sampled again, %d shapes)" % len(subset))
-                     for r in j["predictors"]["rows"] if r["predictor"] == floor]
+                                "--pca-dims", "200", "--compare", ",".join(floors.values()), "--quiet"]))
+            for sampling, floor in floors.items():
+                rows += [dict(r, predictor="noise floor, %s (%d shapes)" % (
+                    "one more remesh iteration" if sampling == "remesh" else "generated one level finer",
+                    len(subset))) for r in j["predictors"]["rows"] if r["predictor"] == floor]
         j = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", test_stack, "--train", train_stack,
                             "--pca-dims", "8,32,200,%d" % (10 ** 6)] +
                            (["--compare", ",".join(compare)] if compare else []) + ["--quiet"]))
@@ -202,7 +218,8 @@ def main():
     ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
-    ap.add_argument("--rebuild-bin", help="binaries of the rebuilds and their evaluation (default --bin)")
+    ap.add_argument("--rebuild-bin", help="binaries of the registration, the rebuilds and the evaluation "
+                                          "(default --bin)")
     ap.add_argument("--rebuild-heldout", type=int, default=0,
                     help="held-out shapes rebuilt per class (0: all of them)")
     ap.add_argument("--noise", type=int, default=4,
@@ -239,6 +256,7 @@ def main():
 
     raster = {"curvature": os.path.join(pipe, "rasterize-to-icosphere"),
               "coords": os.path.join(pipe, "rasterize-to-icosphere-coords")}
+    rb = a.rebuild_bin or b
     if "curvature-register" in variants:
         # Every shape's free rotation registered to the first training shape's aligned map.
         reg = os.path.join(work, "registered")
@@ -248,7 +266,7 @@ def main():
         log("registering %d shapes to %s" % (len(todo), train[0]))
         script = ("set -e; n=$1; %s/bonnet-align %s/conformal-map/$n.ply --surface %s/remesh/$n.ply "
                   "--reference %s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
-                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (b, pipe, pipe, ref, reg, b, pipe, reg, reg, a.patch)
+                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (rb, pipe, pipe, ref, reg, rb, pipe, reg, reg, a.patch)
         if todo:
             subprocess.run(["xargs", "-P", str(os.cpu_count() or 2), "-n", "1", "bash", "-c", script, "_"],
                            input="\n".join(todo), text=True, check=True)
@@ -320,7 +338,7 @@ def main():
         if a.rebuild > 0:
             # Meshes: the held-out shapes decoded at z = mu and their own tensors (the round
             # trip's floor), against their remesh; and --rebuild samples of each prior, checked.
-            rb, coords = a.rebuild_bin or b, r["channels"] == "coords"
+            coords = r["channels"] == "coords"
             rdir = os.path.join(out, v + "-reconstruct-samples")
             if not os.path.exists(os.path.join(rdir, "samples.json")):
                 run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
@@ -349,7 +367,7 @@ def main():
         r["val_recon_channels_first"] = hist[0]["val_recon_channels"]
         r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
         r["seconds_per_epoch"] = sum(h["seconds"] for h in hist) / len(hist)
-    references = held_out_references(a, a.rebuild_bin or b, work, pipe, out, test, results, raster)
+    references = held_out_references(a, rb, work, pipe, out, test, results, raster)
     sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
     summary = {"references": references, "shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
                "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <nanoflann.hpp>
 
 #include "core/errors.h"
@@ -214,47 +215,79 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
                                   const Eigen::VectorXd& f, const Mesh& ref_mesh,
                                   const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
                                   double* score) {
-  // Reference sampled on 2562 directions (642 for the coarse search); the moving function
-  // densely (10242) for k-NN.
-  const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
-  const Eigen::MatrixXd coarse_probes = vertex_matrix(icosphere(3));
-  const Eigen::VectorXd g = sample_on_directions(ref_mesh, ref_S, ref_f, probes);
-  const Eigen::VectorXd coarse_g = sample_on_directions(ref_mesh, ref_S, ref_f, coarse_probes);
+  // Both functions sampled densely (10242 directions); the score reads the reference on 2562
+  // of them (642 for the coarse search) and the moving function at the nearest dense sample.
   using Matrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Matrix3 dense = vertex_matrix(icosphere(5));
+  const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
+  const Eigen::MatrixXd coarse_probes = vertex_matrix(icosphere(3));
   const Eigen::VectorXd h = sample_on_directions(mesh, S, f, dense);
+  const Eigen::VectorXd ref_dense = sample_on_directions(ref_mesh, ref_S, ref_f, dense);
   using KD = nanoflann::KDTreeEigenMatrixAdaptor<Matrix3>;
   KD kd(3, std::cref(dense), 10);
   kd.index->buildIndex();
+  auto nearest = [&](const Eigen::Vector3d& q) {
+    KD::IndexType idx;
+    double d2;
+    kd.query(q.data(), 1, &idx, &d2);
+    return static_cast<Eigen::Index>(idx);
+  };
+  // A field of fine folds correlates with itself only within a fraction of a fold's width, so
+  // a search over 3000 rotations (about 17° apart) on the raw values lands in a wrong basin
+  // even for the same surface sampled again. The search therefore runs on the fields
+  // smoothed with a Gaussian of width sigma (radians) and is refined while sigma shrinks to 0.
+  // The weights of one width, shared by both fields (chord distance, close to the angle).
+  auto smoother = [&](double sigma) {
+    std::vector<Eigen::Triplet<double>> w;
+    const double chord = 2 * std::sin(std::min(M_PI / 2, 0.75 * sigma));
+    nanoflann::SearchParams unsorted;
+    unsorted.sorted = false;
+    std::vector<std::pair<KD::IndexType, double>> found;
+    for (Eigen::Index k = 0; k < dense.rows(); ++k) {
+      found.clear();
+      kd.index->radiusSearch(dense.row(k).data(), chord * chord, found, unsorted);
+      double total = 0;
+      for (const auto& [j, d2] : found) total += std::exp(-d2 / (sigma * sigma));
+      for (const auto& [j, d2] : found)
+        w.emplace_back(k, static_cast<Eigen::Index>(j), std::exp(-d2 / (sigma * sigma)) / total);
+    }
+    Eigen::SparseMatrix<double, Eigen::RowMajor> W(dense.rows(), dense.rows());
+    W.setFromTriplets(w.begin(), w.end());
+    return W;
+  };
+  auto at = [&](const Eigen::VectorXd& v, const Eigen::MatrixXd& dirs) {
+    Eigen::VectorXd out(dirs.rows());
+    for (Eigen::Index k = 0; k < dirs.rows(); ++k) out[k] = v[nearest(dirs.row(k).transpose())];
+    return out;
+  };
 
   // score(R): correlation of ref(d) with f(Rᵀd), i.e. of the reference with R·S.
   auto evaluate_on = [&](const Eigen::Matrix3d& R, const Eigen::MatrixXd& dirs,
-                         const Eigen::VectorXd& ref) {
+                         const Eigen::VectorXd& ref, const Eigen::VectorXd& moving) {
     Eigen::VectorXd v(dirs.rows());
-    for (Eigen::Index k = 0; k < dirs.rows(); ++k) {
-      const Eigen::Vector3d q = R.transpose() * dirs.row(k).transpose();
-      KD::IndexType idx;
-      double d2;
-      kd.query(q.data(), 1, &idx, &d2);
-      v[k] = h[static_cast<Eigen::Index>(idx)];
-    }
+    for (Eigen::Index k = 0; k < dirs.rows(); ++k)
+      v[k] = moving[nearest(R.transpose() * dirs.row(k).transpose())];
     return correlation(ref, v);
   };
-  auto evaluate = [&](const Eigen::Matrix3d& R) { return evaluate_on(R, probes, g); };
   std::mt19937 gen(12345);
   std::normal_distribution<double> n01;
   auto random_rotation = [&] {
     Eigen::Quaterniond q(n01(gen), n01(gen), n01(gen), n01(gen));
     return q.normalized().toRotationMatrix();
   };
+  constexpr double sigmas[] = {0.3, 0.15, 0.075, 0};
+  Eigen::SparseMatrix<double, Eigen::RowMajor> W = smoother(sigmas[0]);
+  Eigen::VectorXd g = at(W * ref_dense, probes);
+  Eigen::VectorXd moving = W * h;
   // Coarse search on the 642 directions (a quarter of the cost); its 16 best candidates are
   // scored again on all 2562, so a coarse near-tie cannot pick the wrong basin.
+  const Eigen::VectorXd coarse_g = at(W * ref_dense, coarse_probes);
   std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
-  candidates.emplace_back(evaluate_on(Eigen::Matrix3d::Identity(), coarse_probes, coarse_g),
+  candidates.emplace_back(evaluate_on(Eigen::Matrix3d::Identity(), coarse_probes, coarse_g, moving),
                           Eigen::Matrix3d::Identity());
   for (int t = 0; t < 3000; ++t) {
     const Eigen::Matrix3d R = random_rotation();
-    candidates.emplace_back(evaluate_on(R, coarse_probes, coarse_g), R);
+    candidates.emplace_back(evaluate_on(R, coarse_probes, coarse_g, moving), R);
   }
   const size_t keep = std::min<size_t>(16, candidates.size());
   std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
@@ -263,24 +296,39 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   Eigen::Matrix3d best = candidates[0].second;
   double best_score = -std::numeric_limits<double>::infinity();
   for (size_t c = 0; c < keep; ++c) {
-    const double s = evaluate(candidates[c].second);
+    const double s = evaluate_on(candidates[c].second, probes, g, moving);
     if (s > best_score) {
       best_score = s;
       best = candidates[c].second;
     }
   }
-  // Local refinement: random small rotations with a shrinking angle.
-  for (double angle = 0.1; angle > 1e-4; angle *= 0.7)
-    for (int t = 0; t < 30; ++t) {
-      Eigen::Vector3d axis(n01(gen), n01(gen), n01(gen));
-      const Eigen::Matrix3d R =
-          Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
-      const double s = evaluate(R);
-      if (s > best_score) {
-        best_score = s;
-        best = R;
+  // Local refinement at each width: random small rotations with a shrinking angle.
+  for (size_t level = 0; level < std::size(sigmas); ++level) {
+    if (level > 0) {
+      if (sigmas[level] > 0) {
+        W = smoother(sigmas[level]);
+        g = at(W * ref_dense, probes);
+        moving = W * h;
+      } else {
+        g = at(ref_dense, probes);
+        moving = h;
       }
+      best_score = evaluate_on(best, probes, g, moving);
     }
+    const double start = level == 0 ? 0.1 : std::max(0.5 * sigmas[level - 1], 0.02);
+    for (double angle = start; angle > (sigmas[level] > 0 ? 0.1 * sigmas[level] : 1e-4);
+         angle *= 0.7)
+      for (int t = 0; t < 30; ++t) {
+        Eigen::Vector3d axis(n01(gen), n01(gen), n01(gen));
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
+        const double s = evaluate_on(R, probes, g, moving);
+        if (s > best_score) {
+          best_score = s;
+          best = R;
+        }
+      }
+  }
   if (score) *score = best_score;
   return best;
 }

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <random>
 
 #include "../helpers.h"
 #include "core/errors.h"
@@ -210,6 +213,50 @@ TEST_CASE("rotation registration recovers a known rotation of the map", "[param]
     CHECK(angle < 2.0);
     CHECK(score > 0.9);  // nearest-neighbour sampling of h keeps it below 1
   }
+}
+
+TEST_CASE("rotation registration: a folded surface sampled twice", "[param]") {
+  // A sphere with folds about a twentieth of its circumference wide (log r: twelve plane waves
+  // of frequency 20, like the sulcal class's degrees 10–24), remeshed twice: the second run takes
+  // one more remeshing iteration, which moves every vertex by a fraction of an edge. Registering
+  // one map to the other must find the rotation the two maps differ by, read off through
+  // corresponding surface points.
+  Mesh fine = icosphere(5);
+  std::mt19937 gen(4);
+  std::normal_distribution<double> n01;
+  std::vector<Eigen::Vector3d> waves;
+  for (int k = 0; k < 12; ++k) waves.push_back(Eigen::Vector3d(n01(gen), n01(gen), n01(gen)));
+  for (auto v : fine.vertices()) {
+    const Eigen::Vector3d u = to_eigen(fine.point(v)).normalized();
+    double s = 0;
+    for (size_t k = 0; k < waves.size(); ++k) s += std::cos(20 * waves[k].normalized().dot(u) + k);
+    fine.set_point(v, to_openmesh(std::exp(0.04 * s) * u));
+  }
+  RemeshOptions once;
+  once.target_vertices = 2000;
+  RemeshOptions again = once;
+  again.iterations += 1;
+  const Mesh a = remesh(fine, once), b = remesh(fine, again);
+  const Eigen::MatrixXd Sa = test::aligned_parameterization(a, "folded a"),
+                        Sb = test::aligned_parameterization(b, "folded b");
+  const Eigen::MatrixXd Va = vertex_matrix(a), Vb = vertex_matrix(b);
+  // Where each vertex of b lies in a's map: at a's nearest vertex (within half an edge).
+  Eigen::MatrixXd target(Sb.rows(), 3);
+  for (Eigen::Index i = 0; i < Vb.rows(); ++i) {
+    Eigen::Index j = 0;
+    (Va.rowwise() - Vb.row(i)).rowwise().squaredNorm().minCoeff(&j);
+    target.row(i) = Sa.row(j);
+  }
+  const Eigen::Matrix3d R = register_rotation(b, Sb, mean_curvature_half_density(b), a, Sa,
+                                              mean_curvature_half_density(a));
+  std::vector<double> off;
+  for (Eigen::Index i = 0; i < Sb.rows(); ++i)
+    off.push_back(std::acos(std::clamp((R * Sb.row(i).transpose()).dot(target.row(i)), -1.0, 1.0)) *
+                  180 / M_PI);
+  std::nth_element(off.begin(), off.begin() + off.size() / 2, off.end());
+  // Degrees. A search on the raw h (3000 rotations, then local refinement) lands in a wrong
+  // basin here; the search on smoothed h must not.
+  CHECK(off[off.size() / 2] < 3.0);
 }
 
 TEST_CASE("disk rotation registration recovers a known rotation", "[param][real]") {
