@@ -25,7 +25,9 @@ if [ "${BONNET_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DBONNET_SANITIZE=ON -DBONNET_WITH_LEARN=OFF >/dev/null
   cmake --build build-asan -j"$cores"
   phase "sanitizer build"
+  # Label "reruns" (the DAG, faults and determinism scripts) runs every stage again and again on
+  # the code paths the stage tests already take under the sanitizers: the Release pass runs them.
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$cores" -L fast
+    ctest --test-dir build-asan --output-on-failure -j"$cores" -L fast -LE reruns
   phase "sanitizer tests"
 fi

@@ -63,7 +63,7 @@ add_test(NAME stage_param COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_p
 set_tests_properties(stage_param PROPERTIES LABELS fast)
 add_test(NAME pipeline_dag COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_make_dag.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(pipeline_dag PROPERTIES LABELS fast COST 120)
+set_tests_properties(pipeline_dag PROPERTIES LABELS "fast;reruns" COST 120)
 add_test(NAME stage_raster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_raster_cli.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
 set_tests_properties(stage_raster PROPERTIES LABELS fast)
@@ -91,11 +91,11 @@ set_tests_properties(stage_options PROPERTIES LABELS fast COST 35)
 # Every stage on a full disk: exit 1, one line, the older output intact.
 add_test(NAME stage_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_faults.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(stage_faults PROPERTIES LABELS fast COST 30)
+set_tests_properties(stage_faults PROPERTIES LABELS "fast;reruns" COST 30)
 # Every stage byte-identical at --threads 1 and 2 (the learning stages: see the script).
 add_test(NAME stage_determinism COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_determinism.sh
          ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR})
-set_tests_properties(stage_determinism PROPERTIES LABELS fast COST 30)
+set_tests_properties(stage_determinism PROPERTIES LABELS "fast;reruns" COST 30)
 if(BONNET_WITH_LEARN)
   set(_learn ON)
 else()
