@@ -215,12 +215,14 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
                                   const Eigen::VectorXd& f, const Mesh& ref_mesh,
                                   const Eigen::MatrixXd& ref_S, const Eigen::VectorXd& ref_f,
                                   double* score) {
-  // Both functions sampled densely (10242 directions); the score reads the reference on 2562
-  // of them (642 for the coarse search) and the moving function at the nearest dense sample.
+  // Both functions sampled densely (10242 directions); the score reads the reference on fewer
+  // (162 for the coarse search, 642 while the fields are smoothed over 0.15 rad or more, 2562
+  // after) and the moving function at the nearest dense sample.
   using Matrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Matrix3 dense = vertex_matrix(icosphere(5));
-  const Eigen::MatrixXd probes = vertex_matrix(icosphere(4));
-  const Eigen::MatrixXd coarse_probes = vertex_matrix(icosphere(3));
+  const Eigen::MatrixXd fine_probes = vertex_matrix(icosphere(4)),
+                        mid_probes = vertex_matrix(icosphere(3)),
+                        coarse_probes = vertex_matrix(icosphere(2));
   const Eigen::VectorXd h = sample_on_directions(mesh, S, f, dense);
   const Eigen::VectorXd ref_dense = sample_on_directions(ref_mesh, ref_S, ref_f, dense);
   using KD = nanoflann::KDTreeEigenMatrixAdaptor<Matrix3>;
@@ -277,11 +279,13 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   };
   constexpr double sigmas[] = {0.3, 0.15, 0.075, 0};
   Eigen::SparseMatrix<double, Eigen::RowMajor> W = smoother(sigmas[0]);
-  Eigen::VectorXd g = at(W * ref_dense, probes);
+  const Eigen::VectorXd ref_smooth = W * ref_dense;
   Eigen::VectorXd moving = W * h;
-  // Coarse search on the 642 directions (a quarter of the cost); its 16 best candidates are
-  // scored again on all 2562, so a coarse near-tie cannot pick the wrong basin.
-  const Eigen::VectorXd coarse_g = at(W * ref_dense, coarse_probes);
+  // Coarse search on 162 directions; its 16 best candidates are scored again on 642, so a
+  // coarse near-tie cannot pick the wrong basin.
+  const Eigen::VectorXd coarse_g = at(ref_smooth, coarse_probes);
+  const Eigen::MatrixXd* probes = &mid_probes;
+  Eigen::VectorXd g = at(ref_smooth, *probes);
   std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
   candidates.emplace_back(evaluate_on(Eigen::Matrix3d::Identity(), coarse_probes, coarse_g, moving),
                           Eigen::Matrix3d::Identity());
@@ -296,33 +300,30 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   Eigen::Matrix3d best = candidates[0].second;
   double best_score = -std::numeric_limits<double>::infinity();
   for (size_t c = 0; c < keep; ++c) {
-    const double s = evaluate_on(candidates[c].second, probes, g, moving);
+    const double s = evaluate_on(candidates[c].second, *probes, g, moving);
     if (s > best_score) {
       best_score = s;
       best = candidates[c].second;
     }
   }
-  // Local refinement at each width: random small rotations with a shrinking angle.
+  // Local refinement at each width: random small rotations with a shrinking angle, down to a
+  // tenth of the width (the raw field: 1e-3 rad, well inside the dense samples' 2° spacing).
   for (size_t level = 0; level < std::size(sigmas); ++level) {
     if (level > 0) {
-      if (sigmas[level] > 0) {
-        W = smoother(sigmas[level]);
-        g = at(W * ref_dense, probes);
-        moving = W * h;
-      } else {
-        g = at(ref_dense, probes);
-        moving = h;
-      }
-      best_score = evaluate_on(best, probes, g, moving);
+      probes = sigmas[level] >= 0.15 ? &mid_probes : &fine_probes;
+      if (sigmas[level] > 0) W = smoother(sigmas[level]);
+      g = at(sigmas[level] > 0 ? Eigen::VectorXd(W * ref_dense) : ref_dense, *probes);
+      moving = sigmas[level] > 0 ? Eigen::VectorXd(W * h) : h;
+      best_score = evaluate_on(best, *probes, g, moving);
     }
     const double start = level == 0 ? 0.1 : std::max(0.5 * sigmas[level - 1], 0.02);
-    for (double angle = start; angle > (sigmas[level] > 0 ? 0.1 * sigmas[level] : 1e-4);
+    for (double angle = start; angle > (sigmas[level] > 0 ? 0.1 * sigmas[level] : 1e-3);
          angle *= 0.7)
       for (int t = 0; t < 30; ++t) {
         Eigen::Vector3d axis(n01(gen), n01(gen), n01(gen));
         const Eigen::Matrix3d R =
             Eigen::AngleAxisd(angle * n01(gen), axis.normalized()).toRotationMatrix() * best;
-        const double s = evaluate_on(R, probes, g, moving);
+        const double s = evaluate_on(R, *probes, g, moving);
         if (s > best_score) {
           best_score = s;
           best = R;
