@@ -96,6 +96,25 @@ LatentEvaluation::Generated judge_samples(const Eigen::MatrixXd& S, const Eigen:
   return g;
 }
 
+// The reference predictors of `stack` fit on o.train (eval/predictors.h).
+PredictorReport predictors_of(const std::string& stack, const LatentEvalOptions& o) {
+  if (stack.empty()) throw InvalidInputError("evaluate-latent: --train needs --stack");
+  PredictorOptions po;
+  po.classes = o.classes;
+  po.pca_dims.clear();
+  std::stringstream list(o.pca_dims);
+  for (std::string k; std::getline(list, k, ',');) {
+    try {
+      po.pca_dims.push_back(std::stoi(k));
+    } catch (const std::exception&) {
+      throw InvalidInputError("evaluate-latent: --pca-dims: '" + k + "' is not an integer");
+    }
+  }
+  std::stringstream stacks(o.compare);
+  for (std::string p; std::getline(stacks, p, ',');) po.compare.push_back(p);
+  return reference_predictors(o.train, stack, po);
+}
+
 }  // namespace
 
 LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
@@ -104,6 +123,12 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
     throw InvalidInputError("evaluate-latent: no latent files and no stack");
   if (o.k < 1 || o.bins < 1)
     throw InvalidInputError("evaluate-latent: --k and --bins must be >= 1");
+  if (latent_paths.empty() && !o.train.empty() && o.samples.empty()) {
+    LatentEvaluation e;  // the predictors alone: the stack may hold a single class
+    e.has_predictors = true;
+    e.predictors = predictors_of(stack, o);
+    return e;
+  }
   const std::map<std::string, std::string> class_of =
       o.classes.empty() ? std::map<std::string, std::string>{} : read_class_map(o.classes);
   std::vector<std::pair<std::string, Codes>> sets;
@@ -189,22 +214,8 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
                                 e.classes, o.k);
   }
   if (!o.train.empty()) {
-    if (stack.empty()) throw InvalidInputError("evaluate-latent: --train needs --stack");
-    PredictorOptions po;
-    po.classes = o.classes;
-    po.pca_dims.clear();
-    std::stringstream list(o.pca_dims);
-    for (std::string k; std::getline(list, k, ',');) {
-      try {
-        po.pca_dims.push_back(std::stoi(k));
-      } catch (const std::exception&) {
-        throw InvalidInputError("evaluate-latent: --pca-dims: '" + k + "' is not an integer");
-      }
-    }
-    std::stringstream stacks(o.compare);
-    for (std::string p; std::getline(stacks, p, ',');) po.compare.push_back(p);
     e.has_predictors = true;
-    e.predictors = reference_predictors(o.train, stack, po);
+    e.predictors = predictors_of(stack, o);
   }
   return e;
 }

@@ -76,8 +76,10 @@ struct LatentEvaluation {
 
 /// Scores every latent file (latent.h5 of `bonnet-sample --mode encode`: /mu [N, Z], /names)
 /// and, when `stack` is not empty, the channel histograms of that stack's items, on the shapes
-/// all of them share (by name). Throws InvalidInputError naming the file: not a latent file,
-/// fewer than 3 shared shapes, fewer than 2 classes, a name missing from the class map.
+/// all of them share (by name). With `train` and neither latent files nor `samples`, only the
+/// predictors are computed (the stack may then hold one class and any number of shapes). Throws
+/// InvalidInputError naming the file: not a latent file, fewer than 3 shared shapes, fewer than 2
+/// classes, a name missing from the class map.
 LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
                                  const std::string& stack, const LatentEvalOptions& options);
 
