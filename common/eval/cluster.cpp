@@ -37,6 +37,18 @@ std::map<std::string, std::string> read_class_map(const std::string& path) {
   }
 }
 
+ShapeClasses::ShapeClasses(const std::string& map_path) : path_(map_path) {
+  if (!path_.empty()) map_ = read_class_map(path_);
+}
+
+std::string ShapeClasses::operator()(const std::string& name) const {
+  if (path_.empty()) return class_from_name(name);
+  const auto it = map_.find(name);
+  if (it == map_.end())
+    throw InvalidInputError(file_message(path_, "shape '" + name + "' is not in the class map"));
+  return it->second;
+}
+
 LatentCodes read_latent_codes(const std::string& path) {
   LatentCodes f;
   {

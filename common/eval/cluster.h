@@ -16,6 +16,18 @@ std::string class_from_name(const std::string& name);
 /// A class map file: a JSON object {"shape name": "class", ...}. Throws InvalidInputError.
 std::map<std::string, std::string> read_class_map(const std::string& path);
 
+/// The class of a shape name: from the class map file `map_path`, or class_from_name when
+/// `map_path` is empty. operator() throws InvalidInputError naming the map for a name it lacks.
+class ShapeClasses {
+ public:
+  explicit ShapeClasses(const std::string& map_path);
+  std::string operator()(const std::string& name) const;
+
+ private:
+  std::string path_;
+  std::map<std::string, std::string> map_;
+};
+
 /// The latent means of a latent file (latent.h5 of `bonnet-sample --mode encode`).
 struct LatentCodes {
   std::vector<std::string> names;

@@ -129,8 +129,6 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
     e.predictors = predictors_of(stack, o);
     return e;
   }
-  const std::map<std::string, std::string> class_of =
-      o.classes.empty() ? std::map<std::string, std::string>{} : read_class_map(o.classes);
   std::vector<std::pair<std::string, Codes>> sets;
   if (o.dims < 0) throw InvalidInputError("evaluate-latent: --dims must be >= 0");
   for (const auto& p : latent_paths) {
@@ -154,13 +152,7 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
   if (shared.size() < 3)
     throw InvalidInputError(
         file_message(sets.front().first, "fewer than 3 shapes shared by all inputs"));
-  auto class_name = [&](const std::string& n) {
-    if (class_of.empty()) return class_from_name(n);
-    const auto it = class_of.find(n);
-    if (it == class_of.end())
-      throw InvalidInputError(file_message(o.classes, "shape '" + n + "' is not in the class map"));
-    return it->second;
-  };
+  const ShapeClasses class_name(o.classes);
   LatentEvaluation e;
   std::set<std::string> classes;
   for (const auto& n : shared) classes.insert(class_name(n));

@@ -49,15 +49,7 @@ PredictorReport reference_predictors(const std::string& train_path, const std::s
     throw InvalidInputError(file_message(test_path, "its grid differs from " + train_path));
   if (train.count() < 2)
     throw InvalidInputError(file_message(train_path, "fewer than 2 training items"));
-  const std::map<std::string, std::string> class_map =
-      o.classes.empty() ? std::map<std::string, std::string>{} : read_class_map(o.classes);
-  auto class_of = [&](const std::string& n) {
-    if (class_map.empty()) return class_from_name(n);
-    const auto it = class_map.find(n);
-    if (it == class_map.end())
-      throw InvalidInputError(file_message(o.classes, "shape '" + n + "' is not in the class map"));
-    return it->second;
-  };
+  const ShapeClasses class_of(o.classes);
 
   // Normalized as train-vae normalizes: each channel by its training mean and deviation.
   const std::vector<int> channel = element_channels(train);

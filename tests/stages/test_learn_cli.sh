@@ -162,6 +162,26 @@ assert g["count"] == 3 and abs(sum(g["class_mix"].values()) - 1) < 1e-9, g
 assert 0 < g["coverage"] <= 3 / 8 and 0 <= g["one_nna"] <= 1 and g["mmd"] > 0, g
 PY
 expect_exit 3 "fewer than --dims" "$BIN/bonnet-evaluate-latent" "$T/inv-enc/latent.h5" --dims 17
+# The reference predictors of held-out tensors: here the decoder's reconstructions of two
+# training shapes, judged by predictors fit on all eight (so PCA 7 reproduces them exactly).
+"$BIN/bonnet-stack" "$T/$1.h5" "$T/$2.h5" --names "$1,$2" -o "$T/two.h5" --quiet &&
+  "$BIN/bonnet-stack" "$T/rec/$1.h5" "$T/rec/$2.h5" --names "$1,$2" -o "$T/two-rec.h5" --quiet &&
+  "$BIN/bonnet-evaluate-latent" --stack "$T/two.h5" --train "$T/train.h5" --pca-dims 2,7 \
+    --compare "$T/two-rec.h5,$T/two.h5" -o "$T/pred.json" --quiet && ok || bad "evaluate-latent --train"
+python3 - "$T" <<'PY' && ok || bad "evaluate-latent --train figures"
+import json, sys
+t = sys.argv[1]
+p = json.load(open(t + "/pred.json"))["predictors"]
+rows = {r["predictor"]: r["mse"] for r in p["rows"]}
+assert p["train_count"] == 8 and p["test_count"] == 2, p
+assert set(rows) == {"training mean", "class mean", "pca 2 per channel", "pca 7 per channel",
+                     t + "/two-rec.h5", t + "/two.h5"}, rows
+for c in ("h", "log_density"):
+    assert rows[t + "/two.h5"][c] == 0 and rows["pca 7 per channel"][c] < 1e-6, rows
+    assert rows[t + "/two-rec.h5"][c] > 0 and rows["training mean"][c] > 0, rows
+PY
+expect_exit 3 "has no item" "$BIN/bonnet-evaluate-latent" --stack "$T/train.h5" --train "$T/train.h5" \
+  --compare "$T/two.h5"
 for i in 000 001 002; do
   "$BIN/bonnet-cvt" "$T/rand/random_$i.h5" -o "$T/g$i.cvt.ply" --quiet &&
     "$BIN/bonnet-dirac-reconstruct" "$T/g$i.cvt.ply" -o "$T/g$i.rec.ply" --quiet &&
