@@ -17,7 +17,7 @@ patch=${4:-8}
 count=${5:-25}
 jobs=${6:-2}
 out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+[ "${KEEP:-0}" = 1 ] && echo "bench_noise_floor: keeping $out" >&2 || trap 'rm -rf "$out"' EXIT
 cd "$(dirname "$0")/.."
 "$bin/bonnet-generate-family" -o "$out/meshes" --classes "$class" --per-class "$count" \
   --random-pose --seed 7 --level 5
