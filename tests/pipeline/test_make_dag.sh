@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The make DAG reruns exactly what changed: a second make is a no-op, touching or rewriting
 # an input with the same bytes reruns nothing, a params change reruns that stage and what
-# follows (nothing upstream), an input edit reruns only that shape's chain.
+# follows (nothing upstream), an input edit reruns only that shape's chain; two makes in one
+# work directory at once both finish with consistent outputs.
 # usage: test_make_dag.sh REPO_ROOT BIN_DIR MESH_DIR
 set -u
 ROOT=$1 BIN=$2 MESHES=$3
@@ -75,6 +76,31 @@ import hashlib, json, sys
 m = json.load(open(sys.argv[1] + ".manifest.json"))
 assert m["outputs"][0]["sha256"] == hashlib.sha256(open(sys.argv[1], "rb").read()).hexdigest()
 PY
+
+# Two makes in one work directory (a second terminal, a Slurm job beside a local run) take
+# turns per output: while another run holds an output's lock, make waits and leaves that run's
+# temporary alone; then it clears it and runs. And two makes started together both finish with
+# consistent outputs.
+rm -f "$T/work/conformal-map/hand.ply" "$T/work/conformal-map/hand.ply.manifest.json"
+mkdir -p "$T/work/.locks/conformal-map"
+echo "other run" >"$T/work/conformal-map/hand.ply.tmp.77777"
+flock "$T/work/.locks/conformal-map/hand.ply.lock" sleep 3 &
+holder=$!
+sleep 0.5
+run >"$T/par0" &
+waiter=$!
+sleep 1.5
+[ -e "$T/work/conformal-map/hand.ply.tmp.77777" ] && [ ! -e "$T/work/conformal-map/hand.ply" ] && ok ||
+  bad "make did not wait for the output's lock"
+wait $holder
+wait $waiter && [ -s "$T/work/conformal-map/hand.ply" ] && [ ! -e "$T/work/conformal-map/hand.ply.tmp.77777" ] &&
+  ok || bad "after the lock: $(cat "$T/par0")"
+rm -rf "$T/work/conformal-map" "$T/work/align"
+run >"$T/par1" & p1=$!
+run >"$T/par2" & p2=$!
+wait $p1 && wait $p2 && ok || bad "two makes at once: $(cat "$T/par1" "$T/par2" | tail -4)"
+[ -z "$(find "$T/work" -name '*.tmp.*')" ] && manifests_agree "$T/work" && ok ||
+  bad "two makes at once left temporaries or a manifest that disagrees"
 
 # A failing shape fails its target; make -k still builds the others.
 cp "$MESHES/elephant.off" "$T/raw/"

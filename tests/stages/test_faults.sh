@@ -12,20 +12,6 @@ BIN=$1 MESHES=$2
 . "$(dirname "$0")/stage_commands.sh"
 export GLOG_minloglevel=2
 
-# Every manifest under $1 lists files whose hashes match.
-manifests_agree() {
-  python3 - "$1" <<'PY'
-import glob, hashlib, json, os, sys
-out = sys.argv[1]
-found = glob.glob(out + "/**/*.manifest.json", recursive=True) if os.path.isdir(out) else \
-    glob.glob(out + ".manifest.json")
-for m in found:
-    for o in json.load(open(m))["outputs"]:
-        assert os.path.exists(o["path"]), (m, o["path"], "missing")
-        assert hashlib.sha256(open(o["path"], "rb").read()).hexdigest() == o["sha256"], (m, o["path"])
-PY
-}
-
 RANDOM=34  # the kill moments, the same every run
 # Every file of a stage's output (a file and its manifest, or a directory), with its hash.
 digest() {
