@@ -15,7 +15,7 @@ namespace {
 
 using Matrix = Eigen::MatrixXf;
 
-// Items as rows, N x D, in normalized units.
+// Items as rows, N x D (the stored values).
 Matrix rows_of(const RepresentationStack& s) {
   const Eigen::Index n = s.count(), d = static_cast<Eigen::Index>(s.data.data.size()) / n;
   return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(

@@ -237,8 +237,9 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
   // A field of fine folds correlates with itself only within a fraction of a fold's width, so
   // a search over 3000 rotations (about 17° apart) on the raw values lands in a wrong basin
   // even for the same surface sampled again. The search therefore runs on the fields
-  // smoothed with a Gaussian of width sigma (radians) and is refined while sigma shrinks to 0.
-  // The weights of one width, shared by both fields (chord distance, close to the angle).
+  // smoothed at a width sigma (radians) and is refined while sigma shrinks to 0: weights
+  // exp(−(d/σ)²) over the cap d < 0.75σ (d the chord, close to the angle), normalized per
+  // direction and shared by both fields.
   auto smoother = [&](double sigma) {
     std::vector<Eigen::Triplet<double>> w;
     const double chord = 2 * std::sin(std::min(M_PI / 2, 0.75 * sigma));
