@@ -184,8 +184,7 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
     if (stack.empty()) throw InvalidInputError("evaluate-latent: --samples needs --stack");
     const RepresentationStack ref = read_representation_stack(stack),
                               gen = read_representation_stack(o.samples);
-    if (ref.grid.domain != gen.grid.domain || ref.grid.tensor.shape != gen.grid.tensor.shape ||
-        ref.grid.channels != gen.grid.channels)
+    if (!same_grid(ref.grid, gen.grid))
       throw InvalidInputError(file_message(o.samples, "the samples' grid differs from " + stack));
     // One histogram range for both: the reference's and the samples' items together.
     Tensor both = ref.data;

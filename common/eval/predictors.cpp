@@ -44,8 +44,7 @@ PredictorReport reference_predictors(const std::string& train_path, const std::s
                                      const PredictorOptions& o) {
   const RepresentationStack train = read_representation_stack(train_path),
                             test = read_representation_stack(test_path);
-  if (train.grid.domain != test.grid.domain || train.grid.tensor.shape != test.grid.tensor.shape ||
-      train.grid.channels != test.grid.channels)
+  if (!same_grid(train.grid, test.grid))
     throw InvalidInputError(file_message(test_path, "its grid differs from " + train_path));
   if (train.count() < 2)
     throw InvalidInputError(file_message(train_path, "fewer than 2 training items"));
@@ -131,9 +130,7 @@ PredictorReport reference_predictors(const std::string& train_path, const std::s
 
   for (const auto& path : o.compare) {
     const RepresentationStack other = read_representation_stack(path);
-    if (other.grid.domain != test.grid.domain ||
-        other.grid.tensor.shape != test.grid.tensor.shape ||
-        other.grid.channels != test.grid.channels)
+    if (!same_grid(other.grid, test.grid))
       throw InvalidInputError(file_message(path, "its grid differs from " + test_path));
     const Matrix O = rows_of(other);
     for (Eigen::Index i = 0; i < T.rows(); ++i) {

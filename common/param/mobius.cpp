@@ -249,10 +249,14 @@ Eigen::Matrix3d register_rotation(const Mesh& mesh, const Eigen::MatrixXd& S,
     for (Eigen::Index k = 0; k < dense.rows(); ++k) {
       found.clear();
       kd.index->radiusSearch(dense.row(k).data(), chord * chord, found, unsorted);
+      const size_t row = w.size();
       double total = 0;
-      for (const auto& [j, d2] : found) total += std::exp(-d2 / (sigma * sigma));
-      for (const auto& [j, d2] : found)
-        w.emplace_back(k, static_cast<Eigen::Index>(j), std::exp(-d2 / (sigma * sigma)) / total);
+      for (const auto& [j, d2] : found) {
+        w.emplace_back(k, static_cast<Eigen::Index>(j), std::exp(-d2 / (sigma * sigma)));
+        total += w.back().value();
+      }
+      for (size_t q = row; q < w.size(); ++q)
+        w[q] = Eigen::Triplet<double>(w[q].row(), w[q].col(), w[q].value() / total);
     }
     Eigen::SparseMatrix<double, Eigen::RowMajor> W(dense.rows(), dense.rows());
     W.setFromTriplets(w.begin(), w.end());

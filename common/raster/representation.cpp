@@ -650,15 +650,10 @@ void stack_representations(const std::vector<std::string>& inputs,
       first.tensor.data.clear();
       first_path = inputs[i];
       f.create_rows("representation", static_cast<int64_t>(keep.size()), r.tensor.shape);
-    } else if (r.tensor.shape != first.tensor.shape || r.domain != first.domain ||
-               r.channels != first.channels) {
-      auto what = [](const Representation& x) {
-        std::string c;
-        for (const auto& n : x.channels) c += (c.empty() ? "" : ",") + n;
-        return x.domain + " " + x.tensor.shape_string() + " (" + c + ")";
-      };
-      throw InvalidInputError(
-          file_message(inputs[i], what(r) + " differs from " + first_path + " " + what(first)));
+    } else if (!same_grid(r, first)) {
+      throw InvalidInputError(file_message(
+          inputs[i],
+          grid_description(r) + " differs from " + first_path + " " + grid_description(first)));
     }
     f.write_row("representation", static_cast<int64_t>(kept.size()) - 1, r.tensor);
     areas.push_back(r.surface_area);
@@ -673,16 +668,21 @@ void stack_representations(const std::vector<std::string>& inputs,
   f.close();
 }
 
+bool same_grid(const Representation& a, const Representation& b) {
+  return a.domain == b.domain && a.tensor.shape == b.tensor.shape && a.channels == b.channels;
+}
+
+std::string grid_description(const Representation& r) {
+  std::string s = r.domain + " " + r.tensor.shape_string() + " (";
+  for (size_t i = 0; i < r.channels.size(); ++i) s += (i ? "," : "") + r.channels[i];
+  return s + ")";
+}
+
 Representation blend_representations(const Representation& a, const Representation& b, double t) {
-  auto grid = [](const Representation& r) {
-    std::string s = r.domain + " " + r.tensor.shape_string() + " (";
-    for (size_t i = 0; i < r.channels.size(); ++i) s += (i ? "," : "") + r.channels[i];
-    return s + ")";
-  };
-  if (a.domain != b.domain || a.level != b.level || a.patch != b.patch ||
-      a.channels != b.channels || a.tensor.shape != b.tensor.shape ||
+  if (!same_grid(a, b) || a.level != b.level || a.patch != b.patch ||
       std::abs(a.half_width - b.half_width) > 1e-12)
-    throw InvalidInputError("blend: tensors differ: " + grid(a) + " and " + grid(b));
+    throw InvalidInputError("blend: tensors differ: " + grid_description(a) + " and " +
+                            grid_description(b));
   Representation r = a;
   for (size_t i = 0; i < r.tensor.data.size(); ++i)
     r.tensor.data[i] = static_cast<float>((1 - t) * a.tensor.data[i] + t * b.tensor.data[i]);

@@ -160,6 +160,12 @@ GridResampling sphere_rotation_resampling(int level, int patch, const Eigen::Mat
 /// The disk grid of size n turned by `angle` (radians, counter-clockwise) about the centre.
 GridResampling disk_rotation_resampling(int n, double angle);
 
+/// Whether two representations (or a stack's grid and another) share domain, item shape and
+/// channels: what stacking, comparing and judging tensors item by item needs.
+bool same_grid(const Representation& a, const Representation& b);
+/// "sphere [320, 2, 32, 32] (h,log_density)": the grid in error messages.
+std::string grid_description(const Representation& r);
+
 /// Writes `/representation` with the attributes of docs/design.md#representation (domain, level,
 /// patch, patch_half_width, channels, vertex_count, surface_area, provenance JSON).
 void write_representation(const std::string& path, const Representation& rep);
