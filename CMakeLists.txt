@@ -13,6 +13,9 @@ option(BONNET_BUILD_TESTS "Build the Catch2 test suite" ON)
 # The learning stages (train-vae, sample) need LibTorch. The sanitizer build of the CI turns
 # them off: LibTorch is not built with the sanitizers, and its three files cost ~1 min there.
 option(BONNET_WITH_LEARN "Build train-vae and sample (LibTorch)" ON)
+# The libFuzzer harnesses of tests/fuzz (clang only; bench/fuzz.sh configures and runs them).
+# Everything is built with the fuzzer's coverage and the sanitizers; stages and tests are not.
+option(BONNET_FUZZ "Build only the fuzz harnesses (clang, libFuzzer + ASan + UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -23,6 +26,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 if(BONNET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(BONNET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BONNET_FUZZ needs clang (CXX=clang++ CC=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -56,6 +68,10 @@ set(BONNET_PRECOMPILED_HEADERS <vector> <string> <Eigen/Core> <Eigen/Dense> <Eig
     <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh> <nlohmann/json.hpp>)
 
 add_subdirectory(common)
+if(BONNET_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(stages)
 # `cmake --build build --target bench` prints the speed and memory figures.
 add_custom_target(bench

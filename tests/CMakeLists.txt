@@ -36,6 +36,9 @@ set(BONNET_TEETH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/teeth" CACHE PATH "the 
 target_compile_definitions(bonnet_tests PRIVATE BONNET_MESH_DIR="${BONNET_MESH_DIR}"
                                                 BONNET_TEETH_DIR="${BONNET_TEETH_DIR}")
 
+# The fuzz harnesses' regression corpora, replayed through the real readers.
+add_subdirectory(fuzz)
+
 # Catch2 tags map to ctest labels: [real] -> real, [slow] -> slow, the rest -> fast.
 # COST is what ctest -j starts first on a fresh build, which has no timing history: the
 # longest tests (roughly their seconds on 2 cores), so that none is left to run alone at the end.

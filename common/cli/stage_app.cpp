@@ -88,7 +88,8 @@ int StageApp::resolve_params() {
       try {
         b->from_json(it.value());
       } catch (const InvalidInputError& e) {
-        std::fprintf(stderr, "%s: error: %s: %s\n", prog.c_str(), path.c_str(), e.what());
+        std::fprintf(stderr, "%s: error: %s: parameter '%s': %s\n", prog.c_str(), path.c_str(),
+                     it.key().c_str(), e.what());
         return kExitUsage;
       } catch (const std::exception&) {
         std::fprintf(stderr, "%s: error: %s: parameter '%s' has the wrong type\n", prog.c_str(),

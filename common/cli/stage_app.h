@@ -9,6 +9,7 @@
 // Exit codes: 0 ok, 1 file-system or internal error, 2 usage, 3 invalid input,
 // 4 numerical failure. Errors are one line on stderr naming the file and the problem.
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -17,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/enum_names.h"
+#include "core/errors.h"
 #include "io/manifest.h"
 #include "io/staged_outputs.h"
 
@@ -43,6 +45,34 @@ struct StageRun {
   void add_input(const std::string& path);
 };
 
+/// A parameter's value from JSON: integers must be integers within T's range (a JSON
+/// 1e300 for an int is refused, not converted), numbers numbers, strings strings. Throws
+/// InvalidInputError naming what was expected.
+template <class T>
+T from_json_value(const Json& j) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!j.is_boolean()) throw InvalidInputError("expected true or false");
+  } else if constexpr (std::is_integral_v<T>) {
+    const bool fits =
+        j.is_number_unsigned()
+            ? j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max())
+            : j.is_number_integer() &&
+                  j.get<int64_t>() >= static_cast<int64_t>(std::numeric_limits<T>::min()) &&
+                  (j.get<int64_t>() < 0 ||
+                   static_cast<uint64_t>(j.get<int64_t>()) <=
+                       static_cast<uint64_t>(std::numeric_limits<T>::max()));
+    if (!fits)
+      throw InvalidInputError("expected an integer in [" +
+                              std::to_string(std::numeric_limits<T>::min()) + ", " +
+                              std::to_string(std::numeric_limits<T>::max()) + "]");
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!j.is_number()) throw InvalidInputError("expected a number");
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!j.is_string()) throw InvalidInputError("expected a string");
+  }
+  return j.get<T>();
+}
+
 class StageApp {
  public:
   StageApp(std::string stage, std::string description);
@@ -59,13 +89,15 @@ class StageApp {
       auto name = std::make_shared<std::string>(enum_name(value));
       CLI::Option* opt = app_.add_option(flag, *name, help)->capture_default_str();
       const std::string key = key_of(opt);
-      params_.push_back({key, opt, [name](const Json& j) { *name = j.get<std::string>(); },
+      params_.push_back({key, opt,
+                         [name](const Json& j) { *name = from_json_value<std::string>(j); },
                          [&value]() { return Json(value); },
                          [name, &value, flag]() { value = parse_enum<T>(*name, flag); }});
       return opt;
     } else {
       CLI::Option* opt = app_.add_option(flag, value, help)->capture_default_str();
-      params_.push_back({key_of(opt), opt, [&value](const Json& j) { value = j.get<T>(); },
+      params_.push_back({key_of(opt), opt,
+                         [&value](const Json& j) { value = from_json_value<T>(j); },
                          [&value]() { return Json(value); }, nullptr});
       return opt;
     }
@@ -75,7 +107,7 @@ class StageApp {
   template <class Options>
   void options(Options& o) {
     for_each_option(o, [this](const char* name, auto& value, const char* help) {
-      param(std::string("--") + name, value, help);
+      this->param(std::string("--") + name, value, help);
     });
   }
 

@@ -39,9 +39,29 @@ class IOError : public Error {
   using Error::Error;
 };
 
-/// "path: message", the one-line form every error uses.
+/// `text` fit for a one-line message: control bytes (a newline quoted from a corrupt file) as
+/// \xHH, and at most `max_bytes` of it, so that what a reader quotes from the file cannot
+/// break the line or flood the terminal.
+inline std::string one_line(const std::string& text, size_t max_bytes = 400) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (out.size() >= max_bytes) return out + "...";
+    if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+/// "path: message", the one-line form every error uses (the message through one_line()).
 inline std::string file_message(const std::string& path, const std::string& message) {
-  return path.empty() ? message : path + ": " + message;
+  return path.empty() ? one_line(message) : path + ": " + one_line(message);
 }
 
 }  // namespace bonnet

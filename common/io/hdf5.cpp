@@ -200,6 +200,14 @@ std::vector<int64_t> H5File::shape(const std::string& name) const {
   if (rank < 0) throw InvalidInputError(file_message(path_, "bad dataspace for '" + name + "'"));
   std::vector<hsize_t> dims(rank);
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  // The product, checked as it grows so that it cannot overflow.
+  double elements = 1;
+  for (hsize_t d : dims) elements *= static_cast<double>(d);
+  if (elements > static_cast<double>(kMaxTensorElements))
+    throw InvalidInputError(file_message(path_, "dataset '" + name + "' claims " +
+                                                    std::to_string(elements) +
+                                                    " elements (more than the bound of " +
+                                                    std::to_string(kMaxTensorElements) + ")"));
   return {dims.begin(), dims.end()};
 }
 
@@ -251,6 +259,8 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0 || n > kMaxTensorElements)
+    throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
@@ -297,16 +307,26 @@ bool H5File::has_attribute(const std::string& object, const std::string& key) co
   return H5Aexists_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT) > 0;
 }
 
+namespace {
+// An attribute read into one value must hold one: H5Aread writes all of an array attribute.
+bool one_value(hid_t attr) {
+  Handle space(H5Aget_space(attr), H5Sclose);
+  return space.ok() && H5Sget_simple_extent_npoints(space.get()) == 1;
+}
+}  // namespace
+
 std::string H5File::string_attribute(const std::string& object, const std::string& key) const {
   if (!has_attribute(object, key))
     throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
   Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0 ||
+      !one_value(attr.get()) || H5Tget_size(type.get()) > kMaxAttributeBytes)
     throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not a fixed string"));
   std::string value(H5Tget_size(type.get()), '\0');
-  H5Aread(attr.get(), type.get(), value.data());
+  if (H5Aread(attr.get(), type.get(), value.data()) < 0)
+    throw InvalidInputError(file_message(path_, "cannot read attribute '" + key + "'"));
   value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
   return value;
 }
@@ -318,10 +338,11 @@ double H5File::number_attribute(const std::string& object, const std::string& ke
               H5Aclose);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   const auto cls = H5Tget_class(type.get());
-  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+  if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || !one_value(attr.get()))
     throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not a number"));
   double v = 0;
-  H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v);
+  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0)
+    throw InvalidInputError(file_message(path_, "cannot read attribute '" + key + "'"));
   return v;
 }
 

@@ -17,6 +17,11 @@ struct Tensor {
   std::string shape_string() const;
 };
 
+/// The most elements a dataset may claim (8 GiB of float32), and the longest string attribute:
+/// a corrupt or hostile file is refused before its claim is allocated.
+constexpr int64_t kMaxTensorElements = int64_t{1} << 31;
+constexpr size_t kMaxAttributeBytes = size_t{1} << 24;
+
 /// RAII handle on an HDF5 file. Errors are InvalidInputError (missing dataset, wrong shape,
 /// not an HDF5 file or truncated) or IOError (cannot create), all naming the file.
 class H5File {

@@ -71,6 +71,37 @@ void from_json(const nlohmann::json& j, VaeConfig& c) {
   j.at("parameters").get_to(c.parameters);
 }
 
+namespace {
+// What a config read from a file must satisfy before a network is built from it: the grid
+// rules of vae_config_for, and bounds that keep a corrupt file from building a network of
+// billions of weights. Throws InvalidInputError (without the file's name).
+void check_loaded_config(const VaeConfig& c) {
+  auto refuse = [](const std::string& what) { throw InvalidInputError(what); };
+  const bool sphere = c.domain == "sphere";
+  if (!sphere && c.domain != "disk") refuse("domain '" + c.domain + "' (sphere | disk)");
+  if (sphere && (c.level < 0 || c.level > 5)) refuse("level outside [0, 5]");
+  if (sphere && (!is_power_of_two(c.patch) || c.patch < 2 || c.patch > 256))
+    refuse("patch size not a power of two in [2, 256]");
+  if (!sphere && (c.patch % 16 != 0 || c.patch < 16 || c.patch > 1024))
+    refuse("grid size not a multiple of 16 in [16, 1024]");
+  if (c.channels.empty() || c.channels.size() > 16) refuse("1 to 16 channels needed");
+  double items = static_cast<double>(c.channels.size()) * c.patch * c.patch;
+  if (sphere) items *= 20.0 * std::pow(4.0, c.level);
+  if (items > static_cast<double>(1 << 24)) refuse("a tensor of more than 2^24 values");
+  if (c.latent < 1 || c.latent > 4096) refuse("latent size outside [1, 4096]");
+  if (c.invariant < 0 || c.invariant > c.latent) refuse("invariant size outside [0, latent]");
+  if (c.channel_mean.size() != c.channels.size() || c.channel_std.size() != c.channels.size())
+    refuse("channel_mean and channel_std need one value per channel");
+  for (size_t k = 0; k < c.channels.size(); ++k)
+    if (!std::isfinite(c.channel_mean[k]) || !(c.channel_std[k] > 0) ||
+        !std::isfinite(c.channel_std[k]))
+      refuse("channel normalization not finite and positive");
+  if (!(c.mean_surface_area > 0) || !std::isfinite(c.mean_surface_area) ||
+      !(c.mean_vertex_count >= 0) || !std::isfinite(c.mean_vertex_count))
+    refuse("mean surface area or vertex count not finite and positive");
+}
+}  // namespace
+
 VaeConfig vae_config_for(const Representation& grid, int latent, int invariant) {
   VaeConfig c;
   c.domain = grid.domain;
@@ -405,6 +436,7 @@ VaeNet load_model(const ModelFiles& files, VaeConfig* config) {
     nlohmann::json j;
     in >> j;
     *config = j.get<VaeConfig>();
+    check_loaded_config(*config);
   } catch (const std::exception& e) {
     throw InvalidInputError(
         file_message(files.config(), "not a model config (" + std::string(e.what()) + ")"));

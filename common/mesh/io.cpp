@@ -1,6 +1,7 @@
 #include "mesh/io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -53,6 +54,24 @@ void add_polygon(const std::string& path, PolygonSoup& soup, const std::vector<l
     soup.triangles.push_back(
         {static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
   if (fan_sizes) fan_sizes->push_back(poly.size() - 2);
+}
+
+// Refuses a claimed element count beyond kMaxMeshElements or beyond what `bytes` can hold at
+// `min_bytes` each, before anything of that size is allocated.
+void check_count(const std::string& path, const std::string& what, size_t count, size_t bytes,
+                 size_t min_bytes) {
+  if (count > kMaxMeshElements)
+    fail(path, "claims " + std::to_string(count) + " " + what + " (more than the bound of " +
+                   std::to_string(kMaxMeshElements) + ")");
+  if (min_bytes > 0 && count > bytes / min_bytes)
+    fail(path, "claims " + std::to_string(count) + " " + what + " but holds " +
+                   std::to_string(bytes) + " bytes (truncated or a corrupt header)");
+}
+
+// A vertex index stored as a number of any PLY type: an integer, else -1 (refused later).
+long index_value(double v) {
+  if (!(v >= 0 && v < 4.0 * kMaxMeshElements) || v != std::floor(v)) return -1;
+  return static_cast<long>(v);
 }
 
 // ---- OFF -------------------------------------------------------------------------------
@@ -135,6 +154,9 @@ PolygonSoup read_off(const std::string& path, const std::string& text) {
   if (!toks.next(tok)) fail(path, "truncated header");  // edge count, unused
   if (nv < 0 || nf < 0) fail(path, "negative element counts in header");
   if (nv == 0 || nf == 0) fail(path, "no vertices or no faces");
+  // An ASCII vertex is at least "0 0 0\n", a face "3 0 1 2\n".
+  check_count(path, "vertices", static_cast<size_t>(nv), text.size() + 1, 6);
+  check_count(path, "faces", static_cast<size_t>(nf), text.size() + 1, 8);
 
   PolygonSoup soup;
   soup.points.resize(nv);
@@ -324,10 +346,11 @@ class PlyBody {
   PlyBody(const std::string& path, const std::string& data, size_t start, int format)
       : path_(path), data_(data), pos_(start), format_(format) {}
 
-  double read(PlyType t, const std::string& what) {
-    if (format_ == 0) return read_ascii(what);
+  /// The next value, of element `i` of `e` (named in the message when the body ends early).
+  double read(PlyType t, const PlyElement& e, size_t i) {
+    if (format_ == 0) return read_ascii(e, i);
     const size_t n = ply_size(t);
-    if (pos_ + n > data_.size()) fail(path_, "truncated while reading " + what);
+    if (pos_ + n > data_.size()) truncated(e, i);
     unsigned char buf[8];
     std::memcpy(buf, data_.data() + pos_, n);
     pos_ += n;
@@ -367,9 +390,13 @@ class PlyBody {
     std::memcpy(&c, &one, 1);
     return c == 0;
   }
-  double read_ascii(const std::string& what) {
+  [[noreturn]] void truncated(const PlyElement& e, size_t i) const {
+    fail(path_, "truncated while reading " + e.name + " " + std::to_string(i) + " of " +
+                    std::to_string(e.count));
+  }
+  double read_ascii(const PlyElement& e, size_t i) {
     while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-    if (pos_ >= data_.size()) fail(path_, "truncated while reading " + what);
+    if (pos_ >= data_.size()) truncated(e, i);
     const size_t start = pos_;
     while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
     return parse_double(path_, data_.substr(start, pos_ - start), 0);
@@ -435,6 +462,21 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
   }
   if (format < 0) fail(path, "missing format line");
 
+  // Every element's count against the body's bytes, before anything is allocated.
+  const size_t body_bytes = data.size() - body + (format == 0 ? 1 : 0);
+  size_t least = 0;
+  for (const PlyElement& e : elements) {
+    if (e.props.empty() && e.count > 0) fail(path, "element '" + e.name + "' has no properties");
+    size_t each = 0;
+    for (const auto& p : e.props)
+      each += format == 0 ? 2 : ply_size(p.is_list ? p.count_type : p.type);
+    check_count(path, "'" + e.name + "' elements", e.count, body_bytes, each);
+    least += e.count * each;
+  }
+  if (least > body_bytes)
+    fail(path, "the header's elements need at least " + std::to_string(least) +
+                   " bytes but the body holds " + std::to_string(data.size() - body));
+
   PolygonSoup soup;
   PlyBody in(path, data, body, format);
   std::vector<size_t> fan_sizes;
@@ -458,6 +500,8 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
         fields.back().values.reserve(e.count);
       }
     }
+    if ((is_vertex && have_vertices) || (is_face && have_faces))
+      fail(path, "two '" + e.name + "' elements");
     if (is_vertex) {
       soup.points.resize(e.count);
       have_vertices = true;
@@ -468,18 +512,18 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
     }
     std::vector<long> poly;
     for (size_t i = 0; i < e.count; ++i) {
-      const std::string what = e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
       for (size_t k = 0; k < e.props.size(); ++k) {
         const auto& p = e.props[k];
         if (p.is_list) {
-          const double n = in.read(p.count_type, what);
-          if (n < 0 || n > (1 << 20)) fail(path, "bad list size in " + what);
+          const double n = in.read(p.count_type, e, i);
+          if (!(n >= 0 && n <= (1 << 20)) || n != std::floor(n))
+            fail(path, "bad list size in " + e.name + " " + std::to_string(i));
           poly.resize(static_cast<size_t>(n));
-          for (auto& v : poly) v = static_cast<long>(in.read(p.type, what));
+          for (auto& v : poly) v = index_value(in.read(p.type, e, i));
           if (static_cast<int>(k) == list_slot)
             add_polygon(path, soup, poly, soup.points.size(), &fan_sizes);
         } else {
-          const double v = in.read(p.type, what);
+          const double v = in.read(p.type, e, i);
           if (xyz_slot[k] >= 0) soup.points[i][xyz_slot[k]] = v;
           if (field_slot[k] >= 0) fields[field_slot[k]].values.push_back(v);
         }

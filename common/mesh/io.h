@@ -50,9 +50,17 @@ struct PolygonSoup {
   MeshFields fields;  ///< only PLY carries fields; face fields follow fan triangulation
 };
 
+/// What a mesh file may claim, checked before anything is allocated, so that a corrupt or
+/// hostile header is refused with a message rather than by the out-of-memory killer: at most
+/// kMaxMeshElements vertices and as many faces (four times a 50-million-vertex scan), no more
+/// elements than the file's bytes can hold (a binary element takes its record size, an ASCII
+/// number at least two bytes), and at most kMaxInflatedBytes from a compressed stream.
+constexpr size_t kMaxMeshElements = size_t{1} << 28;
+constexpr size_t kMaxInflatedBytes = size_t{1} << 31;
+
 /// Reads OFF/OBJ/PLY/STL by extension. Throws InvalidInputError naming the file (missing or
-/// unreadable, empty, truncated, unparsable, bad index). Checks no geometry or topology:
-/// read_mesh() in mesh/topology.h builds the mesh from the soup and checks it.
+/// unreadable, empty, truncated, unparsable, bad index, over the bounds above). Checks no geometry
+/// or topology: read_mesh() in mesh/topology.h builds the mesh from the soup and checks it.
 PolygonSoup read_polygon_soup(const std::string& path);
 
 /// Writes a binary PLY directly at `path` (use StagedOutputs for the write-then-rename rule).

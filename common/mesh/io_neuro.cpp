@@ -23,8 +23,10 @@ namespace {
 
 // ---- compression -----------------------------------------------------------------------
 
-// Inflates a zlib or gzip stream (windowBits 15 + 32 detects either header).
-std::string inflate_all(const std::string& path, const std::string& in, const std::string& what) {
+// Inflates a zlib or gzip stream (windowBits 15 + 32 detects either header) to at most
+// `limit` bytes: a stream that would inflate further is refused as it passes the limit.
+std::string inflate_all(const std::string& path, const std::string& in, const std::string& what,
+                        size_t limit) {
   z_stream z{};
   if (inflateInit2(&z, 15 + 32) != Z_OK) fail(path, what + ": cannot start zlib");
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
@@ -39,6 +41,11 @@ std::string inflate_all(const std::string& path, const std::string& in, const st
     if (rc != Z_OK && rc != Z_STREAM_END) {
       inflateEnd(&z);
       fail(path, what + ": corrupt or truncated compressed data");
+    }
+    if (out.size() + (sizeof(buf) - z.avail_out) > limit) {
+      inflateEnd(&z);
+      fail(path, what + ": inflates to more than " + std::to_string(limit) + " bytes" +
+                     (limit == kMaxInflatedBytes ? " (the bound)" : " (what its dimensions hold)"));
     }
     out.append(buf, sizeof(buf) - z.avail_out);
     if (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0) {
@@ -161,9 +168,14 @@ std::vector<double> gifti_values(const std::string& path, const DataArray& a, lo
   const std::string encoding = attribute(path, a, "Encoding");
   const std::string order = attribute(path, a, "ArrayIndexingOrder", "RowMajorOrder");
   const bool big = attribute(path, a, "Endian", "LittleEndian") == "BigEndian";
-  const size_t n = static_cast<size_t>(rows * cols);
+  // rows and cols are bounded by dimension(): no overflow, and nothing allocated beyond what
+  // the encoded text could hold.
+  const size_t n = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  if (encoding == "ASCII" && n > a.data.size() / 2 + 1)
+    fail(path, "GIFTI " + intent + ": dimensions " + std::to_string(rows) + " x " +
+                   std::to_string(cols) + " but only " + std::to_string(a.data.size()) +
+                   " bytes of ASCII data");
   std::vector<double> v;
-  v.reserve(n);
   if (encoding == "ASCII") {
     std::istringstream in(a.data);
     std::string tok;
@@ -176,12 +188,14 @@ std::vector<double> gifti_values(const std::string& path, const DataArray& a, lo
       v.push_back(type == "NIFTI_TYPE_FLOAT32" ? static_cast<float>(x) : x);
     }
   } else if (encoding == "Base64Binary" || encoding == "GZipBase64Binary") {
-    std::string bytes = decode_base64(path, a.data);
-    if (encoding == "GZipBase64Binary") bytes = inflate_all(path, bytes, "GIFTI " + intent);
     size_t width = 0;
     if (type == "NIFTI_TYPE_FLOAT32" || type == "NIFTI_TYPE_INT32") width = 4;
     if (type == "NIFTI_TYPE_FLOAT64") width = 8;
     if (width == 0) fail(path, "GIFTI " + intent + ": unsupported DataType " + type);
+    std::string bytes = decode_base64(path, a.data);
+    if (encoding == "GZipBase64Binary")
+      bytes = inflate_all(path, bytes, "GIFTI " + intent, n * width);
+    v.reserve(n);
     if (bytes.size() != n * width)
       fail(path, "GIFTI " + intent + ": " + std::to_string(bytes.size() / width) +
                      " values for dimensions " + std::to_string(rows) + " x " +
@@ -226,6 +240,9 @@ long dimension(const std::string& path, const DataArray& a, int k) {
   const long d = std::strtol(s.c_str(), &end, 10);
   if (end == s.c_str() || *end != '\0' || d <= 0)
     fail(path, "GIFTI: bad Dim" + std::to_string(k) + " '" + s + "'");
+  if (static_cast<size_t>(d) > kMaxMeshElements)
+    fail(path, "GIFTI: Dim" + std::to_string(k) + " " + s + " is over the bound of " +
+                   std::to_string(kMaxMeshElements));
   return d;
 }
 
@@ -235,7 +252,7 @@ PolygonSoup read_gifti(const std::string& path, const std::string& file_data) {
   // .gii.gz: the whole file gzipped.
   const bool gz = file_data.size() >= 2 && static_cast<unsigned char>(file_data[0]) == 0x1f &&
                   static_cast<unsigned char>(file_data[1]) == 0x8b;
-  const std::string xml = gz ? inflate_all(path, file_data, "gzip") : file_data;
+  const std::string xml = gz ? inflate_all(path, file_data, "gzip", kMaxInflatedBytes) : file_data;
   const DataArray *points = nullptr, *triangles = nullptr;
   const std::vector<DataArray> arrays = gifti_arrays(path, xml);
   for (const auto& a : arrays) {

@@ -64,6 +64,17 @@ TEST_CASE("stage app: exit codes", "[cli]") {
   CHECK(run_stage({"-o", dir + "/a", "--count", "x"}, n, t) == kExitUsage);
   std::ofstream(dir + "/bad.json") << R"({"no_such_thing": 1})";
   CHECK(run_stage({"-o", dir + "/a", "--params", dir + "/bad.json"}, n, t) == kExitUsage);
+  // An integer parameter takes only an integer in its type's range (1e300 used to be converted,
+  // undefined behaviour; 2.5 silently became 2); a number parameter no string.
+  for (const char* bad : {R"({"count": 1e300})", R"({"count": 2.5})", R"({"count": 3000000000})",
+                          R"({"count": "7"})", R"({"step_length": "short"})"}) {
+    std::ofstream(dir + "/range.json") << bad;
+    CHECK(run_stage({"-o", dir + "/a", "--params", dir + "/range.json"}, n, t) == kExitUsage);
+  }
+  std::ofstream(dir + "/whole.json") << R"({"count": -12, "step_length": 3})";
+  CHECK(run_stage({"-o", dir + "/w", "--params", dir + "/whole.json"}, n, t) == kExitOk);
+  CHECK(n == -12);
+  CHECK(t == 3.0);
   CHECK(run_stage({"-o", dir + "/a"}, n, t, [](StageRun&) { throw InvalidInputError("x: bad"); }) ==
         kExitInvalidInput);
   CHECK(run_stage({"-o", dir + "/b"}, n, t,

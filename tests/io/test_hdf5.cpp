@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <hdf5.h>
 #include "../helpers.h"
 #include "core/errors.h"
+
 #include "io/hdf5.h"
 #include "io/sha256.h"
 
@@ -85,4 +87,46 @@ TEST_CASE("hdf5: wrong shape, missing data, truncated file and NaN are clear err
   const H5File f = H5File::open(dir + "/nan.h5");
   CHECK_THROWS_WITH(f.read_tensor("x"), Catch::Contains("non-finite"));
   CHECK(f.read_tensor("x", {}, true).data.size() == 4);
+}
+
+TEST_CASE(
+    "hdf5: a dataset claiming 2^40 values and array attributes read as one value are "
+    "refused",
+    "[io]") {
+  const std::string dir = test::scratch_dir("h5claims");
+  const std::string path = dir + "/claims.h5";
+  {
+    // A chunked dataset need not store what it claims: the file stays a few KiB.
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[2] = {hsize_t{1} << 20, hsize_t{1} << 20}, chunk[2] = {16, 16};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(props, 2, chunk);
+    H5Dclose(H5Dcreate2(file, "representation", H5T_NATIVE_FLOAT, space, H5P_DEFAULT, props,
+                        H5P_DEFAULT));
+    // Attributes of ten values where readers expect one (H5Aread would write all ten).
+    const hsize_t ten = 10;
+    const hid_t list = H5Screate_simple(1, &ten, nullptr);
+    const double numbers[10] = {};
+    const hid_t a = H5Acreate2(file, "count", H5T_NATIVE_DOUBLE, list, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, numbers);
+    H5Aclose(a);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 4);
+    const char text[40] = "abcdefghijklmnopqrstuvwxyz0123456789abc";
+    const hid_t b = H5Acreate2(file, "name", type, list, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(b, type, text);
+    H5Aclose(b);
+    H5Tclose(type);
+    H5Sclose(list);
+    H5Pclose(props);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  REQUIRE(std::filesystem::file_size(path) < (1u << 20));
+  const H5File f = H5File::open(path);
+  CHECK_THROWS_WITH(f.read_tensor("representation"),
+                    Catch::Contains("claims.h5") && Catch::Contains("more than the bound"));
+  CHECK_THROWS_WITH(f.number_attribute("/", "count"), Catch::Contains("is not a number"));
+  CHECK_THROWS_WITH(f.string_attribute("/", "name"), Catch::Contains("is not a fixed string"));
 }

@@ -297,3 +297,68 @@ TEST_CASE("io: the invalid teeth of the paper's data are refused", "[io][real]")
   }
   CHECK(n == 2);
 }
+
+TEST_CASE("io: claimed counts beyond the file's bytes or the bound are refused before allocation",
+          "[io]") {
+  const std::string dir = test::scratch_dir("io-bounds");
+  // Each claim would allocate tens of GiB if believed; each file is a few bytes.
+  check_refused(write_file(dir + "/huge.off", "OFF\n2147483647 4 0\n0 0 0\n"),
+                "claims 2147483647 vertices");
+  check_refused(write_file(dir + "/faces.off", "OFF\n4 100000000 0\n0 0 0\n1 0 0\n0 1 0\n"),
+                "claims 100000000 faces");
+  const std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  check_refused(write_file(dir + "/huge.ply", ply + std::string(64, '\0')),
+                "claims 4000000000 'vertex' elements");
+  const std::string fits =
+      "ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n";
+  check_refused(write_file(dir + "/short.ply", fits), "holds");
+  check_refused(write_file(dir + "/empty-element.ply",
+                           "ply\nformat ascii 1.0\nelement junk 1000000000000\nend_header\n"),
+                "has no properties");
+  // A list count or index stored as a float: NaN and 1e30 are refused, not converted.
+  std::string nan_list =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list float float vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  check_refused(write_file(dir + "/nan.ply", nan_list + "nan 0 1 2\n"), "bad list size");
+  check_refused(write_file(dir + "/big-index.ply", nan_list + "3 0 1 1e30\n"), "refers to vertex");
+  check_refused(write_file(dir + "/two.ply",
+                           "ply\nformat ascii 1.0\nelement vertex 1\n"
+                           "property float x\nelement vertex 1\n"
+                           "property float x\nend_header\n0\n0\n"),
+                "two 'vertex' elements");
+}
+
+TEST_CASE(
+    "io: GIFTI dimensions over the bound, ASCII too short for them, a deflate stream "
+    "inflating past them",
+    "[io]") {
+  const std::string dir = test::scratch_dir("gifti-bounds");
+  auto gifti = [](const std::string& dim0, const std::string& encoding, const std::string& data) {
+    return "<GIFTI><DataArray Intent=\"NIFTI_INTENT_POINTSET\" DataType=\"NIFTI_TYPE_FLOAT32\" "
+           "Dimensionality=\"2\" Dim0=\"" +
+           dim0 + "\" Dim1=\"3\" Encoding=\"" + encoding + "\"><Data>" + data +
+           "</Data></DataArray><DataArray Intent=\"NIFTI_INTENT_TRIANGLE\" "
+           "DataType=\"NIFTI_TYPE_INT32\" Dimensionality=\"2\" Dim0=\"1\" Dim1=\"3\" "
+           "Encoding=\"ASCII\"><Data>0 1 2</Data></DataArray></GIFTI>";
+  };
+  check_refused(write_file(dir + "/dim.gii", gifti("4000000000", "ASCII", "0 0 0")),
+                "over the bound");
+  check_refused(write_file(dir + "/ascii.gii", gifti("100000000", "ASCII", "0 0 0")),
+                "bytes of ASCII data");
+  // 8 MiB of zeros deflated to a few KiB, for an array of 3 x 3 float32 (36 bytes).
+  const std::string zeros(8 << 20, '\0');
+  uLongf len = compressBound(zeros.size());
+  std::string packed(len, '\0');
+  REQUIRE(compress2(reinterpret_cast<Bytef*>(packed.data()), &len,
+                    reinterpret_cast<const Bytef*>(zeros.data()), zeros.size(), 9) == Z_OK);
+  packed.resize(len);
+  check_refused(write_file(dir + "/bomb.gii", gifti("3", "GZipBase64Binary", base64(packed))),
+                "inflates to more than 36 bytes");
+}

@@ -221,4 +221,9 @@ expect_exit 3 "another dataset" "$BIN/bonnet-train-vae" "$T/train.h5" -o "$T/ful
 cp "$T/full/model.pt" "$T/model.bak"; head -c 100 "$T/model.bak" >"$T/full/model.pt"
 expect_exit 3 "cannot load the weights" "$BIN/bonnet-sample" "$T/full" -o "$T/bad5"
 [ ! -e "$T/bad5/samples.json" ] && ok || bad "output written on error"
+# A config whose grid would build a network of billions of weights is refused before it is built.
+cp -r "$T/full" "$T/huge" && cp "$T/model.bak" "$T/huge/model.pt" &&
+  python3 -c 'import json,sys; c=json.load(open(sys.argv[1])); c["level"]=12; json.dump(c,open(sys.argv[2],"w"))' \
+    "$T/full/config.json" "$T/huge/config.json"
+expect_exit 3 "level outside" "$BIN/bonnet-sample" "$T/huge" -o "$T/bad6"
 report
