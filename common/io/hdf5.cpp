@@ -346,4 +346,14 @@ double H5File::number_attribute(const std::string& object, const std::string& ke
   return v;
 }
 
+int64_t H5File::integer_attribute(const std::string& object, const std::string& key, int64_t lo,
+                                  int64_t hi) const {
+  const double v = number_attribute(object, key);
+  if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) || v != std::floor(v))
+    throw InvalidInputError(file_message(path_, "attribute '" + key + "' is not an integer in [" +
+                                                    std::to_string(lo) + ", " + std::to_string(hi) +
+                                                    "]"));
+  return static_cast<int64_t>(v);
+}
+
 }  // namespace bonnet

@@ -71,6 +71,10 @@ class H5File {
   bool has_attribute(const std::string& object, const std::string& key) const;
   std::string string_attribute(const std::string& object, const std::string& key) const;
   double number_attribute(const std::string& object, const std::string& key) const;
+  /// A number attribute that must be an integer in [lo, hi] (a corrupt file's 1e300 is refused,
+  /// not converted).
+  int64_t integer_attribute(const std::string& object, const std::string& key, int64_t lo,
+                            int64_t hi) const;
 
  private:
   H5File(std::string path, int64_t id) : path_(std::move(path)), id_(id) {}

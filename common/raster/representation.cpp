@@ -521,16 +521,12 @@ Representation read_grid_attributes(const H5File& f, const std::string& path,
   }
   const int64_t C = static_cast<int64_t>(rep.channels.size());
   if (rep.domain == "sphere") {
-    rep.level = static_cast<int>(f.number_attribute(ds, "level"));
-    rep.patch = static_cast<int>(f.number_attribute(ds, "patch"));
-    if (rep.level < 0 || rep.level > 7 || rep.patch < 2 || rep.patch > 512)
-      throw InvalidInputError(file_message(path, "level/patch attributes out of range"));
+    rep.level = static_cast<int>(f.integer_attribute(ds, "level", 0, 7));
+    rep.patch = static_cast<int>(f.integer_attribute(ds, "patch", 2, 512));
     const int64_t F = 20 * (int64_t{1} << (2 * rep.level));
     *item_shape = {F, C, rep.patch, rep.patch};
   } else if (rep.domain == "disk") {
-    rep.patch = static_cast<int>(f.number_attribute(ds, "size"));
-    if (rep.patch < 3 || rep.patch > 2048)
-      throw InvalidInputError(file_message(path, "size attribute out of range"));
+    rep.patch = static_cast<int>(f.integer_attribute(ds, "size", 3, 2048));
     *item_shape = {C, rep.patch, rep.patch};
   } else {
     throw InvalidInputError(file_message(path, "unknown domain '" + rep.domain + "'"));
@@ -544,7 +540,7 @@ void read_half_width(const H5File& f, const std::string& path, Representation& r
   if (rep.domain != "sphere") return;
   rep.half_width = f.number_attribute("representation", "patch_half_width");
   const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
-  if (std::abs(rep.half_width - expected) > 1e-9)
+  if (!(std::abs(rep.half_width - expected) <= 1e-9))
     throw InvalidInputError(
         file_message(path, "patch_half_width does not match the icosphere grid"));
 }
@@ -555,8 +551,10 @@ Representation read_representation(const H5File& f, const std::string& path) {
   Representation rep = read_grid_attributes(f, path, &shape);
   rep.tensor = f.read_tensor("representation", shape);
   read_half_width(f, path, rep);
-  rep.vertex_count = static_cast<int64_t>(f.number_attribute("representation", "vertex_count"));
+  rep.vertex_count = f.integer_attribute("representation", "vertex_count", 0, int64_t{1} << 40);
   rep.surface_area = f.number_attribute("representation", "surface_area");
+  if (!(rep.surface_area > 0) || !std::isfinite(rep.surface_area))
+    throw InvalidInputError(file_message(path, "surface_area is not finite and positive"));
   return rep;
 }
 }  // namespace

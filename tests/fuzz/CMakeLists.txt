@@ -17,7 +17,10 @@ function(bonnet_harness name source)
   endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${BONNET_FUZZ_DIR})
   target_link_libraries(${target} PRIVATE ${ARGN})
-  target_precompile_headers(${target} REUSE_FROM bonnet_common)
+  # bonnet_common's precompiled header does not fit LibTorch's ABI define.
+  if(NOT name STREQUAL "model_config")
+    target_precompile_headers(${target} REUSE_FROM bonnet_common)
+  endif()
 endfunction()
 
 # The mesh readers: the file name's extension picks the reader (none: FreeSurfer).

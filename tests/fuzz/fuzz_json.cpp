@@ -28,8 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (auto& a : args) argv.push_back(a.data());
   try {
     const int rc = app.run(static_cast<int>(argv.size()), argv.data(), [](StageRun&) {});
-    // --print-params ends before the body: 0 (printed) or 2 (a bad params file, one line).
-    if (rc != kExitOk && rc != kExitUsage)
+    // --print-params ends before the body: 0 (printed), 2 (a bad params file) or 3 (an unknown
+    // option value, such as an enum name), with one line.
+    if (rc != kExitOk && rc != kExitUsage && rc != kExitInvalidInput)
       fuzz::finding("--params returned exit code " + std::to_string(rc));
   } catch (const std::exception& e) {
     fuzz::finding(std::string("--params threw: ") + e.what());
