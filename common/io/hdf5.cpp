@@ -125,6 +125,21 @@ void H5File::write_tensor(const std::string& name, const Tensor& t, bool compres
     throw IOError(file_message(path_, "cannot write dataset '" + name + "'"));
 }
 
+namespace {
+// The claimed size against the stored bytes (kMaxTensorElements' comment in hdf5.h).
+void check_stored(const std::string& path, const std::string& name, hid_t ds,
+                  const std::vector<int64_t>& shape) {
+  double claimed = sizeof(float);
+  for (int64_t d : shape) claimed *= static_cast<double>(d);
+  const double stored = static_cast<double>(H5Dget_storage_size(ds));
+  if (claimed > 1032.0 * stored + (1 << 20))
+    throw InvalidInputError(file_message(path, "dataset '" + name + "' claims " +
+                                                   std::to_string(claimed / sizeof(float)) +
+                                                   " values but stores " + std::to_string(stored) +
+                                                   " bytes (unwritten or corrupt)"));
+}
+}  // namespace
+
 Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& expected,
                            bool allow_nonfinite) const {
   Tensor t;
@@ -142,6 +157,7 @@ Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& 
                                                       want.shape_string() + " (-1 = any)"));
     }
   }
+  check_stored(path_, name, ds.get(), t.shape);
   t.data.resize(static_cast<size_t>(t.size()));
   if (H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data.data()) < 0)
     throw InvalidInputError(file_message(path_, "cannot read dataset '" + name + "' (truncated?)"));
@@ -218,6 +234,7 @@ Tensor H5File::read_rows(const std::string& name, int64_t first, int64_t count) 
                                                     std::to_string(count) + " are outside '" +
                                                     name + "'"));
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  check_stored(path_, name, ds.get(), full);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   std::vector<hsize_t> start(full.size(), 0), dims(full.begin(), full.end());
   start[0] = static_cast<hsize_t>(first);
@@ -259,7 +276,7 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n < 0 || n > kMaxTensorElements)
+  if (n < 0 || n > kMaxStrings)
     throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);

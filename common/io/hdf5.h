@@ -19,7 +19,10 @@ struct Tensor {
 
 /// The most elements a dataset may claim (8 GiB of float32), and the longest string attribute:
 /// a corrupt or hostile file is refused before its claim is allocated.
+/// A dataset must also store what it claims: at most 1032 (deflate's largest ratio) times its
+/// stored bytes, plus 1 MiB, so that chunks never written cannot claim gigabytes of fill values.
 constexpr int64_t kMaxTensorElements = int64_t{1} << 31;
+constexpr int64_t kMaxStrings = int64_t{1} << 24;
 constexpr size_t kMaxAttributeBytes = size_t{1} << 24;
 
 /// RAII handle on an HDF5 file. Errors are InvalidInputError (missing dataset, wrong shape,

@@ -90,8 +90,8 @@ TEST_CASE("hdf5: wrong shape, missing data, truncated file and NaN are clear err
 }
 
 TEST_CASE(
-    "hdf5: a dataset claiming 2^40 values and array attributes read as one value are "
-    "refused",
+    "hdf5: a dataset claiming 2^40 values or storing nothing of what it claims, and array "
+    "attributes read as one value, are refused",
     "[io]") {
   const std::string dir = test::scratch_dir("h5claims");
   const std::string path = dir + "/claims.h5";
@@ -104,6 +104,11 @@ TEST_CASE(
     H5Pset_chunk(props, 2, chunk);
     H5Dclose(H5Dcreate2(file, "representation", H5T_NATIVE_FLOAT, space, H5P_DEFAULT, props,
                         H5P_DEFAULT));
+    // Within the bound (2^28 values, 1 GiB) but never written: nothing stored to read.
+    const hsize_t within[2] = {hsize_t{1} << 14, hsize_t{1} << 14};
+    const hid_t space2 = H5Screate_simple(2, within, nullptr);
+    H5Dclose(H5Dcreate2(file, "sparse", H5T_NATIVE_FLOAT, space2, H5P_DEFAULT, props, H5P_DEFAULT));
+    H5Sclose(space2);
     // Attributes of ten values where readers expect one (H5Aread would write all ten).
     const hsize_t ten = 10;
     const hid_t list = H5Screate_simple(1, &ten, nullptr);
@@ -127,6 +132,8 @@ TEST_CASE(
   const H5File f = H5File::open(path);
   CHECK_THROWS_WITH(f.read_tensor("representation"),
                     Catch::Contains("claims.h5") && Catch::Contains("more than the bound"));
+  CHECK_THROWS_WITH(f.read_tensor("sparse"), Catch::Contains("unwritten or corrupt"));
+  CHECK_THROWS_WITH(f.read_rows("sparse", 0, 1 << 13), Catch::Contains("unwritten or corrupt"));
   CHECK_THROWS_WITH(f.number_attribute("/", "count"), Catch::Contains("is not a number"));
   CHECK_THROWS_WITH(f.string_attribute("/", "name"), Catch::Contains("is not a fixed string"));
 }
