@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "core/errors.h"
@@ -126,6 +127,9 @@ void H5File::write_tensor(const std::string& name, const Tensor& t, bool compres
 }
 
 namespace {
+// The longest string of a string list (names are file stems).
+constexpr size_t kMaxStringBytes = size_t{1} << 16;
+
 // The claimed size against the stored bytes (kMaxTensorElements' comment in hdf5.h).
 void check_stored(const std::string& path, const std::string& name, hid_t ds,
                   const std::vector<int64_t>& shape) {
@@ -281,12 +285,23 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  // Each string through an allocator that refuses more than kMaxStringBytes: a corrupt length
+  // made libhdf5 allocate and clear gigabytes for one name.
+  Handle xfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+  H5Pset_vlen_mem_manager(
+      xfer.get(),
+      [](size_t size, void*) -> void* {
+        return size > kMaxStringBytes ? nullptr : std::malloc(size);
+      },
+      nullptr, [](void* p, void*) { std::free(p); }, nullptr);
   std::vector<char*> ptrs(static_cast<size_t>(n), nullptr);
-  if (H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
-    throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));
+  const bool read = H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, xfer.get(), ptrs.data()) >= 0;
   std::vector<std::string> out;
-  for (char* p : ptrs) out.emplace_back(p ? p : "");
-  H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptrs.data());
+  if (read)
+    for (char* p : ptrs) out.emplace_back(p ? p : "");
+  H5Dvlen_reclaim(type.get(), space.get(), xfer.get(), ptrs.data());
+  if (!read)
+    throw InvalidInputError(file_message(path_, "dataset '" + name + "' is not a string list"));
   return out;
 }
 
