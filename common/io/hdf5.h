@@ -17,13 +17,13 @@ struct Tensor {
   std::string shape_string() const;
 };
 
-/// The most elements a dataset may claim (8 GiB of float32), and the longest string attribute:
-/// a corrupt or hostile file is refused before its claim is allocated.
-/// A dataset must also store what it claims: at most 1032 (deflate's largest ratio) times its
-/// stored bytes, plus 1 MiB, so that chunks never written cannot claim gigabytes of fill values.
+/// Bounds that refuse a corrupt or hostile file before its claim is allocated
+/// (docs/fuzzing.md). A dataset holds at most kMaxTensorElements values (8 GiB of float32) and
+/// stores what it claims: at most 1032 (deflate's largest ratio) times its stored bytes, plus
+/// 1 MiB, so that chunks never written cannot claim gigabytes of fill values.
 constexpr int64_t kMaxTensorElements = int64_t{1} << 31;
-constexpr int64_t kMaxStrings = int64_t{1} << 24;
-constexpr size_t kMaxAttributeBytes = size_t{1} << 24;
+constexpr int64_t kMaxStrings = int64_t{1} << 24;       ///< names in a string list
+constexpr size_t kMaxAttributeBytes = size_t{1} << 24;  ///< one string attribute
 
 /// RAII handle on an HDF5 file. Errors are InvalidInputError (missing dataset, wrong shape,
 /// not an HDF5 file or truncated) or IOError (cannot create), all naming the file.
