@@ -72,18 +72,29 @@ void from_json(const nlohmann::json& j, VaeConfig& c) {
 }
 
 namespace {
+// The networks' grid rule (the sphere halves P down to 1, the disk network four times by 2):
+// what breaks it, or "" when P fits.
+std::string grid_rule_broken(const std::string& domain, int patch) {
+  if (domain == "sphere" && (!is_power_of_two(patch) || patch < 2))
+    return "the sphere network needs a patch size P that is a power of two, not " +
+           std::to_string(patch);
+  if (domain == "disk" && (patch % 16 != 0 || patch < 16))
+    return "the disk network needs a grid size divisible by 16, not " + std::to_string(patch);
+  return "";
+}
+
 // What a config read from a file must satisfy before a network is built from it: the grid
-// rules of vae_config_for, and bounds that keep a corrupt file from building a network of
+// rule, and bounds that keep a corrupt file from building a network of
 // billions of weights. Throws InvalidInputError (without the file's name).
 void check_loaded_config(const VaeConfig& c) {
   auto refuse = [](const std::string& what) { throw InvalidInputError(what); };
   const bool sphere = c.domain == "sphere";
   if (!sphere && c.domain != "disk") refuse("domain '" + c.domain + "' (sphere | disk)");
   if (sphere && (c.level < 0 || c.level > 5)) refuse("level outside [0, 5]");
-  if (sphere && (!is_power_of_two(c.patch) || c.patch < 2 || c.patch > 256))
-    refuse("patch size not a power of two in [2, 256]");
-  if (!sphere && (c.patch % 16 != 0 || c.patch < 16 || c.patch > 1024))
-    refuse("grid size not a multiple of 16 in [16, 1024]");
+  if (const std::string broken = grid_rule_broken(c.domain, c.patch); !broken.empty())
+    refuse(broken);
+  if (c.patch > (sphere ? 256 : 1024))
+    refuse(sphere ? "patch size over 256" : "grid size over 1024");
   if (c.channels.empty() || c.channels.size() > 16) refuse("1 to 16 channels needed");
   double items = static_cast<double>(c.channels.size()) * c.patch * c.patch;
   if (sphere) items *= 20.0 * std::pow(4.0, c.level);
@@ -114,14 +125,8 @@ VaeConfig vae_config_for(const Representation& grid, int latent, int invariant) 
   if (invariant < 0 || invariant > c.latent)
     throw InvalidInputError("train-vae: --invariant must be in [0, latent]");
   c.invariant = invariant;
-  if (c.domain == "sphere" && (!is_power_of_two(c.patch) || c.patch < 2))
-    throw InvalidInputError(
-        "train-vae: the sphere network needs a patch size P that is a "
-        "power of two, not " +
-        std::to_string(c.patch));
-  if (c.domain == "disk" && (c.patch % 16 != 0 || c.patch < 16))
-    throw InvalidInputError("train-vae: the disk network needs a grid size divisible by 16, not " +
-                            std::to_string(c.patch));
+  if (const std::string broken = grid_rule_broken(c.domain, c.patch); !broken.empty())
+    throw InvalidInputError("train-vae: " + broken);
   return c;
 }
 

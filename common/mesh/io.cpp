@@ -68,9 +68,10 @@ void check_count(const std::string& path, const std::string& what, size_t count,
                    std::to_string(bytes) + " bytes (truncated or a corrupt header)");
 }
 
-// A vertex index stored as a number of any PLY type: an integer, else -1 (refused later).
+// A vertex index stored as a number of any PLY type: the integer it holds (add_polygon checks
+// its range and names it), or -1 when it holds none or is too large to convert.
 long index_value(double v) {
-  if (!(v >= 0 && v < 4.0 * kMaxMeshElements) || v != std::floor(v)) return -1;
+  if (!(v >= 0 && v < 0x1p53) || v != std::floor(v)) return -1;
   return static_cast<long>(v);
 }
 

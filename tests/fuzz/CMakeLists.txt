@@ -1,6 +1,7 @@
 # One harness per file-facing entry point (docs/fuzzing.md). With BONNET_FUZZ each is a
 # libFuzzer binary fuzz/fuzz-<name>; otherwise each is a replay binary that the test suite runs
 # over corpus/<name> (the inputs that once were findings, and one valid file each).
+# bonnet_harness() leaves the target's name in BONNET_HARNESS_TARGET.
 set(BONNET_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
 
 function(bonnet_harness name source)
@@ -21,6 +22,7 @@ function(bonnet_harness name source)
   if(NOT name STREQUAL "model_config")
     target_precompile_headers(${target} REUSE_FROM bonnet_common)
   endif()
+  set(BONNET_HARNESS_TARGET ${target} PARENT_SCOPE)
 endfunction()
 
 # The mesh readers: the file name's extension picks the reader (none: FreeSurfer).
@@ -30,11 +32,7 @@ foreach(pair ply:input.ply off:input.off obj:input.obj stl:input.stl gifti:input
   list(GET pair 0 format)
   list(GET pair 1 file)
   bonnet_harness(mesh_${format} fuzz_mesh.cpp bonnet_common)
-  set(target fuzz-mesh_${format})
-  if(NOT BONNET_FUZZ)
-    set(target fuzz-replay-mesh_${format})
-  endif()
-  target_compile_definitions(${target} PRIVATE BONNET_FUZZ_FILE_NAME="${file}")
+  target_compile_definitions(${BONNET_HARNESS_TARGET} PRIVATE BONNET_FUZZ_FILE_NAME="${file}")
 endforeach()
 bonnet_harness(hdf5 fuzz_hdf5.cpp bonnet_common)
 bonnet_harness(json fuzz_json.cpp bonnet_common)
