@@ -61,7 +61,8 @@ target_link_libraries(bonnet_common PUBLIC
   ${ARPACK_LIBRARY}
   qhull_r
   PNG::PNG
-  ZLIB::ZLIB)
+  ZLIB::ZLIB
+  ${CMAKE_DL_LIBS})
 
 # The validity check's self-intersection test (CGAL, ~20 s to compile): its own library, so
 # only the stages that check validity compile and link it.

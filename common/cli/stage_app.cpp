@@ -1,5 +1,6 @@
 #include "cli/stage_app.h"
 
+#include <dlfcn.h>
 #include <Eigen/Core>
 
 #include <chrono>
@@ -12,6 +13,19 @@
 #include "core/version.h"
 
 namespace bonnet {
+
+namespace {
+
+// OpenBLAS splits its reductions (dot products, the factorizations' updates) between its
+// threads, so the last bits of a result depend on OPENBLAS_NUM_THREADS. Looked up at run time:
+// the BLAS behind libblas.so.3 is chosen by the system's alternatives and may not be OpenBLAS.
+void use_one_blas_thread() {
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
+}
+
+}  // namespace
 
 void StageRun::add_input(const std::string& path) {
   manifest.inputs.push_back(file_record(path));
@@ -122,6 +136,7 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   if (const int rc = resolve_params(); rc != kExitOk) return rc;
   Log::configure(prog, run_.quiet);
   if (run_.threads > 0) Eigen::setNbThreads(run_.threads);
+  if (!threaded_blas_) use_one_blas_thread();
 
   const auto start = std::chrono::steady_clock::now();
   Manifest& m = run_.manifest;

@@ -11,6 +11,7 @@
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("train-vae", "Train the VAE on stacked representation tensors");
+  app.threaded_blas();
   std::string input;
   TrainOptions opt;
   bool describe = false;

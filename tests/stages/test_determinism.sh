@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Determinism: every stage run twice over the same inputs, once with --threads 1 and once with
-# --threads 2, writes byte-identical outputs, and manifests equal but for their timing fields.
+# Determinism: every stage run twice over the same inputs, once with --threads 1 and
+# OPENBLAS_NUM_THREADS=1 and once with 2 and 2, writes byte-identical outputs, and manifests
+# equal but for their timing fields; so does a conformal map large enough for OpenBLAS to
+# split its work between threads.
 # The learning stages (train-vae, sample) are byte-identical run to run at one thread count;
 # across thread counts LibTorch's threaded reductions change the last bits, and Adam, which
 # divides each gradient by its own magnitude, turns a changed sign of a near-zero gradient into
@@ -17,7 +19,8 @@ run_all() {
     stage_built "$s" || continue
     exe=$BIN/bonnet-$s
     # shellcheck disable=SC2086
-    $exe ${CMD[$s]} --threads "$1" --quiet || bad "$s: run with --threads $1 failed"
+    OPENBLAS_NUM_THREADS=$1 $exe ${CMD[$s]} --threads "$1" --quiet ||
+      bad "$s: run with --threads $1 failed"
   done
 }
 run_all 1
@@ -61,8 +64,9 @@ PY
 if [ -x "$BIN/bonnet-train-vae" ]; then
   for d in $LEARN; do mv "$T/$d" "$T/$d.2"; done
   # shellcheck disable=SC2086
-  "$BIN/bonnet-train-vae" ${CMD[train-vae]} --threads 2 --quiet &&
-    "$BIN/bonnet-sample" ${CMD[sample]} --threads 2 --quiet || bad "learning stages, second run"
+  OPENBLAS_NUM_THREADS=2 "$BIN/bonnet-train-vae" ${CMD[train-vae]} --threads 2 --quiet &&
+    OPENBLAS_NUM_THREADS=2 "$BIN/bonnet-sample" ${CMD[sample]} --threads 2 --quiet ||
+    bad "learning stages, second run"
   # (checkpoint.pt is left out: it carries the epochs' timings.)
   for f in m/model.pt m/latent.h5 g/random_000.h5 g/random_001.h5; do
     cmp -s "$T/$f" "$T/${f/\//.2/}" && ok || bad "$f differs between two runs at --threads 2"
@@ -78,4 +82,11 @@ for ra, rb in zip(a, b):
             assert abs(x - y) <= 1e-5 * max(abs(x), abs(y), 1e-12), (k, x, y)
 PY
 fi
+# At 400 vertices OpenBLAS works on one thread anyway; at 2000 a threaded BLAS changed the
+# conformal map's last bits until the geometry stages ran it on one thread.
+"$BIN/bonnet-remesh" "$MESHES/bunny00.off" -o "$T/big.ply" --target-vertices 2000 --quiet &&
+  for n in 1 2; do
+    OPENBLAS_NUM_THREADS=$n "$BIN/bonnet-conformal-map" "$T/big.ply" -o "$T/big.$n.ply" --quiet
+  done && cmp -s "$T/big.1.ply" "$T/big.2.ply" && ok ||
+  bad "a 2000-vertex conformal map differs between OPENBLAS_NUM_THREADS=1 and 2"
 report
