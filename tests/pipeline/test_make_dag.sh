@@ -14,8 +14,42 @@ echo '{"target_vertices": 800}' >"$T/params/remesh.json"
 run() { make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN" "$@" align 2>&1; }
 stages_run() { grep -E '^\[(remesh|conformal-map|align)\]' | sed 's/ [0-9.]* s$//' | sort | tr '\n' ' '; }
 
+t0=$(date +%s%N)
 out=$(run -j2) || bad "first make failed: $out"
+ms=$((($(date +%s%N) - t0) / 1000000))
 [ -s "$T/work/align/hand.ply" ] && [ -s "$T/work/align/mushroom.ply" ] && ok || bad "outputs missing"
+
+# A make -j2 SIGKILLed with all its stages (its process group) at a random moment, three
+# times from scratch: the next make runs exactly the outputs that were not complete, and the
+# end result is byte for byte the uninterrupted run's.
+RANDOM=35
+complete() {  # the outputs of $1 that are there with a manifest that agrees with them
+  for f in "$1"/{remesh,conformal-map,align}/*.ply; do
+    [ -e "$f.manifest.json" ] && manifests_agree "$f" 2>/dev/null && echo "$f"
+  done | sort
+}
+for k in 1 2 3; do
+  rm -rf "$T/workk"
+  setsid make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/workk" PARAMS="$T/params" \
+    BIN="$BIN" -j2 align >/dev/null 2>&1 &
+  pid=$!
+  delay=$((RANDOM % (ms + 1)))
+  sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
+  kill -9 -- -"$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  after=$(complete "$T/workk")
+  # What the next make must run: every output not complete now (sorted as stages_run does).
+  missing=$(for s in remesh conformal-map align; do for m in hand mushroom; do
+    grep -qx "$T/workk/$s/$m.ply" <<<"$after" || echo "[$s] $m"; done; done | sort | tr '\n' ' ')
+  [ -n "${VERBOSE:-}" ] && echo "kill $k after $delay ms: missing $missing"
+  got=$(make -s -C "$ROOT" -f Makefile.pipeline DATASET="$T/raw" WORK="$T/workk" PARAMS="$T/params" \
+    BIN="$BIN" -j2 align 2>&1 | stages_run)
+  [ "$got" = "$missing" ] && ok || bad "kill $k after $delay ms: ran '$got', missing was '$missing'"
+  for f in {remesh,conformal-map,align}/{hand,mushroom}.ply; do
+    cmp -s "$T/work/$f" "$T/workk/$f" || bad "kill $k after $delay ms: $f differs"
+  done
+  [ -z "$(find "$T/workk" -name '*.tmp.*')" ] && ok || bad "kill $k: temporaries left after the rerun"
+done
 
 [ -z "$(run | stages_run)" ] && ok || bad "second make not a no-op"
 

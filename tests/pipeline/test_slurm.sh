@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The DAG through a real one-node Slurm on localhost (pipelines/slurm/local-cluster.sh):
 # pipelines/slurm/submit.sh runs the round trip on three shapes plus one that must fail
-# (elephant, genus 3: conformal-map exits 3); the three finish, only the failing shape's chain
-# stops, its later tasks are cancelled, a resubmission finds only that shape stale, and
+# (elephant, genus 3: conformal-map exits 3), and one task is SIGKILLed while it runs; the
+# others finish, only the failing and the killed shapes' chains stop, their later tasks are
+# cancelled, a resubmission finds only those two stale and completes the killed one, and
 # touching inputs without changing them makes nothing stale.
 # usage: test_slurm.sh REPO BIN_DIR MESH_DIR
 set -u
@@ -33,10 +34,17 @@ wait_idle() {  # until the queue is empty (at most $1 seconds)
 }
 
 bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit.out" 2>&1 && ok || bad "submit: $(cat "$T/submit.out")"
+# One running task killed as the OOM killer would (SIGKILL to its stage): nefertiti's
+# reconstruction. Its chain stops like a failing shape's, and the resubmission below finds it.
+victim="bonnet-dirac-reconstruct $T/work/cvt/nefertiti.ply"
+for _ in $(seq 3000); do pgrep -f "$victim" >/dev/null && break; sleep 0.05; done
+pkill -9 -f "$victim" && ok || bad "nefertiti's dirac-reconstruct task was never seen running"
 grep -q "train: job .* (afterok: [0-9]" "$T/submit.out" && ok || bad "no train job after the raster arrays: $(cat "$T/submit.out")"
 grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
 wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"
-for m in hand bunny00 nefertiti; do
+[ ! -e "$T/work/dirac-reconstruct/nefertiti.ply" ] && [ ! -e "$T/work/evaluate/nefertiti.json" ] &&
+  ok || bad "the killed task's shape went on"
+for m in hand bunny00; do
   [ -f "$T/work/evaluate/$m.json" ] && [ -f "$T/work/render/$m.png" ] && [ -f "$T/work/render/$m.tensor.png" ] && ok || bad "$m: round trip outputs missing"
 done
 [ -f "$T/work/remesh/elephant.ply" ] && ok || bad "elephant remesh missing"
@@ -48,10 +56,14 @@ grep -l "genus 3" "$T"/work/logs/slurm/conformal-map_*.out >/dev/null 2>&1 && ok
 # So does training (elephant has no tensor).
 [ -e "$T/work/train-vae/curvature/model.pt" ] && bad "train ran despite a failed shape" || ok
 
-# Resubmitting: only the failed shape is stale.
+# Resubmitting: only the failed shape and the killed one are stale; the killed one completes.
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit2.out" 2>&1
-grep -q "1 shape(s) out of date: elephant" "$T/submit2.out" && ok || bad "resubmit: $(cat "$T/submit2.out")"
+grep -q "2 shape(s) out of date: elephant nefertiti " "$T/submit2.out" && ok || bad "resubmit: $(cat "$T/submit2.out")"
 wait_idle 300 || bad "second round did not finish"
+[ -f "$T/work/evaluate/nefertiti.json" ] && [ -f "$T/work/render/nefertiti.png" ] && ok ||
+  bad "the killed shape was not completed by the resubmission"
+[ -z "$(find "$T/work" -name '*.tmp.*')" ] && manifests_agree "$T/work" && ok ||
+  bad "temporaries or a disagreeing manifest after the resubmission"
 # Without the failing shape everything is up to date and the report is built by make.
 rm "$T/raw/elephant.off"
 bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$T/submit3.out" 2>&1

@@ -110,6 +110,37 @@ PY
 [ -s "$T/full/loss.png" ] && [ -s "$T/full/checkpoint.pt" ] && [ -s "$T/full/latent.h5" ] && ok ||
   bad "loss plot / checkpoint / latent means missing"
 
+# SIGKILL at random moments (mid-epoch, or while a checkpoint is written), three times over one
+# run, each time resumed: no model file appears before the end, the checkpoint left is always
+# a complete one, and the resumed run ends on the uninterrupted run's curve.
+RANDOM=31
+t0=$(date +%s%N)
+train -o "$T/long" --epochs 150 --lr-schedule constant || bad "train 150 epochs"
+ms=$((($(date +%s%N) - t0) / 1000000))
+for k in 1 2 3; do
+  train -o "$T/killed" --epochs 150 --lr-schedule constant --resume &
+  pid=$!
+  delay=$((ms / 8 + RANDOM % (ms / 5)))  # three kills stay within one run's length
+  sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  [ ! -e "$T/killed/model.pt" ] && ok || bad "kill $k after $delay ms: model.pt written already"
+done
+train -o "$T/killed" --epochs 150 --lr-schedule constant --resume && ok || bad "resume after the kills"
+python3 - "$T" <<'PY' && ok || bad "the killed and resumed run's curve"
+import csv, json, sys
+t = sys.argv[1]
+a = list(csv.DictReader(open(t + "/long/history.csv")))
+b = list(csv.DictReader(open(t + "/killed/history.csv")))
+assert len(a) == len(b) == 150, (len(a), len(b))
+for x, y in zip(a, b):
+    for k in x:
+        if k != "seconds":
+            assert x[k] == y[k], (k, x["epoch"], x[k], y[k])
+m = json.load(open(t + "/killed/model.pt.manifest.json"))["quality"]
+assert 0 < m["resumed_from_epoch"] < 150, m["resumed_from_epoch"]
+PY
+
 # Samples of every mode; random ones become meshes (cvt -> dirac -> calibrate).
 "$BIN/bonnet-sample" "$T/full" -o "$T/rand" --mode random --count 3 --seed 5 --quiet && ok || bad "random"
 "$BIN/bonnet-sample" "$T/full" -o "$T/rand2" --mode random --count 3 --seed 5 --quiet
