@@ -133,25 +133,38 @@ EigenPair smallest_eigenpair(const ComplexSparse& E, const Eigen::VectorXd& m,
   EigenPair s;
   s.factorization_seconds = seconds_since(t0);
   t0 = Clock::now();
-  if (o.solver == Eigensolver::kArpack) start = arpack_smallest(m, start, shift, chol, o, s, what);
-  s.vector = std::move(start);
-  s.residual = INFINITY;
   // Inverse iteration; after ARPACK it only polishes (usually one solve).
-  for (int it = 1; it <= o.max_iterations; ++it) {
-    s.vector = chol.solve(m.cwiseProduct(s.vector));
-    s.vector /= std::sqrt(s.vector.dot(m.cwiseProduct(s.vector)).real());
-    const Eigen::VectorXcd Ev = E * s.vector;
-    s.value = s.vector.dot(Ev).real();  // vᴴ E v, real for Hermitian E
-    const Eigen::VectorXcd Mv = m.cwiseProduct(s.vector);
-    s.residual = (Ev - s.value * Mv).norm() / Mv.norm() / scale;
-    ++s.iterations;
-    if (s.residual <= o.tolerance) break;
+  auto polish = [&](Eigen::VectorXcd v) {
+    s.vector = std::move(v);
+    s.residual = INFINITY;
+    for (int it = 1; it <= o.max_iterations; ++it) {
+      s.vector = chol.solve(m.cwiseProduct(s.vector));
+      s.vector /= std::sqrt(s.vector.dot(m.cwiseProduct(s.vector)).real());
+      const Eigen::VectorXcd Ev = E * s.vector;
+      s.value = s.vector.dot(Ev).real();  // vᴴ E v, real for Hermitian E
+      const Eigen::VectorXcd Mv = m.cwiseProduct(s.vector);
+      s.residual = (Ev - s.value * Mv).norm() / Mv.norm() / scale;
+      ++s.iterations;
+      if (s.residual <= o.tolerance) break;
+    }
+  };
+  auto lanczos = [&](const Eigen::VectorXcd& v) {
+    const int before = s.iterations;
+    Eigen::VectorXcd phi = arpack_smallest(m, v, shift, chol, o, s, what);
+    s.iterations += before;
+    return phi;
+  };
+  polish(o.solver == Eigensolver::kArpack ? lanczos(start) : std::move(start));
+  // Where λ₂ is close to λ₁ inverse iteration crawls; Lanczos from where it got to does not
+  // (the vertex operator on folded surfaces at a few hundred vertices).
+  if (!(s.residual <= o.accept) && o.solver == Eigensolver::kInverseIteration) {
+    polish(lanczos(s.vector));
+    s.fell_back_to_arpack = true;
   }
   s.solve_seconds = seconds_since(t0);
   if (!(s.residual <= o.accept))
-    throw SolverError(what + ": eigen solve did not converge in " +
-                      std::to_string(o.max_iterations) + " iterations (relative residual " +
-                      std::to_string(s.residual) + ")");
+    throw SolverError(what + ": eigen solve did not converge in " + std::to_string(s.iterations) +
+                      " solves (relative residual " + std::to_string(s.residual) + ")");
   return s;
 }
 

@@ -33,12 +33,13 @@ struct EigenPair {
   double residual = 0;  ///< ‖E v − λ M v‖ / ‖M v‖, relative to max(1, mean diag(E) / mean m)
   int iterations = 0;         ///< solves through the factor
   double second_value = NAN;  ///< λ₂, the next distinct eigenvalue (ARPACK only, else NaN)
+  bool fell_back_to_arpack = false;  ///< inverse iteration stalled above `accept`: ARPACK took over
   double factorization_seconds = 0, solve_seconds = 0;
 };
 
 /// `chol` may carry the symbolic analysis of an earlier matrix with the same pattern; it is
-/// analysed on first use. Throws SolverError naming `what` when the residual stays above
-/// `accept` after max_iterations.
+/// analysed on first use. Inverse iteration that ends above `accept` is continued by ARPACK;
+/// throws SolverError naming `what` when the residual stays above `accept` after that.
 EigenPair smallest_eigenpair(const ComplexSparse& E, const Eigen::VectorXd& m,
                              Eigen::VectorXcd start, ComplexCholesky& chol,
                              const EigenSolveOptions& options, const std::string& what);

@@ -201,6 +201,7 @@ EigenPair solve(const ComplexSparse& E, const Eigen::VectorXd& m, Eigen::VectorX
   rep.second_eigenvalue = s.second_value;
   rep.eigen_residual = s.residual;
   rep.inverse_iterations = s.iterations;
+  rep.arpack_fallback = s.fell_back_to_arpack;
   rep.factorization_seconds = s.factorization_seconds;
   rep.solve_seconds = s.solve_seconds;
   return s;

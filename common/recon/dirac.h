@@ -161,6 +161,7 @@ struct DiracStepReport {
   double second_eigenvalue = NAN;  ///< λ₂ (--eigensolver arpack), else NaN
   double eigen_residual = 0;       ///< ‖E φ − λ M φ‖ / ‖M φ‖
   int inverse_iterations = 0;      ///< solves through the factor
+  bool arpack_fallback = false;    ///< inverse iteration stalled and ARPACK finished the solve
   double seconds = 0;              ///< total; the split below
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0, poisson_seconds = 0;
   double density_seconds = 0;  ///< disks: the area pin (its factorization and solves)

@@ -95,4 +95,13 @@ TEST_CASE("inverse iteration finds the smallest eigenpair of a quaternion pencil
   CHECK(a.value == Approx(values[0]).epsilon(1e-9));
   CHECK(a.second_value == Approx(values[4]).epsilon(1e-9));
   CHECK(a.residual < 1e-10);
+  CHECK_FALSE(s.fell_back_to_arpack);
+  // Inverse iteration cut off above `accept` (as where λ₂ is close to λ₁) hands over to
+  // ARPACK, which ends at the same pair instead of a SolverError.
+  EigenSolveOptions short_run;
+  short_run.max_iterations = 2;
+  const EigenPair f = smallest_eigenpair(Q.complex(), m, start, chol, short_run, "test");
+  CHECK(f.fell_back_to_arpack);
+  CHECK(f.value == Approx(values[0]).epsilon(1e-9));
+  CHECK(f.residual < 1e-6);
 }
