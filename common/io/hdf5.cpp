@@ -1,10 +1,14 @@
 #include "io/hdf5.h"
 
 #include <hdf5.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "core/errors.h"
@@ -39,6 +43,74 @@ class Handle {
  private:
   hid_t id_;
   Closer close_;
+};
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BONNET_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define BONNET_ASAN 1
+#endif
+
+// libhdf5 1.10 crashes on some corrupt files (docs/fuzzing.md). While it reads one, a fault
+// is reported as that file's problem, one line and exit 3 like any invalid input, instead of
+// a bare "Segmentation fault". The handler writes only the line prepared here (nothing else
+// is async-signal-safe) and otherwise dies of the signal as before. Off under AddressSanitizer,
+// whose own report of the fault is what a sanitizer run is for.
+class CrashGuard {
+ public:
+  explicit CrashGuard(const std::string& path) {
+#ifndef BONNET_ASAN
+    if (depth_++ > 0) return;
+    install();
+    const std::string line =
+        std::string(program_invocation_short_name) +
+        ": error: " + file_message(path, "corrupt HDF5 file (libhdf5 crashed reading it)") + "\n";
+    length_ = std::min(line.size(), sizeof(line_));
+    std::memcpy(line_, line.data(), length_);
+#else
+    (void)path;
+#endif
+  }
+  ~CrashGuard() {
+#ifndef BONNET_ASAN
+    if (--depth_ == 0) length_ = 0;
+#endif
+  }
+  CrashGuard(const CrashGuard&) = delete;
+  CrashGuard& operator=(const CrashGuard&) = delete;
+
+ private:
+  static void handle(int sig) {
+    if (length_ > 0) {
+      [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, line_, length_);
+      _exit(3);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+  }
+  static void install() {
+    static const bool installed = [] {
+      // Its own stack: a fault may be a stack overflow.
+      static char stack[1 << 16];
+      stack_t ss{};
+      ss.ss_sp = stack;
+      ss.ss_size = sizeof(stack);
+      sigaltstack(&ss, nullptr);
+      struct sigaction sa {};
+      sa.sa_handler = handle;
+      sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
+      sigemptyset(&sa.sa_mask);
+      for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) sigaction(sig, &sa, nullptr);
+      return true;
+    }();
+    (void)installed;
+  }
+  static inline int depth_ = 0;
+  static inline char line_[1024];
+  static inline volatile sig_atomic_t length_ = 0;
 };
 
 hid_t no_time_tracking(hid_t plist) {
@@ -76,6 +148,7 @@ H5File H5File::create(const std::string& path) {
 }
 
 H5File H5File::open(const std::string& path) {
+  const CrashGuard guard(path);
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InvalidInputError(file_message(path, "not an HDF5 file (missing, empty or truncated)"));
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -101,6 +174,7 @@ void H5File::close() {
 }
 
 bool H5File::has(const std::string& name) const {
+  const CrashGuard guard(path_);
   return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0;
 }
 
@@ -146,6 +220,7 @@ void check_stored(const std::string& path, const std::string& name, hid_t ds,
 
 Tensor H5File::read_tensor(const std::string& name, const std::vector<int64_t>& expected,
                            bool allow_nonfinite) const {
+  const CrashGuard guard(path_);
   Tensor t;
   t.shape = shape(name);
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
@@ -213,6 +288,7 @@ void H5File::write_row(const std::string& name, int64_t index, const Tensor& row
 }
 
 std::vector<int64_t> H5File::shape(const std::string& name) const {
+  const CrashGuard guard(path_);
   if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
@@ -232,6 +308,7 @@ std::vector<int64_t> H5File::shape(const std::string& name) const {
 }
 
 Tensor H5File::read_rows(const std::string& name, int64_t first, int64_t count) const {
+  const CrashGuard guard(path_);
   const std::vector<int64_t> full = shape(name);
   if (full.empty() || first < 0 || count < 1 || first + count > full[0])
     throw InvalidInputError(file_message(path_, "rows " + std::to_string(first) + " + " +
@@ -276,6 +353,7 @@ void H5File::write_strings(const std::string& name, const std::vector<std::strin
 }
 
 std::vector<std::string> H5File::read_strings(const std::string& name) const {
+  const CrashGuard guard(path_);
   if (!has(name)) throw InvalidInputError(file_message(path_, "no dataset '" + name + "'"));
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
@@ -336,6 +414,7 @@ void H5File::set_attribute(const std::string& object, const std::string& key, in
 }
 
 bool H5File::has_attribute(const std::string& object, const std::string& key) const {
+  const CrashGuard guard(path_);
   return H5Aexists_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT) > 0;
 }
 
@@ -348,6 +427,7 @@ bool one_value(hid_t attr) {
 }  // namespace
 
 std::string H5File::string_attribute(const std::string& object, const std::string& key) const {
+  const CrashGuard guard(path_);
   if (!has_attribute(object, key))
     throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
   Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),
@@ -364,6 +444,7 @@ std::string H5File::string_attribute(const std::string& object, const std::strin
 }
 
 double H5File::number_attribute(const std::string& object, const std::string& key) const {
+  const CrashGuard guard(path_);
   if (!has_attribute(object, key))
     throw InvalidInputError(file_message(path_, "missing attribute '" + key + "' on " + object));
   Handle attr(H5Aopen_by_name(id_, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),

@@ -35,6 +35,9 @@ setsid munged --foreground --force --socket="$dir/munge.sock" --key-file="$dir/m
   </dev/null >>"$dir/log/munged.out" 2>&1 &
 echo $! >"$dir/munged.pid"
 for _ in $(seq 20); do [ -S "$dir/munge.sock" ] && break; sleep 0.2; done
+# Array tasks start only at the main scheduler's passes (a finished task's core waits for the
+# next one), so sched_interval is the shortest there is, 1 s: at 2 s, tasks of 0.2 s ran at
+# 2 s each per core.
 cat >"$dir/slurm.conf" <<CONF
 ClusterName=bonnet$port
 SlurmctldHost=$host
@@ -58,7 +61,7 @@ MpiDefault=none
 SwitchType=switch/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
-SchedulerParameters=sched_interval=2
+SchedulerParameters=sched_interval=1
 ReturnToService=2
 MaxArraySize=1001
 NodeName=$host CPUs=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc) RealMemory=1000 State=UNKNOWN

@@ -4,7 +4,8 @@
 # line, leaves no temporary behind, and leaves the older output and its manifest byte for byte
 # as they were. Killed: every stage, SIGKILLed at random moments of a rerun, leaves no manifest
 # that disagrees with the files it lists (only temporaries, which the DAG removes), and a rerun
-# then completes.
+# then completes. Corrupt HDF5 files that crash libhdf5 itself (tests/fuzz/upstream/hdf5):
+# exit 3 and one line naming the file, not a bare segmentation fault.
 # usage: test_faults.sh BIN_DIR MESH_DIR
 set -u
 BIN=$1 MESHES=$2
@@ -58,5 +59,11 @@ for s in $ORDER; do
   done
   # shellcheck disable=SC2086
   $exe ${CMD[$s]} --quiet && manifests_agree "$out" && ok || bad "$s: the rerun after the kills"
+done
+
+upstream=$(dirname "$0")/../fuzz/upstream/hdf5
+for f in "$upstream"/segv-*.h5 "$upstream"/memcpy-*.h5; do
+  expect_exit 3 "error: $f: " "$BIN/bonnet-cvt" "$f" -o "$T/crash.ply"
+  expect_exit 3 "error: $f: " "$BIN/bonnet-evaluate-latent" --stack "$f" -o "$T/crash.json"
 done
 report
