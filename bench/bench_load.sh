@@ -10,10 +10,11 @@
 set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 N=${1:-500} JOBS=${2:-2} OUT=${3:-$ROOT/build/bench-load}
-BIN=${BIN:-$ROOT/build/bin}
 . "$ROOT/tests/stages/lib.sh"
 export GLOG_minloglevel=2
 rm -rf "$OUT" && mkdir -p "$OUT/params"
+# A copy of the binaries: a rebuild while the bench runs would make every output stale.
+cp -r "${BIN:-$ROOT/build/bin}" "$OUT/bin" && BIN=$OUT/bin
 "$BIN/bonnet-generate-family" -o "$OUT/raw" --per-class $((N / 5)) --level 3 --seed 7 \
   --classes elongated,flattened,four-lobed,folded,sulcal --random-pose 2>/dev/null ||
   { echo "generate failed" >&2; exit 1; }

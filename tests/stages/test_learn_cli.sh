@@ -90,16 +90,22 @@ val = q["cos"]["val_names"]
 assert sorted(v.rsplit("_", 1)[0] for v in val) == ["elongated", "flattened", "folded", "four-lobed"], val
 assert 1 <= q["cos"]["best_val_epoch"] <= 2, q["cos"]
 PY
-python3 - "$T" <<'PY' && ok || bad "resumed loss curve differs"
-import csv, json, sys
-t = sys.argv[1]
-a = list(csv.DictReader(open(t + "/full/history.csv")))
-b = list(csv.DictReader(open(t + "/part/history.csv")))
-assert len(a) == len(b) == 4, (len(a), len(b))
+# same_curve A B EPOCHS: A/history.csv and B/history.csv have EPOCHS rows, equal in every column
+# but the timing.
+same_curve() {
+  python3 - "$@" <<'PY'
+import csv, sys
+a, b = (list(csv.DictReader(open(d + "/history.csv"))) for d in sys.argv[1:3])
+assert len(a) == len(b) == int(sys.argv[3]), (len(a), len(b))
 for x, y in zip(a, b):
-    for k in ("train_loss", "train_recon", "train_kl", "val_loss", "val_recon", "val_recon_h", "val_recon_log_density"):
-        u, v = float(x[k]), float(y[k])
-        assert abs(u - v) <= 1e-5 * max(abs(u), 1e-12), (k, x["epoch"], u, v)
+    for k in x:
+        assert k == "seconds" or x[k] == y[k], (k, x["epoch"], x[k], y[k])
+PY
+}
+same_curve "$T/full" "$T/part" 4 && ok || bad "resumed loss curve differs"
+python3 - "$T" <<'PY' && ok || bad "resumed run's manifest and config"
+import json, sys
+t = sys.argv[1]
 m = json.load(open(t + "/part/model.pt.manifest.json"))["quality"]
 assert m["resumed_from_epoch"] == 2 and len(m["history"]) == 4, m
 assert m["history"][-1]["train_loss"] < m["history"][0]["train_loss"], m["history"]
@@ -127,19 +133,9 @@ for k in 1 2 3; do
   [ ! -e "$T/killed/model.pt" ] && ok || bad "kill $k after $delay ms: model.pt written already"
 done
 train -o "$T/killed" --epochs 150 --lr-schedule constant --resume && ok || bad "resume after the kills"
-python3 - "$T" <<'PY' && ok || bad "the killed and resumed run's curve"
-import csv, json, sys
-t = sys.argv[1]
-a = list(csv.DictReader(open(t + "/long/history.csv")))
-b = list(csv.DictReader(open(t + "/killed/history.csv")))
-assert len(a) == len(b) == 150, (len(a), len(b))
-for x, y in zip(a, b):
-    for k in x:
-        if k != "seconds":
-            assert x[k] == y[k], (k, x["epoch"], x[k], y[k])
-m = json.load(open(t + "/killed/model.pt.manifest.json"))["quality"]
-assert 0 < m["resumed_from_epoch"] < 150, m["resumed_from_epoch"]
-PY
+same_curve "$T/long" "$T/killed" 150 && ok || bad "the killed and resumed run's curve"
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["quality"]["resumed_from_epoch"]; assert 0 < r < 150, r' \
+  "$T/killed/model.pt.manifest.json" && ok || bad "the last kill was not mid-run"
 
 # Samples of every mode; random ones become meshes (cvt -> dirac -> calibrate).
 "$BIN/bonnet-sample" "$T/full" -o "$T/rand" --mode random --count 3 --seed 5 --quiet && ok || bad "random"
