@@ -6,7 +6,8 @@
 # every output with a manifest that agrees with it, every broken one is named once among the
 # failures and nowhere else, no temporary is left, and a second pass has nothing to do but
 # the broken shapes. Prints the figures; exits 1 if any of that fails.
-# usage: bench/bench_load.sh [SHAPES=500] [JOBS=2] [OUT=build/bench-load]   (SLURM=0: make only)
+# usage: bench/bench_load.sh [SHAPES=500] [JOBS=2] [OUT=build/bench-load]
+#        (RUNS="make slurm" by default; RUNS=make or RUNS=slurm for one of them)
 set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 N=${1:-500} JOBS=${2:-2} OUT=${3:-$ROOT/build/bench-load}
@@ -43,7 +44,9 @@ PY
   [ -z "$(find "$work" -name '*.tmp.*' | head -1)" ] && ok || bad "$work: temporaries left"
 }
 
+RUNS=${RUNS:-make slurm}
 # ---- make -k -j JOBS roundtrip (remesh ... evaluate: 8 stages per shape) ----
+if [[ " $RUNS " == *" make "* ]]; then
 mk=(make -s -k -C "$ROOT" -f Makefile.pipeline DATASET="$OUT/raw" WORK="$OUT/make"
   PARAMS="$OUT/params" BIN="$BIN" -j "$JOBS" roundtrip)
 /usr/bin/time -f "%e %M" -o "$OUT/make.time" "${mk[@]}" >"$OUT/make.log" 2>&1
@@ -53,9 +56,10 @@ check "$OUT/make" 8
 again=$("${mk[@]}" 2>&1 | grep '^summary:')
 echo "make, second pass: $again"
 grep -q "^summary: 0 ran .*, $(wc -l <"$OUT/broken.txt") failed" <<<"$again" && ok || bad "second make pass: $again"
+fi
 
 # ---- the localhost Slurm cluster (every per-shape stage: 11 per shape) ----
-if [ "${SLURM:-1}" = 1 ]; then
+if [[ " $RUNS " == *" slurm "* ]]; then
   CLUSTER=$OUT/cluster
   trap 'bash "$ROOT/pipelines/slurm/local-cluster.sh" stop "$CLUSTER"' EXIT
   bash "$ROOT/pipelines/slurm/local-cluster.sh" start "$CLUSTER" >/dev/null || { bad "cluster did not start"; report; exit 1; }

@@ -27,7 +27,8 @@ add_library(bonnet_common STATIC
   raster/icosphere_grid.cpp
   raster/disk_grid.cpp
   recon/dirac.cpp
-  recon/stage_io.cpp
+  recon/spin.cpp
+  recon/targets.cpp
   recon/cvt.cpp
   recon/area_calibration.cpp
   eval/metrics.cpp

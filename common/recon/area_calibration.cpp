@@ -137,15 +137,4 @@ AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibration
   return res;
 }
 
-nlohmann::json to_json(const AreaCalibrationResult& r, const AreaCalibrationOptions& options) {
-  return {{"mode", enum_name(options.mode)},
-          {"area_log_std_before", r.area_log_std_before},
-          {"area_log_std_after", r.area_log_std_after},
-          {"area_note", "std of log(A_i / A*_i), areas normalized to unit sum"},
-          {"eigenvalue", r.eigenvalue},
-          {"eigen_residual", r.eigen_residual},
-          {"inverse_iterations", r.inverse_iterations},
-          {"seconds", r.seconds}};
-}
-
 }  // namespace bonnet

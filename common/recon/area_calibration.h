@@ -22,7 +22,7 @@
 #include "linalg/quaternion_matrix.h"
 #include "mesh/io.h"
 #include "mesh/mesh.h"
-#include "recon/dirac.h"
+#include "recon/spin.h"
 
 namespace bonnet {
 
@@ -53,25 +53,6 @@ struct AreaCalibrationResult {
   double seconds = 0;
 };
 
-/// Where the target areas come from when not from the surface's own face field.
-struct CalibrationTargetFiles {
-  std::string target_areas;
-};
-
-/// The flags of CalibrationTargetFiles with their help: the one place they are described.
-template <class F>
-void for_each_option(CalibrationTargetFiles& o, F&& f) {
-  f("target-areas", o.target_areas,
-    "mesh whose face field target_area overrides the input's own (default: the input's "
-    "target_area, forwarded from cvt, else equal areas)");
-}
-
-/// The target face areas of `input` (face `fields`, `face_count` faces): the mesh
-/// `target_areas`' face field target_area when given, else the input's own, else empty
-/// (equal areas). Throws InvalidInputError naming the file.
-Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string& input,
-                                     size_t face_count, const std::string& target_areas);
-
 /// The E_u matrix K for log scale factors u (#V), written into `K` (built for `mesh`'s
 /// connectivity) and returned in complex form (2V x 2V).
 const ComplexSparse& calibration_energy(const Mesh& mesh, const Eigen::VectorXd& u,
@@ -79,8 +60,5 @@ const ComplexSparse& calibration_energy(const Mesh& mesh, const Eigen::VectorXd&
 
 /// Throws InvalidInputError (sizes, non-positive targets), SolverError (eigen solve).
 AreaCalibrationResult calibrate_areas(const Mesh& surface, const AreaCalibrationOptions& options);
-
-/// The manifest's figures.
-nlohmann::json to_json(const AreaCalibrationResult& r, const AreaCalibrationOptions& options);
 
 }  // namespace bonnet

@@ -15,6 +15,7 @@
 #include "linalg/cholesky.h"
 #include "linalg/eigen.h"
 #include "mesh/topology.h"
+#include "recon/spin.h"
 
 namespace bonnet {
 
@@ -26,11 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-Eigen::Vector3d edge_vector(const Mesh& mesh, HalfedgeHandle h) {
-  return to_eigen(mesh.point(mesh.to_vertex_handle(h))) -
-         to_eigen(mesh.point(mesh.from_vertex_handle(h)));
 }
 
 // E_ij of the half-edge h (in face i): 2H_e + the edge vector of h.
@@ -311,68 +307,6 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
 
 }  // namespace
 
-VertexBlocks::VertexBlocks(const Mesh& mesh)
-    : matrix(static_cast<int>(mesh.n_vertices()), [&] {
-        std::vector<std::pair<int, int>> p;
-        for (auto e : mesh.edges()) {
-          const auto h = mesh.halfedge_handle(e, 0);
-          p.emplace_back(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
-        }
-        return p;
-      }()) {
-  slots.resize(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    int v[3], k = 0;
-    for (auto w : mesh.fv_range(f)) v[k++] = w.idx();
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) slots[f.idx()][3 * a + b] = matrix.slot(v[a], v[b]);
-  }
-}
-
-Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXcd& phi) {
-  Eigen::MatrixXd target(mesh.n_edges(), 3);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge_handle(e, 0);
-    const Quaternion a = quaternion_at(phi, mesh.from_vertex_handle(h).idx());
-    const Quaternion b = quaternion_at(phi, mesh.to_vertex_handle(h).idx());
-    const Quaternion x = Quaternion::imaginary(edge_vector(mesh, h));
-    const Quaternion q = (1.0 / 3.0) * (a.conj() * x * a) + (1.0 / 6.0) * (a.conj() * x * b) +
-                         (1.0 / 6.0) * (b.conj() * x * a) + (1.0 / 3.0) * (b.conj() * x * b);
-    target.row(e.idx()) = q.im().transpose();
-  }
-  return target;
-}
-
-Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& target,
-                                       SparseCholesky* reuse) {
-  const int n = static_cast<int>(mesh.n_vertices());
-  const Eigen::VectorXd w = cotan_weights(mesh);
-  const double floor = 1e-3 * w.cwiseAbs().mean();
-  std::vector<Trip> t;
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, 3);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge_handle(e, 0);
-    const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
-    const double we = std::max(w[e.idx()], floor);
-    t.emplace_back(a, a, we);
-    t.emplace_back(b, b, we);
-    t.emplace_back(a, b, -we);
-    t.emplace_back(b, a, -we);
-    B.row(a) -= we * target.row(e.idx());
-    B.row(b) += we * target.row(e.idx());
-  }
-  SpMat L(n, n);
-  L.setFromTriplets(t.begin(), t.end());
-  // Fix vertex 0: drop its row and column.
-  const SpMat Lr = L.bottomRightCorner(n - 1, n - 1);
-  SparseCholesky own("dirac: Poisson solve");
-  SparseCholesky& chol = reuse ? *reuse : own;
-  chol.factorize(Lr);
-  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, 3);
-  X.bottomRows(n - 1) = chol.solve(B.bottomRows(n - 1));
-  return X;
-}
-
 double relative_willmore(const Mesh& mesh, const Eigen::VectorXd& target_h) {
   return relative_willmore(mean_curvature_half_density(mesh), target_h);
 }
@@ -434,24 +368,24 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
                             " values for " + std::to_string(F) + " faces");
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
-  if (o.steps < 0 || !(o.step_length > 0 || o.step_length == -1) || o.max_inverse_iterations < 1 ||
-      o.max_halvings < 0 || !(o.regularization >= 0) || !(o.tolerance >= 0) ||
-      !(o.density_weight >= 0) || o.density_iterations < 0)
+  if (o.step_length == -1 || o.curvature_smoothing == -1)
     throw InvalidInputError(
-        "dirac: steps >= 0, step length > 0 (or -1), halvings >= 0, regularization >= 0, "
-        "tolerance >= 0, density weight >= 0, density iterations >= 0 and iterations >= 1 are "
-        "required");
+        "dirac: step length and curvature smoothing unset (-1): resolve_options() decides them");
+  if (o.steps < 0 || !(o.step_length > 0) || o.curvature_smoothing < 0 ||
+      o.max_inverse_iterations < 1 || o.max_halvings < 0 || !(o.regularization >= 0) ||
+      !(o.tolerance >= 0) || !(o.density_weight >= 0) || o.density_iterations < 0)
+    throw InvalidInputError(
+        "dirac: steps >= 0, step length > 0, curvature smoothing >= 0, halvings >= 0, "
+        "regularization >= 0, tolerance >= 0, density weight >= 0, density iterations >= 0 and "
+        "iterations >= 1 are required");
 
   Mesh mesh = domain;
   const Eigen::VectorXd domain_areas = face_areas(domain);
   const double area = o.target_area > 0 ? o.target_area : domain_areas.sum();
   normalize_area(mesh, area);
   DiracResult result;
-  const int smoothing = result.curvature_smoothing = std::max(0, o.curvature_smoothing);
-  // Unsmoothed, ρ carries the face-to-face part of the error at full weight, where SᵀS damps
-  // it; a step of 0.5 there moves the metric too far on disks and folds (docs/notes.md).
-  const double full_step = result.step_length =
-      o.step_length > 0 ? o.step_length : (smoothing == 0 ? 0.25 : 0.5);
+  const int smoothing = result.curvature_smoothing = o.curvature_smoothing;
+  const double full_step = result.step_length = o.step_length;
   double rw = flow_error(mesh, target_h, smoothing);
   result.initial_relative_willmore = rw;
   Solvers solvers;

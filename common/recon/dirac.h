@@ -28,7 +28,6 @@
 //
 // Both quaternion systems are assembled into a pattern fixed per flow and solved in their
 // complex form (linalg/quaternion_matrix.h, docs/design.md#complex-form).
-#include <array>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -38,10 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/quality.h"
-#include "linalg/cholesky.h"
 #include "linalg/eigen.h"
-#include "linalg/quaternion_matrix.h"
-#include "mesh/io.h"
 #include "mesh/mesh.h"
 
 namespace bonnet {
@@ -56,9 +52,8 @@ struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
   int steps = 60;
   double tolerance = 1e-3;
-  /// t, the fraction of (h* − h) one step prescribes; -1: 0.25 where h and h* are compared
-  /// unsmoothed (a target of the domain's own tessellation), 0.5 after the face averaging
-  /// (docs/design.md#spin-flow).
+  /// t, the fraction of (h* − h) one step prescribes; -1 (unset): resolve_options() decides
+  /// (recon/targets.h). dirac_reconstruct takes resolved options only.
   double step_length = -1;
   int max_halvings = 2;
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
@@ -76,8 +71,7 @@ struct DiracOptions {
   double density_weight = 1;   ///< disks: w of the target-area pin on |φ| (0: off)
   int density_iterations = 3;  ///< disks: alternations of the pin per step
   /// Rounds of area-weighted face averaging of h and h* before the flow compares them
-  /// (docs/design.md#smoothed-comparison); -1 (the stage's default): 1 where the target comes
-  /// from a tensor, 0 for a target surface of the same tessellation. The library takes -1 as 0.
+  /// (docs/design.md#smoothed-comparison); -1 (unset): resolve_options() decides.
   int curvature_smoothing = -1;
   bool undo_worse_steps = true;  ///< false: keep every step even if r.W rises (experiments)
 };
@@ -119,40 +113,6 @@ void for_each_option(DiracOptions& o, F&& f) {
     "target surface's area, else the domain's)");
 }
 
-/// Where the target h comes from, besides the domain's own face field "h".
-struct DiracTargetFiles {
-  std::string target_h;
-  std::string target_surface;
-};
-
-/// The flags of DiracTargetFiles with their help: the one place they are described.
-template <class F>
-void for_each_option(DiracTargetFiles& o, F&& f) {
-  f("target-h", o.target_h, "PLY with the target as face field h (default: the domain's own)");
-  f("target-surface", o.target_surface,
-    "a surface with the domain's connectivity: its h (and its area) are the target");
-}
-
-/// The target of one reconstruction, resolved from the domain's fields and the files.
-struct DiracTarget {
-  Eigen::VectorXd h;  ///< #F
-  /// #F: the domain's face field target_area (cvt), else the target surface's face areas, else
-  /// empty; their sum is the total area the result gets (unless given).
-  Eigen::VectorXd face_areas;
-  std::vector<std::string> files;  ///< the files read besides the domain
-  /// h is of this very tessellation (--target-surface), not looked up from a tensor.
-  bool own_tessellation = false;
-};
-
-/// `requested` unless it is -1: then 0 for a target of the domain's own tessellation, else 1.
-int curvature_smoothing_for(const DiracTarget& target, int requested);
-
-/// Reads the target for `domain` (read from `domain_path` with its face `fields`). Throws
-/// InvalidInputError naming the file: face counts or connectivity differ, no h anywhere,
-/// non-finite values.
-DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
-                                 const std::string& domain_path, const DiracTargetFiles& files);
-
 struct DiracStepReport {
   double step_length = 0;        ///< t used
   double regularization = 0;     ///< c / max|e| used
@@ -173,12 +133,12 @@ struct DiracResult {
   double initial_relative_willmore = 0;
   double final_relative_willmore = 0;       ///< the flow's error (after curvature_smoothing rounds)
   double final_face_relative_willmore = 0;  ///< the same without the averaging
-  int curvature_smoothing = 0;              ///< rounds used (-1 resolved to 0)
-  double step_length = 0;                   ///< the full step t used (-1 resolved)
+  int curvature_smoothing = 0;              ///< rounds used
+  double step_length = 0;                   ///< the full step t used
   std::vector<DiracStepReport> steps;       ///< every attempt, accepted or not, in order
-  /// Where the remaining r.W sits. Faces whose domain area is under 1 % of the mean are the
-  /// conformally compressed regions (limbs, ears, horns: down to 1e-23 of the mean on cow),
-  /// which a few flow steps cannot inflate; the paper names this limitation.
+  /// Where the remaining r.W sits: the faces the map compressed (compressed_faces() of
+  /// geometry/quality.h, against target_face_areas where given), the conformally compressed
+  /// limbs, ears and horns that a few flow steps cannot inflate; the paper names this limitation.
   double compressed_face_share = 0;         ///< of the domain (geometry/quality.h's rule)
   double compressed_relative_willmore = 0;  ///< their part of final r.W / W
   double min_domain_area_ratio = 0;         ///< min A_domain / mean A_domain
@@ -188,7 +148,8 @@ struct DiracResult {
 using DiracProgress = std::function<void(const DiracStepReport&)>;
 
 /// Runs the flow from `domain` (e.g. a spherical parameterization or a CVT mesh) toward
-/// `target_h` (#F). Throws InvalidInputError (sizes, non-finite target, options), SolverError
+/// `target_h` (#F), with options resolved by resolve_options() (recon/targets.h) or set in
+/// full. Throws InvalidInputError (sizes, non-finite target, options, -1 left), SolverError
 /// (the eigen solve does not converge within the iteration cap, or non-finite values). Never
 /// returns non-finite positions.
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,
@@ -205,33 +166,5 @@ Eigen::VectorXd smooth_half_density(const Mesh& mesh, const Eigen::VectorXd& h, 
 /// SᵀS(h* − h) descends the smoothed error ½|S(h* − h)|².
 Eigen::VectorXd smooth_half_density_transpose(const Mesh& mesh, const Eigen::VectorXd& z,
                                               int rounds);
-
-/// One progress line for a step.
-std::string describe(const DiracStepReport& step);
-
-/// The manifest's figures: the result, its steps, and `out` (the surface written).
-nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
-                       const Eigen::VectorXd& target_h, const Mesh& out);
-
-/// Positions from per-edge vectors (#E x 3, along halfedge 0 of each edge): the least-squares
-/// fit Σ w_e |x_b − x_a − ẽ_e|² with the mesh's cotan weights (clamped to a small positive
-/// floor so the system stays definite), vertex 0 at the origin. `reuse` keeps the symbolic
-/// factorization across calls on meshes of the same connectivity.
-Eigen::MatrixXd integrate_edge_vectors(const Mesh& mesh, const Eigen::MatrixXd& edges,
-                                       SparseCholesky* reuse = nullptr);
-
-/// The pattern of per-face 3 x 3 vertex blocks (V x V quaternions: the vertex operator and the
-/// area calibration) and each face's slots: slots[f][3a + b] is block (corner a, corner b),
-/// corners in the face's vertex order.
-struct VertexBlocks {
-  QuaternionMatrix matrix;
-  std::vector<std::array<int, 9>> slots;
-  explicit VertexBlocks(const Mesh& mesh);
-};
-
-/// Edge vectors (#E x 3, along halfedge 0) of the spin transformation by per-vertex
-/// quaternions φ (complex form, 2V; linear along each edge): Im(⅓φ̄_a e φ_a + ⅙φ̄_a e φ_b +
-/// ⅙φ̄_b e φ_a + ⅓φ̄_b e φ_b). Used by the vertex operator and the area calibration.
-Eigen::MatrixXd vertex_spin_edges(const Mesh& mesh, const Eigen::VectorXcd& phi);
 
 }  // namespace bonnet

@@ -7,8 +7,7 @@
 #include "geometry/curvature.h"
 #include "mesh/io.h"
 #include "mesh/topology.h"
-#include "recon/area_calibration.h"
-#include "recon/dirac.h"
+#include "recon/targets.h"
 
 int main(int argc, char** argv) {
   using namespace bonnet;

@@ -2,6 +2,7 @@
 
 #include "../helpers.h"
 #include "core/errors.h"
+#include "flow_options.h"
 #include "geometry/curvature.h"
 #include "mesh/primitives.h"
 #include "param/parameterize.h"
@@ -68,7 +69,8 @@ TEST_CASE("dirac: a vanishing step reproduces the domain", "[recon]") {
   o.steps = 1;
   o.step_length = 1e-12;
   o.undo_worse_steps = false;  // r.W does not move: keep the step to compare it
-  const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
+  const DiracResult r =
+      dirac_reconstruct(m, mean_curvature_half_density(m), test::resolved_for_own_target(o));
   REQUIRE(r.steps.size() == 1);
   CHECK(r.steps[0].eigen_residual < 1e-10);
   CHECK(procrustes_error(r.vertices, vertex_matrix(m)) < 1e-9);
@@ -83,7 +85,7 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
   DiracOptions o;
   o.step_length = 1;
   o.target_area = face_areas(m).sum();
-  const DiracResult r = dirac_reconstruct(sphere, h, o);
+  const DiracResult r = dirac_reconstruct(sphere, h, test::resolved_for_own_target(o));
   REQUIRE(!r.steps.empty());
   CHECK(r.initial_relative_willmore > 0.4);
   CHECK(r.steps[0].relative_willmore < 0.03);  // one step, t = 1 (measured 0.016)
@@ -94,23 +96,44 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
   CHECK(face_areas(mesh_from_matrices(r.vertices, face_matrix(m))).sum() == Approx(o.target_area));
 }
 
-TEST_CASE("dirac: the default step is 0.25 unsmoothed and 0.5 after the averaging", "[recon]") {
+TEST_CASE("dirac: unset options are resolved in one place, and the flow takes no -1", "[recon]") {
   // Unsmoothed, ρ carries the face-to-face part of the error at full weight and a step of 0.5
-  // moved the metric too far: on the worst tooth directly from its disk map CD-L1 1.23 % at
-  // 0.5, 0.58 % at 0.25 (docs/notes.md).
+  // moved the metric too far on the worst tooth (docs/notes.md): 0.25 there, 0.5 after the
+  // averaging. A target from a tensor is compared after one round, one of the domain's own
+  // tessellation without.
   const Mesh m = ellipsoid();
-  for (const int k : {0, 1}) {
-    DiracOptions o;
-    o.steps = 1;
-    o.curvature_smoothing = k;
-    const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
-    CHECK(r.step_length == (k == 0 ? 0.25 : 0.5));
-    REQUIRE(!r.steps.empty());
-    CHECK(r.steps[0].step_length == r.step_length);
-  }
-  DiracOptions o;
-  o.step_length = -2;
-  CHECK_THROWS_AS(dirac_reconstruct(m, mean_curvature_half_density(m), o), InvalidInputError);
+  const Eigen::VectorXd h = mean_curvature_half_density(m);
+  DiracTarget own;
+  own.h = h;
+  own.own_tessellation = true;
+  DiracTarget tensor = own;
+  tensor.own_tessellation = false;
+  tensor.face_areas = face_areas(m);
+  const DiracOptions a = resolve_options({}, own), b = resolve_options({}, tensor);
+  CHECK(a.curvature_smoothing == 0);
+  CHECK(a.step_length == 0.25);
+  CHECK(a.target_area == 0);  // no target areas: the domain's area is kept
+  CHECK(b.curvature_smoothing == 1);
+  CHECK(b.step_length == 0.5);
+  CHECK(b.target_area == Approx(face_areas(m).sum()));
+  CHECK(b.target_face_areas.size() == static_cast<Eigen::Index>(m.n_faces()));
+  DiracOptions given;
+  given.curvature_smoothing = 1;
+  given.step_length = 0.3;
+  given.target_area = 2;
+  const DiracOptions c = resolve_options(given, tensor);
+  CHECK(c.curvature_smoothing == 1);
+  CHECK(c.step_length == 0.3);
+  CHECK(c.target_area == 2);
+  DiracOptions one_step = a;
+  one_step.steps = 1;
+  const DiracResult r = dirac_reconstruct(m, h, one_step);
+  CHECK(r.step_length == 0.25);
+  REQUIRE(!r.steps.empty());
+  CHECK(r.steps[0].step_length == r.step_length);
+  CHECK_THROWS_AS(dirac_reconstruct(m, h, DiracOptions{}), InvalidInputError);
+  one_step.step_length = -2;
+  CHECK_THROWS_AS(dirac_reconstruct(m, h, one_step), InvalidInputError);
 }
 
 TEST_CASE("dirac: bad input", "[recon]") {
@@ -121,7 +144,7 @@ TEST_CASE("dirac: bad input", "[recon]") {
   o.eigen_tolerance = 0;
   Eigen::VectorXd h = mean_curvature_half_density(m);
   h.head(40).array() += 3.0;  // far from the domain: one inverse iteration cannot converge
-  CHECK_THROWS_AS(dirac_reconstruct(m, h, o), SolverError);
+  CHECK_THROWS_AS(dirac_reconstruct(m, h, test::resolved_for_own_target(o)), SolverError);
 }
 
 TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains)", "[recon]") {
@@ -135,7 +158,7 @@ TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains
   o.target_area = face_areas(cap).sum();
   o.target_face_areas = face_areas(cap);
   const Eigen::VectorXd h = mean_curvature_half_density(cap);
-  const DiracResult r = dirac_reconstruct(domain, h, o);
+  const DiracResult r = dirac_reconstruct(domain, h, test::resolved_for_own_target(o));
   const double pinned = procrustes_error(r.vertices, vertex_matrix(cap));
   WARN("hemisphere " << cap.n_vertices() << " v: r.W/W " << r.final_relative_willmore
                      << ", Procrustes " << pinned);
@@ -144,7 +167,7 @@ TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains
   CHECK(pinned < 0.035);  // measured 0.026 (max vertex error, of the diagonal; 0.041 unpinned)
   // Without the area pin h alone leaves the disk's metric free: the cap comes out further off.
   o.density_weight = 0;
-  const DiracResult free = dirac_reconstruct(domain, h, o);
+  const DiracResult free = dirac_reconstruct(domain, h, test::resolved_for_own_target(o));
   const double unpinned = procrustes_error(free.vertices, vertex_matrix(cap));
   WARN("hemisphere without the area pin: r.W/W " << free.final_relative_willmore << ", Procrustes "
                                                  << unpinned);

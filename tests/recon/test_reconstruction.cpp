@@ -3,6 +3,7 @@
 #include "../helpers.h"
 #include "core/errors.h"
 #include "eval/metrics.h"
+#include "flow_options.h"
 #include "geometry/curvature.h"
 #include "geometry/quality.h"
 #include "mesh/primitives.h"
@@ -195,7 +196,8 @@ TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") 
   o.steps = 1;
   o.step_length = 1e-12;
   o.undo_worse_steps = false;
-  const DiracResult r = dirac_reconstruct(m, mean_curvature_half_density(m), o);
+  const DiracResult r =
+      dirac_reconstruct(m, mean_curvature_half_density(m), test::resolved_for_own_target(o));
   const ShapeMetrics e = evaluate_shapes(m, mesh_from_matrices(r.vertices, face_matrix(m)));
   CHECK(e.hausdorff < 1e-6);
 }
@@ -219,7 +221,7 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
       o.target_area = face_areas(surface).sum();
       o.steps = 5;  // both operators on the same budget of five steps, as measured
       o.step_length = 0.5;
-      const DiracResult r = dirac_reconstruct(domain, h, o);
+      const DiracResult r = dirac_reconstruct(domain, h, test::resolved_for_own_target(o));
       REQUIRE(r.vertices.allFinite());
       CHECK(r.final_relative_willmore < r.initial_relative_willmore);
       rw[k] = r.final_relative_willmore;
@@ -253,7 +255,7 @@ TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets ho
   const Eigen::VectorXd h = mean_curvature_half_density(surface);
   DiracOptions o;
   o.target_area = face_areas(surface).sum();
-  const DiracResult r = dirac_reconstruct(domain, h, o);
+  const DiracResult r = dirac_reconstruct(domain, h, test::resolved_for_own_target(o));
   CHECK(r.final_relative_willmore < 0.01);
   CHECK(r.compressed_face_share == 0);
   CHECK(r.min_domain_area_ratio > 0.01);
@@ -284,7 +286,8 @@ TEST_CASE("round trip (blobby, 5k): comparing smoothed h brings the result close
     o.curvature_smoothing = k;
     o.target_face_areas = cvt.target_area;
     o.target_area = cvt.target_area.sum();
-    const DiracResult r = dirac_reconstruct(cvt.mesh, cvt.target_h, o);
+    const DiracResult r =
+        dirac_reconstruct(cvt.mesh, cvt.target_h, test::resolved_for_own_target(o));
     REQUIRE(r.vertices.allFinite());
     AreaCalibrationOptions co;
     co.target_face_areas = cvt.target_area;
@@ -308,7 +311,8 @@ TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps ke
   const Mesh domain = mesh_from_matrices(p.uv, face_matrix(surface));
   DiracOptions o;
   o.target_area = face_areas(surface).sum();
-  const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface), o);
+  const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface),
+                                          test::resolved_for_own_target(o));
   int accepted = 0;
   for (const auto& s : r.steps) accepted += s.accepted ? 1 : 0;
   CHECK(accepted >= 5);  // every step of the flow's first five accepted
@@ -336,7 +340,8 @@ TEST_CASE("direct flow on a disk with compressed parts (lion-head): the shorter 
     o.step_length = k == 0 ? -1 : 0.5;
     o.target_area = face_areas(surface).sum();
     o.target_face_areas = face_areas(surface);
-    const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface), o);
+    const DiracResult r = dirac_reconstruct(domain, mean_curvature_half_density(surface),
+                                            test::resolved_for_own_target(o));
     REQUIRE(r.vertices.allFinite());
     const AreaCalibrationResult c =
         calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});

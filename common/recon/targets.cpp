@@ -1,5 +1,5 @@
-// The file side of dirac-reconstruct and area-calibrate: resolving the targets, the
-// manifest's figures.
+#include "recon/targets.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -7,8 +7,6 @@
 #include "core/errors.h"
 #include "geometry/curvature.h"
 #include "mesh/topology.h"
-#include "recon/area_calibration.h"
-#include "recon/dirac.h"
 
 namespace bonnet {
 
@@ -52,9 +50,14 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
   return t;
 }
 
-int curvature_smoothing_for(const DiracTarget& target, int requested) {
-  if (requested >= 0) return requested;
-  return target.own_tessellation ? 0 : 1;
+DiracOptions resolve_options(DiracOptions o, const DiracTarget& target) {
+  if (o.curvature_smoothing < 0) o.curvature_smoothing = target.own_tessellation ? 0 : 1;
+  // Unsmoothed, ρ carries the face-to-face part of the error at full weight, where SᵀS damps
+  // it; a step of 0.5 there moves the metric too far on disks and folds (docs/notes.md).
+  if (o.step_length == -1) o.step_length = o.curvature_smoothing == 0 ? 0.25 : 0.5;
+  if (o.target_area <= 0) o.target_area = target.face_areas.sum();  // 0 when empty
+  o.target_face_areas = target.face_areas;
+  return o;
 }
 
 Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string& input,
@@ -125,6 +128,17 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
            "(conformally compressed limbs), and their part of the final r.W/W"},
           {"surface_area", face_areas(out).sum()},
           {"steps", steps}};
+}
+
+nlohmann::json to_json(const AreaCalibrationResult& r, const AreaCalibrationOptions& options) {
+  return {{"mode", enum_name(options.mode)},
+          {"area_log_std_before", r.area_log_std_before},
+          {"area_log_std_after", r.area_log_std_after},
+          {"area_note", "std of log(A_i / A*_i), areas normalized to unit sum"},
+          {"eigenvalue", r.eigenvalue},
+          {"eigen_residual", r.eigen_residual},
+          {"inverse_iterations", r.inverse_iterations},
+          {"seconds", r.seconds}};
 }
 
 }  // namespace bonnet
