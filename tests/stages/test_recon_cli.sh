@@ -56,7 +56,11 @@ expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e-3 -o "$
 expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e4 -o "$T/bad.ply"
 : >"$T/empty.h5"
 expect_exit 3 "empty.h5" "$BIN/bonnet-cvt" "$T/empty.h5" -o "$T/bad.ply"
-expect_exit 4 "did not converge" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --max-inverse-iterations 1 -o "$T/bad.ply"
+# One inverse iteration per step cannot converge; ARPACK takes over and the flow goes on (a
+# solve that fails even so is exit 4: tests/recon/test_dirac.cpp, tests/cli/test_stage_app.cpp).
+"$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --max-inverse-iterations 1 -o "$T/short.ply" --quiet &&
+  python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["quality"]["steps"]; assert any(x["arpack_fallback"] for x in s), s' \
+    "$T/short.ply.manifest.json" && ok || bad "the ARPACK fallback"
 expect_exit 3 "no face field" "$BIN/bonnet-dirac-reconstruct" "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "faces" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --target-surface "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "operator" "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --operator edge -o "$T/bad.ply"
