@@ -37,7 +37,9 @@ echo $! >"$dir/munged.pid"
 for _ in $(seq 20); do [ -S "$dir/munge.sock" ] && break; sleep 0.2; done
 # Array tasks start only at the main scheduler's passes (a finished task's core waits for the
 # next one), so sched_interval is the shortest there is, 1 s: at 2 s, tasks of 0.2 s ran at
-# 2 s each per core.
+# 2 s each per core. MinJobAge keeps finished tasks' records for a day: aftercorr cannot be
+# satisfied by a record Slurm has purged (the default 300 s cancelled the chains of 286 of
+# 475 shapes in a 500-shape run, docs/results.md).
 cat >"$dir/slurm.conf" <<CONF
 ClusterName=bonnet$port
 SlurmctldHost=$host
@@ -62,6 +64,7 @@ SwitchType=switch/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 SchedulerParameters=sched_interval=1
+MinJobAge=86400
 ReturnToService=2
 MaxArraySize=1001
 NodeName=$host CPUs=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc) RealMemory=1000 State=UNKNOWN
