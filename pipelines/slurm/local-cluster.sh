@@ -37,9 +37,9 @@ echo $! >"$dir/munged.pid"
 for _ in $(seq 20); do [ -S "$dir/munge.sock" ] && break; sleep 0.2; done
 # Array tasks start only at the main scheduler's passes (a finished task's core waits for the
 # next one), so sched_interval is the shortest there is, 1 s: at 2 s, tasks of 0.2 s ran at
-# 2 s each per core. MinJobAge keeps finished tasks' records for a day: aftercorr cannot be
-# satisfied by a record Slurm has purged (the default 300 s cancelled the chains of 286 of
-# 475 shapes in a 500-shape run, docs/results.md).
+# 2 s each per core. MinJobAge keeps finished tasks' records for a day, a precaution: in a
+# 500-shape run aftercorr tasks were cancelled 5-7 min after their predecessors succeeded,
+# and purged records (default 300 s) are the suspect, not confirmed (docs/design.md#slurm).
 cat >"$dir/slurm.conf" <<CONF
 ClusterName=bonnet$port
 SlurmctldHost=$host
