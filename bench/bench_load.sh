@@ -68,9 +68,7 @@ if [[ " $RUNS " == *" slurm "* ]]; then
   t0=$(date +%s)
   bash "$ROOT/pipelines/slurm/submit.sh" "${vars[@]}" >"$OUT/submit.out" 2>&1 || bad "submit: $(tail -3 "$OUT/submit.out")"
   t1=$(date +%s)
-  # Until the queue is empty: a squeue that fails (the controller busy) is not an empty queue.
-  idle() { local q; q=$(squeue -h 2>/dev/null) && [ -z "$q" ]; }
-  until idle; do sleep 5; done
+  until slurm_queue_empty; do sleep 5; done
   t2=$(date +%s)
   tasks=$(ls "$OUT"/slurm/logs/slurm/*.out | wc -l)
   echo "slurm: submit $((t1 - t0)) s, jobs $((t2 - t1)) s ($tasks task logs), $(awk -v w=$((t2 - t0)) -v n="$N" 'BEGIN{printf "%.2f", w / n}') s per shape"
@@ -79,6 +77,6 @@ if [[ " $RUNS " == *" slurm "* ]]; then
   again=$(grep -o "[0-9]* shape(s) out of date" "$OUT/submit2.out")
   echo "slurm, resubmission: $again"
   [ "$again" = "$(wc -l <"$OUT/broken.txt") shape(s) out of date" ] && ok || bad "resubmission: $(head -2 "$OUT/submit2.out")"
-  until idle; do sleep 5; done
+  until slurm_queue_empty; do sleep 5; done
 fi
 report

@@ -27,7 +27,7 @@ vars=(DATASET="$T/raw" WORK="$T/work" PARAMS="$T/params" BIN="$BIN")
 
 wait_idle() {  # until the queue is empty (at most $1 seconds)
   for _ in $(seq "$1"); do
-    q=$(squeue -h 2>/dev/null) && [ -z "$q" ] && return 0  # a failing squeue is not idle
+    slurm_queue_empty && return 0
     sleep 1
   done
   return 1

@@ -37,3 +37,9 @@ for m in found:
         assert hashlib.sha256(open(o["path"], "rb").read()).hexdigest() == o["sha256"], (m, o["path"])
 PY
 }
+
+# True when the Slurm queue is empty; a squeue that fails (the controller busy) is not empty.
+slurm_queue_empty() {
+  local q
+  q=$(squeue -h 2>/dev/null) && [ -z "$q" ]
+}
