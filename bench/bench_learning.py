@@ -15,6 +15,10 @@ Variants (--variants, comma-separated):
   curvature-rotate   the same with --augment rotate (a random SO(3) rotation per drawn item)
   curvature-register every shape's free rotation registered to the first shape (align
                      --reference), then rasterized again
+  curvature-moments  every shape's free rotation fixed by its own area moments (align
+                     --rotation moments), then rasterized again
+  ...-flips          any variant with --augment flips (the half turns the moment frame
+                     cannot tell apart)
   curvature-pooled   --invariant 192 --augment rotate: 192 of the 200 latent dimensions from
                      features pooled over the faces (a rotation only permutes them), scored
                      on those 192
@@ -119,12 +123,13 @@ def fidelity_summary(names, evals):
 def noise_floor(a, b, work, pipe, test, channels, sampling):
     """The pipeline's noise floor: the first --noise held-out shapes of each class sampled again
     and taken to a tensor as the DAG takes them (canonical alignment; "curvature-register":
-    registered to the shape's own registered map, so only the sampling differs). sampling
+    registered to the shape's own registered map, so only the sampling differs;
+    "curvature-moments": its own moment frame). sampling
     "remesh": the same input remeshed with one more remeshing iteration (the remesher has no
     randomness; this moves every vertex by a fraction of an edge); "finer": the same surfaces
     generated one icosphere level finer, then remeshed alike (also a finer input surface).
     Returns the stack's path."""
-    kind = "register" if channels == "curvature-register" else "canonical"
+    kind = {"curvature-register": "register", "curvature-moments": "moments"}.get(channels, "canonical")
     source = os.path.join(work, "meshes")
     if sampling == "finer":
         source = os.path.join(work, "meshes-finer")
@@ -152,7 +157,8 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
                 params("remesh") + more)
             run([b + "/bonnet-conformal-map", p("remesh", "ply"), "-o", p("map", "ply"), "--quiet"] +
                 params("conformal-map"))
-            ref = ["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else []
+            ref = (["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else
+                   ["--rotation", "moments"] if kind == "moments" else [])
             run([b + "/bonnet-align", p("map", "ply"), "--surface", p("remesh", "ply"), "-o", p("align", "ply"),
                  "--quiet"] + params("align") + ref)
         run([b + "/bonnet-rasterize-to-icosphere", p("remesh", "ply"), p("align", "ply"), "-o", p(raster_name, "h5"),
@@ -257,20 +263,27 @@ def main():
     raster = {"curvature": os.path.join(pipe, "rasterize-to-icosphere"),
               "coords": os.path.join(pipe, "rasterize-to-icosphere-coords")}
     rb = a.rebuild_bin or b
-    if "curvature-register" in variants:
-        # Every shape's free rotation registered to the first training shape's aligned map.
-        reg = os.path.join(work, "registered")
-        os.makedirs(reg, exist_ok=True)
-        ref = os.path.join(pipe, "align", train[0] + ".ply")
-        todo = [n for n in names if not os.path.exists(os.path.join(reg, n + ".h5"))]
-        log("registering %d shapes to %s" % (len(todo), train[0]))
+    def realign(kind, key, flags, what):
+        """Every shape aligned again with `flags` and rasterized into WORK/kind: raster[key]."""
+        d = os.path.join(work, kind)
+        os.makedirs(d, exist_ok=True)
+        todo = [n for n in names if not os.path.exists(os.path.join(d, n + ".h5"))]
+        log("%s: %d shapes" % (what, len(todo)))
         script = ("set -e; n=$1; %s/bonnet-align %s/conformal-map/$n.ply --surface %s/remesh/$n.ply "
-                  "--reference %s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
-                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (rb, pipe, pipe, ref, reg, rb, pipe, reg, reg, a.patch)
+                  "%s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
+                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (rb, pipe, pipe, flags, d, rb, pipe, d, d, a.patch)
         if todo:
             subprocess.run(["xargs", "-P", str(os.cpu_count() or 2), "-n", "1", "bash", "-c", script, "_"],
                            input="\n".join(todo), text=True, check=True)
-        raster["curvature-register"] = reg
+        raster[key] = d
+
+    if any("register" in v for v in variants):
+        # Every shape's free rotation registered to the first training shape's aligned map.
+        realign("registered", "curvature-register", "--reference " + os.path.join(pipe, "align", train[0] + ".ply"),
+                "registering to " + train[0])
+    if any("moments" in v for v in variants):
+        # The free rotation fixed by each shape's own area moments (align --rotation moments).
+        realign("moments", "curvature-moments", "--rotation moments", "moment frames")
 
     def stack(channels, which, items):
         path = os.path.join(out, "%s-%s.h5" % (channels, which))
@@ -282,12 +295,15 @@ def main():
     # Train the variants, --jobs at a time, one thread each.
     procs, results = [], {}
     for v in variants:
-        channels = "coords" if v == "coords" else ("curvature-register" if v == "curvature-register" else "curvature")
+        channels = ("coords" if v == "coords" else "curvature-register" if "register" in v
+                    else "curvature-moments" if "moments" in v else "curvature")
         model = os.path.join(out, v)
         cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
                "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()
         if v in ("curvature-rotate", "curvature-pooled"):
             cmd += ["--augment", "rotate"]
+        if "-flips" in v:
+            cmd += ["--augment", "flips"]
         if v.startswith("curvature-pooled"):
             cmd += ["--invariant", str(a.invariant)]
         if "-beta" in v:  # e.g. curvature-pooled-norotate-beta10: β = 10, warmed up over 10 epochs

@@ -214,18 +214,31 @@ void channel_statistics(const Items& items, const std::vector<int64_t>& idx, Vae
   for (double v : m2) config.channel_std.push_back(std::max(std::sqrt(v / count), 1e-8));
 }
 
-// Turns each item of a normalized batch [B, ...item] by its own random rotation of the domain.
-// The rotations are drawn in order from `gen`; their resamplings are built in parallel.
-torch::Tensor rotate_batch(const VaeConfig& config, const torch::Tensor& x, std::mt19937_64& gen) {
+// Turns each item of a normalized batch [B, ...item] by its own random rotation of the domain
+// (with `flips_only`, a random one of Augment::kFlips's turns). The rotations are drawn in
+// order from `gen`; their resamplings are built in parallel.
+torch::Tensor rotate_batch(const VaeConfig& config, const torch::Tensor& x, std::mt19937_64& gen,
+                           bool flips_only) {
   const bool sphere = config.domain == "sphere";
   const int64_t B = x.size(0), C = static_cast<int64_t>(config.channels.size());
   std::vector<Eigen::Matrix3d> R(static_cast<size_t>(B));
   std::vector<double> angle(static_cast<size_t>(B));
   for (int64_t b = 0; b < B; ++b) {
-    if (sphere)
+    if (sphere && !flips_only) {
       R[static_cast<size_t>(b)] = random_rotation(gen);
-    else
-      angle[static_cast<size_t>(b)] = 2 * M_PI * uniform01(gen);
+      continue;
+    }
+    const double u = uniform01(gen);
+    if (sphere) {
+      // Identity or a half turn about x, y or z: diag(±1, ±1, ±1) with determinant +1.
+      const int k = std::min(3, static_cast<int>(4 * u));
+      Eigen::Vector3d d = -Eigen::Vector3d::Ones();
+      if (k < 3) d[k] = 1;
+      R[static_cast<size_t>(b)] =
+          k == 3 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(d.asDiagonal());
+    } else {
+      angle[static_cast<size_t>(b)] = flips_only ? (u < 0.5 ? 0 : M_PI) : 2 * M_PI * u;
+    }
   }
   std::vector<GridResampling> maps(static_cast<size_t>(B));
   at::parallel_for(0, B, 1, [&](int64_t lo, int64_t hi) {
@@ -441,7 +454,8 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
       const size_t lo = static_cast<size_t>(b * n_train / n_batches),
                    hi = static_cast<size_t>((b + 1) * n_train / n_batches);
       torch::Tensor x = batch_of(perm, lo, hi);
-      if (o.augment == Augment::kRotate) x = rotate_batch(config, x, order_rng);
+      if (o.augment != Augment::kNone)
+        x = rotate_batch(config, x, order_rng, o.augment == Augment::kFlips);
       auto [mu, logvar] = net->encode(x);
       const torch::Tensor eps = torch::randn(mu.sizes(), noise, torch::kFloat32);
       const torch::Tensor x_hat = net->decode(mu + torch::exp(0.5 * logvar) * eps);

@@ -142,6 +142,49 @@ CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D,
       });
 }
 
+MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
+                         const Eigen::VectorXd& face_weights, bool sphere) {
+  const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
+  Eigen::MatrixXd C = face_centres(mesh, X, sphere);
+  if (!sphere) C.col(2).setZero();
+  const Eigen::Matrix3d M = C.transpose() * m.asDiagonal() * C;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);  // ascending
+  MomentFrame r;
+  int axes = sphere ? 3 : 2;  // the disk's third axis is z, its eigenvalue 0
+  for (int k = 0, col = 2; k < 3; ++k, --col) {
+    r.eigenvalues[k] = eig.eigenvalues()[col];
+    r.R.row(k) = eig.eigenvectors().col(col).transpose();
+  }
+  if (!sphere) {
+    // In the plane the two in-plane eigenvectors are the largest; z comes last with 0.
+    Eigen::Vector3d e1 = r.R.row(0).transpose();
+    e1.z() = 0;
+    e1.normalize();
+    r.R.row(0) = e1.transpose();
+    r.R.row(1) = Eigen::Vector3d(-e1.y(), e1.x(), 0).transpose();
+    r.R.row(2) = Eigen::Vector3d::UnitZ().transpose();
+    r.eigenvalues[2] = 0;
+  }
+  for (int k = 0; k < axes; ++k) {
+    const Eigen::VectorXd t = C * r.R.row(k).transpose();
+    r.third_moments[k] = m.dot(t.array().cube().matrix());
+    if (r.third_moments[k] < 0) {
+      r.R.row(k) *= -1;
+      r.third_moments[k] *= -1;
+    }
+  }
+  if (r.R.determinant() < 0) {
+    // A rotation, not a reflection: give up the sign that is least determined.
+    int k = 0;
+    for (int j = 1; j < axes; ++j)
+      if (r.third_moments[j] < r.third_moments[k]) k = j;
+    if (!sphere) k = 1;  // the disk keeps z, so only its second axis can turn
+    r.R.row(k) *= -1;
+    r.third_moments[k] *= -1;
+  }
+  return r;
+}
+
 std::array<Eigen::Vector3d, 3> sphere_landmark_targets() {
   const double s = std::sqrt(3.0) / 2;
   return {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-0.5, s, 0), Eigen::Vector3d(-0.5, -s, 0)};

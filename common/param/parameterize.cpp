@@ -225,6 +225,20 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
                         {"initial_mu", initial_mu},
                         {"final_mu", c.final_mu},
                         {"untangled_vertices", untangled}};
+    if (o.rotation != "free" && o.rotation != "moments")
+      throw InvalidInputError("unknown --rotation '" + o.rotation + "' (free or moments)");
+    rep["rotation"] = o.reference.empty() ? o.rotation : "registered";
+    if (o.rotation == "moments") {
+      if (!o.reference.empty())
+        throw InvalidInputError(
+            "--rotation moments and --reference both fix the rotation; give one");
+      const MomentFrame m = moment_frame(surface, r.uv, w, domain == Domain::kSphere);
+      r.uv = (r.uv * m.R.transpose()).eval();
+      if (domain == Domain::kSphere) r.uv.rowwise().normalize();
+      auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v[0], v[1], v[2]}; };
+      rep["moment_frame"] = {{"eigenvalues", list(m.eigenvalues)},
+                             {"third_moments", list(m.third_moments)}};
+    }
     if (!o.reference.empty()) {
       MeshFields fields;
       const Mesh ref = read_mesh(o.reference, &fields);

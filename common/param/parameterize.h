@@ -71,6 +71,7 @@ struct AlignOptions {
   std::string mode = "canonical";
   std::string landmarks;
   std::string reference;
+  std::string rotation = "free";
   CenteringOptions centering;
 };
 
@@ -81,6 +82,9 @@ void for_each_option(AlignOptions& o, F&& f) {
   f("landmarks", o.landmarks, "landmarks: JSON file (schemas/landmarks.schema.json)");
   f("reference", o.reference,
     "canonical: aligned reference PLY (face field h) to register the rotation to");
+  f("rotation", o.rotation,
+    "canonical: free (left as the map has it) | moments (the principal axes of the surface's "
+    "area on the domain, signed by its third moments)");
   f("tolerance", o.centering.tolerance, "canonical: stop centering when |mu| is below this");
 }
 

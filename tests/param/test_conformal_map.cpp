@@ -200,6 +200,48 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
   CHECK(err <= 1e-3);
 }
 
+TEST_CASE("moment frame: the aligned map no longer depends on the pose or the map's rotation",
+          "[param][real]") {
+  AlignOptions moments;
+  moments.rotation = "moments";
+  auto align = [&](const Mesh& surface, const Eigen::MatrixXd& uv, Domain domain) {
+    return align_parameterization(mesh_from_matrices(uv, face_matrix(surface)), surface, domain,
+                                  moments);
+  };
+  for (const std::string name : {"hand", "nefertiti"}) {
+    const Mesh& m = test::remeshed(name, 2000);
+    const Parameterization p = parameterize(m, {}, name);
+    const bool sphere = p.domain == Domain::kSphere;
+    const AlignResult a = align(m, p.uv, p.domain);
+    // The map turned by an arbitrary rotation of its domain (about z for the disk).
+    const Eigen::Matrix3d R0 =
+        sphere ? test::random_rotation(5)
+               : Eigen::AngleAxisd(2.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const AlignResult b = align(m, p.uv * R0.transpose(), p.domain);
+    CHECK((a.uv - b.uv).rowwise().norm().maxCoeff() <= 1e-6);
+    // The surface moved rigidly and scaled, mapped again from scratch.
+    const Mesh moved =
+        test::transformed(m, test::random_rotation(11), Eigen::Vector3d(3, -1, 2), 7.5);
+    const Parameterization q = parameterize(moved, {}, name);
+    const AlignResult c = align(moved, q.uv, q.domain);
+    CHECK((a.uv - c.uv).rowwise().norm().maxCoeff() <= 1e-3);
+    // The frame is well determined here: distinct eigenvalues, third moments away from 0.
+    const auto& f = a.report["moment_frame"];
+    const double l0 = f["eigenvalues"][0], l1 = f["eigenvalues"][1], t0 = f["third_moments"][0];
+    INFO(name << ": eigenvalues " << f["eigenvalues"].dump() << ", third moments "
+              << f["third_moments"].dump());
+    CHECK(l0 - l1 > 0.01);
+    CHECK(t0 > 1e-3);
+  }
+  AlignOptions both = moments;
+  both.reference = "ref.ply";
+  const Mesh s = icosphere(2);
+  CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, both), InvalidInputError);
+  AlignOptions unknown;
+  unknown.rotation = "pca";
+  CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, unknown), InvalidInputError);
+}
+
 TEST_CASE("rotation registration recovers a known rotation of the map", "[param][real]") {
   const Mesh& m = test::remeshed("blobby", 2000);
   const Eigen::MatrixXd S = test::aligned_parameterization(m, "blobby");

@@ -76,6 +76,7 @@ expect_exit 3 "other options" train -o "$T/cos" --epochs 4 --resume
 train -o "$T/stream" --epochs 2 --memory-budget 0 && ok || bad "train streamed"
 train -o "$T/aug" --epochs 2 --augment rotate --kl-warmup 1 --free-bits 0.5 --weight-decay 1e-4 &&
   ok || bad "train augmented"
+train -o "$T/flips" --epochs 1 --augment flips && ok || bad "train with half-turn augmentation"
 python3 - "$T" <<'PY' && ok || bad "streamed / augmented / stratified training"
 import json, sys
 t = sys.argv[1]
