@@ -13,9 +13,16 @@
 //               −D·exp(−(n/w)²) + a·n: narrow valleys of depth D = --cortex-depth along the
 //               zero lines of n (width w = --cortex-width in units of n's std), walls nearly
 //               touching, between rounded gyral crowns (a = 0.03)
-// Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape. Deterministic given
-// the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not conformal and
-// is never used: the meshes go through the whole pipeline like any other input.
+// Noise: c_lm ~ N(0, (0.12/l)²) for 2 <= l <= 4, independent per shape.
+// A second generator, never used to tune the learning (docs/results.md keeps its figures
+// apart): superellipsoids |x/a|ⁿ + |y/b|ⁿ + |z/c|ⁿ = 1 under Barr's deformations, with a, b, c
+// scaled by exp(N(0, 0.1²)) each, n + N(0, 0.3²) and each deformation by exp(N(0, 0.2²)):
+//   capsule  a = b = 0.55, c = 1.4, n = 2.5    box      a = b = c = 1, n = 6 (a rounded cube)
+//   pear     a = b = 0.8, c = 1.2, n = 2, tapered x, y ×(1 + 0.45 z)
+//   banana   a = b = 0.45, c = 1.4, n = 2, bent x += 0.45 z²
+//   twisted  a = 1, b = 0.45, c = 1.2, n = 4, twisted about z by 1.3 z radians
+// Deterministic given the seed. Writes OUT_DIR/<class>_<k>.off. The radial parameterization is not
+// conformal and is never used: the meshes go through the whole pipeline like any other input.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -76,7 +83,50 @@ std::vector<Coefficient> class_mean(const std::string& name) {
     return c;
   }
   throw std::invalid_argument("unknown class '" + name +
-                              "' (elongated, flattened, four-lobed, folded, sulcal, cortex)");
+                              "' (elongated, flattened, four-lobed, folded, sulcal, cortex; "
+                              "capsule, box, pear, banana, twisted)");
+}
+
+// The second generator's classes: a superellipsoid and Barr's deformations (each a bijection
+// of space, so the surface stays embedded).
+struct Superquadric {
+  double a, b, c, n, taper = 0, bend = 0, twist = 0;
+};
+
+bool is_superquadric(const std::string& name) {
+  return name == "capsule" || name == "box" || name == "pear" || name == "banana" ||
+         name == "twisted";
+}
+
+Superquadric superquadric(const std::string& name, std::mt19937_64& gen) {
+  Superquadric q{1, 1, 1, 2};
+  if (name == "capsule") q = {0.55, 0.55, 1.4, 2.5};
+  if (name == "box") q = {1, 1, 1, 6};
+  if (name == "pear") q = {0.8, 0.8, 1.2, 2, 0.45};
+  if (name == "banana") q = {0.45, 0.45, 1.4, 2, 0, 0.45};
+  if (name == "twisted") q = {1, 0.45, 1.2, 4, 0, 0, 1.3};
+  std::normal_distribution<double> n01;
+  q.a *= std::exp(0.1 * n01(gen));
+  q.b *= std::exp(0.1 * n01(gen));
+  q.c *= std::exp(0.1 * n01(gen));
+  q.n = std::max(2.0, q.n + 0.3 * n01(gen));
+  q.taper *= std::exp(0.2 * n01(gen));
+  q.bend *= std::exp(0.2 * n01(gen));
+  q.twist *= std::exp(0.2 * n01(gen));
+  return q;
+}
+
+// The point of the deformed superellipsoid in the direction u of the undeformed one.
+Eigen::Vector3d superquadric_point(const Superquadric& q, const Eigen::Vector3d& u) {
+  const double s = std::pow(std::abs(u.x() / q.a), q.n) + std::pow(std::abs(u.y() / q.b), q.n) +
+                   std::pow(std::abs(u.z() / q.c), q.n);
+  Eigen::Vector3d p = std::pow(s, -1 / q.n) * u;
+  const double z = p.z(), t = 1 + q.taper * z / q.c, angle = q.twist * z;
+  p.x() *= t;
+  p.y() *= t;
+  p.head<2>() = Eigen::Rotation2Dd(angle) * p.head<2>().eval();
+  p.x() += q.bend * z * z;
+  return p;
 }
 
 }  // namespace
@@ -124,11 +174,13 @@ int main(int argc, char** argv) {
     std::stringstream ss(classes);
     int class_index = 0;
     for (std::string name; std::getline(ss, name, ','); ++class_index) {
-      const std::vector<Coefficient> mean = class_mean(name);
+      const bool barr = is_superquadric(name);
+      const std::vector<Coefficient> mean = barr ? std::vector<Coefficient>{} : class_mean(name);
       for (int k = 0; k < per_class; ++k) {
         std::mt19937_64 gen(seed * 1000003 + static_cast<uint64_t>(class_index) * 1009 + k);
         std::vector<Coefficient> c = mean;
-        for (int l = 2; l <= 4; ++l) {
+        const Superquadric quadric = barr ? superquadric(name, gen) : Superquadric{1, 1, 1, 2};
+        for (int l = 2; l <= 4 && !barr; ++l) {
           std::normal_distribution<double> n(0, 0.12 / l);
           for (int m = -l; m <= l; ++m) c.push_back({l, m, n(gen)});
         }
@@ -172,7 +224,8 @@ int main(int argc, char** argv) {
             for (const auto& t : folds) n += t.c * real_sh(t.l, t.m, u);
             s += 0.03 * n - cortex_depth * std::exp(-(n / cortex_width) * (n / cortex_width));
           }
-          const Eigen::Vector3d p = scale * (R * (std::exp(s) * u)) + t;
+          const Eigen::Vector3d x = barr ? superquadric_point(quadric, u) : std::exp(s) * u;
+          const Eigen::Vector3d p = scale * (R * x) + t;
           f << p.x() << " " << p.y() << " " << p.z() << "\n";
         }
         for (Eigen::Index i = 0; i < F.rows(); ++i)

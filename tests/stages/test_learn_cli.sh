@@ -29,6 +29,30 @@ for i, j in ((0, 300), (5, 641), (100, 200)):
     assert abs(d(b, i, j) / d(a, i, j) - s) < 1e-6 * s, (i, j)
 assert max(abs(x - y) for p, q in zip(a, b) for x, y in zip(p, q)) > 1e-3, "not moved"
 PY
+# The second generator's classes (superellipsoids under Barr's deformations) have the shapes
+# their names promise, and each goes through remesh and the conformal map.
+"$BIN/bonnet-generate-family" -o "$T/barr" --per-class 1 --level 3 --seed 2 \
+  --classes capsule,box,pear,banana,twisted 2>/dev/null && python3 - "$T/barr" <<'PY' && ok || bad "superquadric classes"
+import sys
+def verts(name):
+    L = open("%s/%s_000.off" % (sys.argv[1], name)).read().split("\n")
+    return [tuple(map(float, l.split())) for l in L[2:2 + int(L[1].split()[0])]]
+ext = lambda P, k: max(p[k] for p in P) - min(p[k] for p in P)
+cap, box, pear, ban = verts("capsule"), verts("box"), verts("pear"), verts("banana")
+assert 2.0 < ext(cap, 2) / ext(cap, 0) < 3.5, "capsule is not elongated"
+r = sorted(sum(x * x for x in p) ** 0.5 for p in box)
+assert r[-1] / r[0] > 1.3, "box has no corners"  # a round sphere gives 1
+top = [p for p in pear if p[2] > 0.8 * max(q[2] for q in pear)]
+bottom = [p for p in pear if p[2] < 0.8 * min(q[2] for q in pear)]
+assert ext(top, 0) > 1.3 * ext(bottom, 0), "pear is not tapered"
+ends = [p[0] for p in ban if abs(p[2]) > 0.8 * max(abs(q[2]) for q in ban)]
+mid = [p[0] for p in ban if abs(p[2]) < 0.1]
+assert min(ends) > max(mid) - 0.3 and sum(ends) / len(ends) > sum(mid) / len(mid) + 0.4, "banana is not bent"
+PY
+for n in capsule box pear banana twisted; do
+  "$BIN/bonnet-remesh" "$T/barr/${n}_000.off" -o "$T/barr/$n.ply" --target-vertices 600 --quiet &&
+    "$BIN/bonnet-conformal-map" "$T/barr/$n.ply" -o "$T/barr/$n.c.ply" --quiet && ok || bad "map $n"
+done
 for m in "$T"/raw/*.off; do
   n=$(basename "$m" .off)
   "$BIN/bonnet-remesh" "$m" -o "$T/$n.ply" --target-vertices 600 --quiet &&
