@@ -17,6 +17,7 @@ Variants (--variants, comma-separated):
                      --reference), then rasterized again
   curvature-moments  every shape's free rotation fixed by its own area moments (align
                      --rotation moments), then rasterized again
+  curvature-willmore the same with the moments of its Willmore energy (--rotation willmore)
   ...-flips          any variant with --augment flips (the half turns the moment frame
                      cannot tell apart)
   curvature-pooled   --invariant 192 --augment rotate: 192 of the 200 latent dimensions from
@@ -129,7 +130,8 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
     randomness; this moves every vertex by a fraction of an edge); "finer": the same surfaces
     generated one icosphere level finer, then remeshed alike (also a finer input surface).
     Returns the stack's path."""
-    kind = {"curvature-register": "register", "curvature-moments": "moments"}.get(channels, "canonical")
+    kind = {"curvature-register": "register", "curvature-moments": "moments",
+            "curvature-willmore": "willmore"}.get(channels, "canonical")
     source = os.path.join(work, "meshes")
     if sampling == "finer":
         source = os.path.join(work, "meshes-finer")
@@ -158,7 +160,7 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
             run([b + "/bonnet-conformal-map", p("remesh", "ply"), "-o", p("map", "ply"), "--quiet"] +
                 params("conformal-map"))
             ref = (["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else
-                   ["--rotation", "moments"] if kind == "moments" else [])
+                   ["--rotation", kind] if kind in ("moments", "willmore") else [])
             run([b + "/bonnet-align", p("map", "ply"), "--surface", p("remesh", "ply"), "-o", p("align", "ply"),
                  "--quiet"] + params("align") + ref)
         run([b + "/bonnet-rasterize-to-icosphere", p("remesh", "ply"), p("align", "ply"), "-o", p(raster_name, "h5"),
@@ -284,6 +286,8 @@ def main():
     if any("moments" in v for v in variants):
         # The free rotation fixed by each shape's own area moments (align --rotation moments).
         realign("moments", "curvature-moments", "--rotation moments", "moment frames")
+    if any("willmore" in v for v in variants):
+        realign("willmore", "curvature-willmore", "--rotation willmore", "Willmore moment frames")
 
     def stack(channels, which, items):
         path = os.path.join(out, "%s-%s.h5" % (channels, which))
@@ -296,7 +300,8 @@ def main():
     procs, results = [], {}
     for v in variants:
         channels = ("coords" if v == "coords" else "curvature-register" if "register" in v
-                    else "curvature-moments" if "moments" in v else "curvature")
+                    else "curvature-moments" if "moments" in v else "curvature-willmore" if "willmore" in v
+                    else "curvature")
         model = os.path.join(out, v)
         cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
                "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()

@@ -36,14 +36,15 @@ CenteringReport center_disk(const Mesh& connectivity, Eigen::MatrixXd& D,
                             const Eigen::VectorXd& face_weights,
                             const CenteringOptions& options = {});
 
-/// The rotation canonical centering leaves free, fixed by the principal axes of the measure it
-/// centred (docs/design.md#alignment): M = Σ m_T ĉ_T ĉ_Tᵀ over the normalized face centres ĉ_T
-/// (on the sphere; in the plane for the disk, z = 0) with m_T the normalized face weights (the
-/// surface's face areas). `R`'s rows are M's eigenvectors by descending eigenvalue, each signed
-/// so that the third moment Σ m_T (ĉ_T·e)³ is ≥ 0; where that would make det R = −1, the axis
-/// with the smallest |third moment| is flipped instead. X -> X·Rᵀ puts the axes on x, y, z.
-/// The frame is a function of the surface (up to the centering's tolerance) wherever the
-/// eigenvalues are distinct and the third moments non-zero; `eigenvalues` and
+/// The rotation canonical centering leaves free, fixed by the principal axes of a measure on
+/// the domain (docs/design.md#alignment): M = Σ m_T ĉ_T ĉ_Tᵀ over the normalized face centres
+/// ĉ_T (on the sphere; in the plane for the disk, z = 0) with m_T the normalized face weights:
+/// the surface's face areas (the measure the centering balanced) or another per-face measure
+/// such as h² (the Willmore energy). `R`'s rows are M's eigenvectors by descending eigenvalue,
+/// each signed so that the third moment Σ m_T (ĉ_T·e)³ is ≥ 0; where that would make
+/// det R = −1, the axis with the smallest third moment is flipped instead. X -> X·Rᵀ puts the
+/// axes on x, y, z. The frame is a function of the surface (up to the centering's tolerance)
+/// wherever the eigenvalues are distinct and the third moments non-zero; `eigenvalues` and
 /// `third_moments` (per axis, after signing) say how well it is determined. A disk gets a
 /// rotation about z only (its two in-plane axes; the third is z).
 struct MomentFrame {

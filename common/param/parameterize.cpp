@@ -225,14 +225,18 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
                         {"initial_mu", initial_mu},
                         {"final_mu", c.final_mu},
                         {"untangled_vertices", untangled}};
-    if (o.rotation != "free" && o.rotation != "moments")
-      throw InvalidInputError("unknown --rotation '" + o.rotation + "' (free or moments)");
+    if (o.rotation != "free" && o.rotation != "moments" && o.rotation != "willmore")
+      throw InvalidInputError("unknown --rotation '" + o.rotation +
+                              "' (free, moments or willmore)");
     rep["rotation"] = o.reference.empty() ? o.rotation : "registered";
-    if (o.rotation == "moments") {
+    if (o.rotation != "free") {
       if (!o.reference.empty())
-        throw InvalidInputError(
-            "--rotation moments and --reference both fix the rotation; give one");
-      const MomentFrame m = moment_frame(surface, r.uv, w, domain == Domain::kSphere);
+        throw InvalidInputError("--rotation " + o.rotation +
+                                " and --reference both fix the rotation; give one");
+      // h² = H²·A per face: the surface's Willmore energy carried to the domain.
+      const Eigen::VectorXd weights =
+          o.rotation == "willmore" ? Eigen::VectorXd(r.h.array().square()) : w;
+      const MomentFrame m = moment_frame(surface, r.uv, weights, domain == Domain::kSphere);
       r.uv = (r.uv * m.R.transpose()).eval();
       if (domain == Domain::kSphere) r.uv.rowwise().normalize();
       auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v[0], v[1], v[2]}; };

@@ -84,7 +84,8 @@ void for_each_option(AlignOptions& o, F&& f) {
     "canonical: aligned reference PLY (face field h) to register the rotation to");
   f("rotation", o.rotation,
     "canonical: free (left as the map has it) | moments (the principal axes of the surface's "
-    "area on the domain, signed by its third moments)");
+    "area on the domain, signed by its third moments) | willmore (the same for its Willmore "
+    "energy H²dA)");
   f("tolerance", o.centering.tolerance, "canonical: stop centering when |mu| is below this");
 }
 

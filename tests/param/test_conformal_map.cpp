@@ -203,12 +203,13 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
 TEST_CASE("moment frame: the aligned map no longer depends on the pose or the map's rotation",
           "[param][real]") {
   AlignOptions moments;
-  moments.rotation = "moments";
-  auto align = [&](const Mesh& surface, const Eigen::MatrixXd& uv, Domain domain) {
-    return align_parameterization(mesh_from_matrices(uv, face_matrix(surface)), surface, domain,
-                                  moments);
-  };
-  for (const std::string name : {"hand", "nefertiti"}) {
+  for (const auto& [name, rotation] : std::vector<std::pair<std::string, std::string>>{
+           {"hand", "moments"}, {"nefertiti", "moments"}, {"hand", "willmore"}}) {
+    moments.rotation = rotation;
+    auto align = [&](const Mesh& surface, const Eigen::MatrixXd& uv, Domain domain) {
+      return align_parameterization(mesh_from_matrices(uv, face_matrix(surface)), surface, domain,
+                                    moments);
+    };
     const Mesh& m = test::remeshed(name, 2000);
     const Parameterization p = parameterize(m, {}, name);
     const bool sphere = p.domain == Domain::kSphere;
@@ -228,8 +229,8 @@ TEST_CASE("moment frame: the aligned map no longer depends on the pose or the ma
     // The frame is well determined here: distinct eigenvalues, third moments away from 0.
     const auto& f = a.report["moment_frame"];
     const double l0 = f["eigenvalues"][0], l1 = f["eigenvalues"][1], t0 = f["third_moments"][0];
-    INFO(name << ": eigenvalues " << f["eigenvalues"].dump() << ", third moments "
-              << f["third_moments"].dump());
+    INFO(name << ", " << rotation << ": eigenvalues " << f["eigenvalues"].dump()
+              << ", third moments " << f["third_moments"].dump());
     CHECK(l0 - l1 > 0.01);
     CHECK(t0 > 1e-3);
   }
