@@ -9,8 +9,9 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 # The generative half on a generated family (examples/datasets/family.args): train the
-# curvature VAE and the coordinate VAE, sample, interpolate and cluster, rebuild as meshes.
-make -f Makefile.pipeline -j"$(nproc)" WORK=work/family DATASET=generated \
+# curvature VAE and the coordinate VAE, sample, interpolate and cluster, rebuild as meshes;
+# every map's free rotation fixed by its Willmore moment frame (docs/stages/align.md).
+make -f Makefile.pipeline -j"$(nproc)" WORK=work/family DATASET=generated ALIGN_ROTATION=willmore \
   generate latent-interpolation clustering "$@"
 # The bundled shapes, with the applications that need no model; the report shows the
 # family's applications too.

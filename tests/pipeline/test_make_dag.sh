@@ -69,6 +69,12 @@ echo '{"domain": "auto", "method": "flash", "correction_passes": 3}' >"$T/params
 got=$(run | stages_run)
 [ "$got" = "[align] hand [conformal-map] hand [conformal-map] mushroom " ] && ok \
   || bad "conformal-map params change reran: '$got'"
+# ALIGN_ROTATION realigns every shape, and so does taking it away.
+got=$(run ALIGN_ROTATION=willmore | stages_run)
+[ "$got" = "[align] hand [align] mushroom " ] && ok || bad "ALIGN_ROTATION=willmore reran: '$got'"
+grep -q '"rotation": "willmore"' "$T/work/align/hand.ply.manifest.json" && ok || bad "not aligned by the Willmore frame"
+got=$(run | stages_run)
+[ "$got" = "[align] hand [align] mushroom " ] && ok || bad "ALIGN_ROTATION dropped reran: '$got'"
 echo '{"mode": "none"}' >"$T/params/align.json"
 got=$(run | stages_run)
 [ "$got" = "[align] hand [align] mushroom " ] && ok || bad "align params change reran: '$got'"
