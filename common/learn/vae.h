@@ -77,9 +77,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(LrSchedule,
 
 /// Training-time augmentation: none; every training item turned by a random rotation of its
 /// domain (SO(3) on the sphere, an angle on the disk) each time it is drawn, resampled
-/// bilinearly on the grid (GridResampling); or by one of the turns `align --rotation moments`
-/// cannot tell apart (identity or a half turn about x, y or z on the sphere; 0 or π on the
-/// disk), the signs of axes whose third moment is near zero.
+/// bilinearly on the grid (GridResampling); or by one of the turns a moment frame (`align
+/// --rotation moments | willmore`) cannot tell apart (identity or a half turn about x, y or z on
+/// the sphere; 0 or π on the disk), the signs of axes whose third moment is near zero.
 enum class Augment { kNone, kRotate, kFlips };
 NLOHMANN_JSON_SERIALIZE_ENUM(Augment, {{Augment::kNone, "none"},
                                        {Augment::kRotate, "rotate"},
@@ -125,7 +125,7 @@ void for_each_option(TrainOptions& o, F&& f) {
     "share of each class held out for validation (class = name less trailing digits)");
   f("augment", o.augment,
     "none | rotate (a random rotation of the domain per drawn item) | flips (a random half "
-    "turn about a principal axis, or none: for maps aligned with --rotation moments)");
+    "turn about a principal axis, or none: for maps aligned by a moment frame)");
   f("memory-budget", o.memory_budget,
     "MiB of the stack to hold in memory; a larger stack is read batch by batch");
 }

@@ -212,6 +212,8 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
   r.h = mean_curvature_half_density(surface);
   const int flips_before = count_flips(surface, r.uv, domain);
   nlohmann::json rep = {{"mode", o.mode}, {"domain", domain_name(domain)}};
+  if (o.rotation != "free" && o.mode != "canonical")
+    throw InvalidInputError("--rotation " + o.rotation + " needs --mode canonical");
   if (o.mode == "canonical") {
     const Eigen::VectorXd w = face_areas(surface);
     auto center = [&] {
@@ -236,6 +238,10 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
       // h² = H²·A per face: the surface's Willmore energy carried to the domain.
       const Eigen::VectorXd weights =
           o.rotation == "willmore" ? Eigen::VectorXd(r.h.array().square()) : w;
+      if (!(weights.sum() > 0))
+        throw InvalidInputError(
+            "--rotation willmore: the surface has no curvature to take a "
+            "frame from (h is 0 everywhere)");
       const MomentFrame m = moment_frame(surface, r.uv, weights, domain == Domain::kSphere);
       r.uv = (r.uv * m.R.transpose()).eval();
       if (domain == Domain::kSphere) r.uv.rowwise().normalize();

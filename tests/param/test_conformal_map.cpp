@@ -241,6 +241,9 @@ TEST_CASE("moment frame: the aligned map no longer depends on the pose or the ma
   AlignOptions unknown;
   unknown.rotation = "pca";
   CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, unknown), InvalidInputError);
+  AlignOptions landmarks = moments;
+  landmarks.mode = "landmarks";
+  CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, landmarks), InvalidInputError);
 }
 
 TEST_CASE("rotation registration recovers a known rotation of the map", "[param][real]") {
