@@ -203,8 +203,11 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
 TEST_CASE("moment frame: the aligned map no longer depends on the pose or the map's rotation",
           "[param][real]") {
   AlignOptions moments;
-  for (const auto& [name, rotation] : std::vector<std::pair<std::string, std::string>>{
-           {"hand", "moments"}, {"nefertiti", "moments"}, {"hand", "willmore"}}) {
+  for (const auto& [name, rotation] :
+       std::vector<std::pair<std::string, std::string>>{{"hand", "moments"},
+                                                        {"nefertiti", "moments"},
+                                                        {"hand", "willmore"},
+                                                        {"nefertiti", "willmore"}}) {
     moments.rotation = rotation;
     auto align = [&](const Mesh& surface, const Eigen::MatrixXd& uv, Domain domain) {
       return align_parameterization(mesh_from_matrices(uv, face_matrix(surface)), surface, domain,
