@@ -222,7 +222,7 @@ def main():
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--train-args", default="", help="extra train-vae flags for every variant")
-    ap.add_argument("--variants", default="curvature,curvature-rotate,curvature-pooled,coords")
+    ap.add_argument("--variants", default="curvature,curvature-willmore,curvature-willmore-beta100,coords")
     ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
