@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
 #include "geometry/laplacian.h"
@@ -212,8 +213,9 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
   r.h = mean_curvature_half_density(surface);
   const int flips_before = count_flips(surface, r.uv, domain);
   nlohmann::json rep = {{"mode", o.mode}, {"domain", domain_name(domain)}};
-  if (o.rotation != "free" && o.mode != "canonical")
-    throw InvalidInputError("--rotation " + o.rotation + " needs --mode canonical");
+  const std::string rotation = enum_name(o.rotation);
+  if (o.rotation != AlignRotation::kFree && o.mode != "canonical")
+    throw InvalidInputError("--rotation " + rotation + " needs --mode canonical");
   if (o.mode == "canonical") {
     const Eigen::VectorXd w = face_areas(surface);
     auto center = [&] {
@@ -227,17 +229,14 @@ AlignResult align_parameterization(const Mesh& param, const Mesh& surface, Domai
                         {"initial_mu", initial_mu},
                         {"final_mu", c.final_mu},
                         {"untangled_vertices", untangled}};
-    if (o.rotation != "free" && o.rotation != "moments" && o.rotation != "willmore")
-      throw InvalidInputError("unknown --rotation '" + o.rotation +
-                              "' (free, moments or willmore)");
-    rep["rotation"] = o.reference.empty() ? o.rotation : "registered";
-    if (o.rotation != "free") {
+    rep["rotation"] = o.reference.empty() ? rotation : "registered";
+    if (o.rotation != AlignRotation::kFree) {
       if (!o.reference.empty())
-        throw InvalidInputError("--rotation " + o.rotation +
+        throw InvalidInputError("--rotation " + rotation +
                                 " and --reference both fix the rotation; give one");
       // h² = H²·A per face: the surface's Willmore energy carried to the domain.
       const Eigen::VectorXd weights =
-          o.rotation == "willmore" ? Eigen::VectorXd(r.h.array().square()) : w;
+          o.rotation == AlignRotation::kWillmore ? Eigen::VectorXd(r.h.array().square()) : w;
       if (!(weights.sum() > 0))
         throw InvalidInputError(
             "--rotation willmore: the surface has no curvature to take a "

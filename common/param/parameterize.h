@@ -67,11 +67,18 @@ nlohmann::json to_json(const ConformalQuality& q);
 
 // ---- align ----------------------------------------------------------------------------
 
+/// What fixes the rotation canonical centering leaves free: nothing, or the moment frame
+/// (moment_frame in param/mobius.h) of the surface's area or of its Willmore energy.
+enum class AlignRotation { kFree, kMoments, kWillmore };
+NLOHMANN_JSON_SERIALIZE_ENUM(AlignRotation, {{AlignRotation::kFree, "free"},
+                                             {AlignRotation::kMoments, "moments"},
+                                             {AlignRotation::kWillmore, "willmore"}})
+
 struct AlignOptions {
   std::string mode = "canonical";
   std::string landmarks;
   std::string reference;
-  std::string rotation = "free";
+  AlignRotation rotation = AlignRotation::kFree;
   CenteringOptions centering;
 };
 

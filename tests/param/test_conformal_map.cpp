@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../helpers.h"
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
 #include "mesh/primitives.h"
@@ -203,11 +204,11 @@ TEST_CASE("canonical alignment removes rigid motion and scale", "[param][real]")
 TEST_CASE("moment frame: the aligned map no longer depends on the pose or the map's rotation",
           "[param][real]") {
   AlignOptions moments;
-  for (const auto& [name, rotation] :
-       std::vector<std::pair<std::string, std::string>>{{"hand", "moments"},
-                                                        {"nefertiti", "moments"},
-                                                        {"hand", "willmore"},
-                                                        {"nefertiti", "willmore"}}) {
+  for (const auto& [name, rotation] : std::vector<std::pair<std::string, AlignRotation>>{
+           {"hand", AlignRotation::kMoments},
+           {"nefertiti", AlignRotation::kMoments},
+           {"hand", AlignRotation::kWillmore},
+           {"nefertiti", AlignRotation::kWillmore}}) {
     moments.rotation = rotation;
     auto align = [&](const Mesh& surface, const Eigen::MatrixXd& uv, Domain domain) {
       return align_parameterization(mesh_from_matrices(uv, face_matrix(surface)), surface, domain,
@@ -232,7 +233,7 @@ TEST_CASE("moment frame: the aligned map no longer depends on the pose or the ma
     // The frame is well determined here: distinct eigenvalues, third moments away from 0.
     const auto& f = a.report["moment_frame"];
     const double l0 = f["eigenvalues"][0], l1 = f["eigenvalues"][1], t0 = f["third_moments"][0];
-    INFO(name << ", " << rotation << ": eigenvalues " << f["eigenvalues"].dump()
+    INFO(name << ", " << enum_name(rotation) << ": eigenvalues " << f["eigenvalues"].dump()
               << ", third moments " << f["third_moments"].dump());
     CHECK(l0 - l1 > 0.01);
     CHECK(t0 > 1e-3);
@@ -241,9 +242,8 @@ TEST_CASE("moment frame: the aligned map no longer depends on the pose or the ma
   both.reference = "ref.ply";
   const Mesh s = icosphere(2);
   CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, both), InvalidInputError);
-  AlignOptions unknown;
-  unknown.rotation = "pca";
-  CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, unknown), InvalidInputError);
+  // An unknown name is refused where names become values (flags and params JSON).
+  CHECK_THROWS_AS(parse_enum<AlignRotation>("pca", "--rotation"), InvalidInputError);
   AlignOptions landmarks = moments;
   landmarks.mode = "landmarks";
   CHECK_THROWS_AS(align_parameterization(s, s, Domain::kSphere, landmarks), InvalidInputError);
