@@ -231,11 +231,10 @@ torch::Tensor rotate_batch(const VaeConfig& config, const torch::Tensor& x, std:
     const double u = uniform01(gen);
     if (sphere) {
       // Identity or a half turn about x, y or z: diag(±1, ±1, ±1) with determinant +1.
-      const int k = std::min(3, static_cast<int>(4 * u));
-      Eigen::Vector3d d = -Eigen::Vector3d::Ones();
-      if (k < 3) d[k] = 1;
-      R[static_cast<size_t>(b)] =
-          k == 3 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(d.asDiagonal());
+      const int k = std::min(3, static_cast<int>(4 * u));  // 3: the identity
+      Eigen::Vector3d d = Eigen::Vector3d::Ones();
+      if (k < 3) d = -d, d[k] = 1;
+      R[static_cast<size_t>(b)] = d.asDiagonal();
     } else {
       angle[static_cast<size_t>(b)] = flips_only ? (u < 0.5 ? 0 : M_PI) : 2 * M_PI * u;
     }

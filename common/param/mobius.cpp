@@ -150,35 +150,36 @@ MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
   const Eigen::Matrix3d M = C.transpose() * m.asDiagonal() * C;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);  // ascending
   MomentFrame r;
-  int axes = sphere ? 3 : 2;  // the disk's third axis is z, its eigenvalue 0
-  for (int k = 0, col = 2; k < 3; ++k, --col) {
-    r.eigenvalues[k] = eig.eigenvalues()[col];
-    r.R.row(k) = eig.eigenvectors().col(col).transpose();
+  for (int k = 0; k < 3; ++k) {
+    r.eigenvalues[k] = eig.eigenvalues()[2 - k];
+    r.R.row(k) = eig.eigenvectors().col(2 - k).transpose();
   }
-  if (!sphere) {
-    // In the plane the two in-plane eigenvectors are the largest; z comes last with 0.
-    Eigen::Vector3d e1 = r.R.row(0).transpose();
-    e1.z() = 0;
-    e1.normalize();
-    r.R.row(0) = e1.transpose();
-    r.R.row(1) = Eigen::Vector3d(-e1.y(), e1.x(), 0).transpose();
-    r.R.row(2) = Eigen::Vector3d::UnitZ().transpose();
-    r.eigenvalues[2] = 0;
-  }
-  for (int k = 0; k < axes; ++k) {
-    const Eigen::VectorXd t = C * r.R.row(k).transpose();
-    r.third_moments[k] = m.dot(t.array().cube().matrix());
+  // Σ m_T (ĉ_T·e)³ along row k, which is turned to make it ≥ 0.
+  auto sign_by_third_moment = [&](int k) {
+    r.third_moments[k] = m.dot((C * r.R.row(k).transpose()).array().cube().matrix());
     if (r.third_moments[k] < 0) {
       r.R.row(k) *= -1;
       r.third_moments[k] *= -1;
     }
+  };
+  if (!sphere) {
+    // In the plane: the largest axis, signed; the second follows as z × e1, the third is z
+    // (its eigenvalue 0), so only the first sign is free.
+    Eigen::Vector3d e1 = r.R.row(0).transpose();
+    e1.z() = 0;
+    r.R.row(0) = e1.normalized().transpose();
+    sign_by_third_moment(0);
+    r.R.row(1) = Eigen::Vector3d(-r.R(0, 1), r.R(0, 0), 0).transpose();
+    r.R.row(2) = Eigen::Vector3d::UnitZ().transpose();
+    r.eigenvalues[2] = 0;
+    r.third_moments[1] = m.dot((C * r.R.row(1).transpose()).array().cube().matrix());
+    return r;
   }
+  for (int k = 0; k < 3; ++k) sign_by_third_moment(k);
   if (r.R.determinant() < 0) {
     // A rotation, not a reflection: give up the sign that is least determined.
-    int k = 0;
-    for (int j = 1; j < axes; ++j)
-      if (r.third_moments[j] < r.third_moments[k]) k = j;
-    if (!sphere) k = 1;  // the disk keeps z, so only its second axis can turn
+    Eigen::Index k = 0;
+    r.third_moments.minCoeff(&k);
     r.R.row(k) *= -1;
     r.third_moments[k] *= -1;
   }
