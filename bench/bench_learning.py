@@ -121,6 +121,22 @@ def fidelity_summary(names, evals):
             "validity": validity_summary(evals)}
 
 
+# Variants whose free rotation is fixed before rasterizing: the word in the variant's name ->
+# the directory under WORK of its maps and tensors. Their channel set is "curvature-" + word.
+FRAMES = {"register": "registered", "moments": "moments", "willmore": "willmore"}
+
+
+def channels_of(variant):
+    if variant == "coords":
+        return "coords"
+    return next(("curvature-" + k for k in FRAMES if k in variant), "curvature")
+
+
+def frame_flags(kind, reference):
+    """bonnet-align's flags for a frame: registration to `reference`, or a moment frame."""
+    return ["--reference", reference] if kind == "register" else ["--rotation", kind]
+
+
 def noise_floor(a, b, work, pipe, test, channels, sampling):
     """The pipeline's noise floor: the first --noise held-out shapes of each class sampled again
     and taken to a tensor as the DAG takes them (canonical alignment; "curvature-register":
@@ -130,8 +146,7 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
     randomness; this moves every vertex by a fraction of an edge); "finer": the same surfaces
     generated one icosphere level finer, then remeshed alike (also a finer input surface).
     Returns the stack's path."""
-    kind = {"curvature-register": "register", "curvature-moments": "moments",
-            "curvature-willmore": "willmore"}.get(channels, "canonical")
+    kind = channels[len("curvature-"):] if channels[len("curvature-"):] in FRAMES else "canonical"
     source = os.path.join(work, "meshes")
     if sampling == "finer":
         source = os.path.join(work, "meshes-finer")
@@ -159,8 +174,8 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
                 params("remesh") + more)
             run([b + "/bonnet-conformal-map", p("remesh", "ply"), "-o", p("map", "ply"), "--quiet"] +
                 params("conformal-map"))
-            ref = (["--reference", os.path.join(work, "registered", n + ".ply")] if kind == "register" else
-                   ["--rotation", kind] if kind in ("moments", "willmore") else [])
+            ref = (frame_flags(kind, os.path.join(work, FRAMES[kind], n + ".ply")) if kind in FRAMES
+                   else [])
             run([b + "/bonnet-align", p("map", "ply"), "--surface", p("remesh", "ply"), "-o", p("align", "ply"),
                  "--quiet"] + params("align") + ref)
         run([b + "/bonnet-rasterize-to-icosphere", p("remesh", "ply"), p("align", "ply"), "-o", p(raster_name, "h5"),
@@ -265,29 +280,23 @@ def main():
     raster = {"curvature": os.path.join(pipe, "rasterize-to-icosphere"),
               "coords": os.path.join(pipe, "rasterize-to-icosphere-coords")}
     rb = a.rebuild_bin or b
-    def realign(kind, key, flags, what):
-        """Every shape aligned again with `flags` and rasterized into WORK/kind: raster[key]."""
-        d = os.path.join(work, kind)
+    for kind, sub in FRAMES.items():
+        if not any(kind in v for v in variants):
+            continue
+        # Every shape aligned again in the frame (registration: to the first training shape's
+        # aligned map) and rasterized into WORK/sub.
+        d = os.path.join(work, sub)
         os.makedirs(d, exist_ok=True)
         todo = [n for n in names if not os.path.exists(os.path.join(d, n + ".h5"))]
-        log("%s: %d shapes" % (what, len(todo)))
+        log("frame %s: %d shapes to align again" % (kind, len(todo)))
+        flags = " ".join(frame_flags(kind, os.path.join(pipe, "align", train[0] + ".ply")))
         script = ("set -e; n=$1; %s/bonnet-align %s/conformal-map/$n.ply --surface %s/remesh/$n.ply "
                   "%s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
                   "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (rb, pipe, pipe, flags, d, rb, pipe, d, d, a.patch)
         if todo:
             subprocess.run(["xargs", "-P", str(os.cpu_count() or 2), "-n", "1", "bash", "-c", script, "_"],
                            input="\n".join(todo), text=True, check=True)
-        raster[key] = d
-
-    if any("register" in v for v in variants):
-        # Every shape's free rotation registered to the first training shape's aligned map.
-        realign("registered", "curvature-register", "--reference " + os.path.join(pipe, "align", train[0] + ".ply"),
-                "registering to " + train[0])
-    if any("moments" in v for v in variants):
-        # The free rotation fixed by each shape's own area moments (align --rotation moments).
-        realign("moments", "curvature-moments", "--rotation moments", "moment frames")
-    if any("willmore" in v for v in variants):
-        realign("willmore", "curvature-willmore", "--rotation willmore", "Willmore moment frames")
+        raster["curvature-" + kind] = d
 
     def stack(channels, which, items):
         path = os.path.join(out, "%s-%s.h5" % (channels, which))
@@ -299,9 +308,7 @@ def main():
     # Train the variants, --jobs at a time, one thread each.
     procs, results = [], {}
     for v in variants:
-        channels = ("coords" if v == "coords" else "curvature-register" if "register" in v
-                    else "curvature-moments" if "moments" in v else "curvature-willmore" if "willmore" in v
-                    else "curvature")
+        channels = channels_of(v)
         model = os.path.join(out, v)
         cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
                "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()
