@@ -42,6 +42,7 @@ add_library(bonnet_common STATIC
   render/latent_plot.cpp
   render/tensor_image.cpp
   raster/representation.cpp
+  raster/density.cpp
 )
 target_include_directories(bonnet_common PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

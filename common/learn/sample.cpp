@@ -11,7 +11,7 @@
 #include "io/hdf5.h"
 #include "io/sha256.h"
 #include "learn/network.h"
-#include "recon/cvt.h"
+#include "raster/density.h"
 
 namespace bonnet {
 

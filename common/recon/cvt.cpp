@@ -11,7 +11,7 @@ extern "C" {
 
 #include "core/errors.h"
 #include "geometry/quality.h"
-#include "mesh/primitives.h"
+#include "raster/density.h"
 
 namespace bonnet {
 
@@ -61,49 +61,6 @@ double uniform(std::mt19937_64& gen) {
 
 bool is_sphere(const Representation& rep) {
   return rep.domain == "sphere";
-}
-
-// (h, log 𝔡) at points of the domain, one row each (disk points are clamped into the disk).
-Eigen::MatrixXd values_at(const Representation& rep, Eigen::MatrixXd P) {
-  if (!is_sphere(rep))
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      const double r = P.row(i).head<2>().norm();
-      if (r > 1 - 1e-9) P.row(i).head<2>() *= (1 - 1e-9) / r;
-      P(i, 2) = 0;
-    }
-  return lookup(rep, P);
-}
-
-// log 𝔡 at points of the domain. A coordinate-baseline tensor has no density channel: its
-// CVT is uniform, with the vertex count of the tensor's attributes.
-Eigen::VectorXd log_density_at(const Representation& rep, const Eigen::MatrixXd& P) {
-  if (is_coords(rep))
-    return Eigen::VectorXd::Constant(P.rows(), std::log(static_cast<double>(rep.vertex_count) /
-                                                        (is_sphere(rep) ? 4 : 1) / M_PI));
-  return values_at(rep, P).col(1);
-}
-
-// A fine mesh of the domain and the expected point count m·𝔡·Ã of each of its faces.
-struct IntegrationGrid {
-  Eigen::MatrixXd vertices;
-  Eigen::MatrixXi faces;
-  Eigen::VectorXd expected;
-};
-IntegrationGrid integration_grid(const Representation& rep, double m) {
-  const bool sphere = is_sphere(rep);
-  const Mesh grid = sphere ? icosphere(5) : disk(96);
-  const Eigen::MatrixXd GV = vertex_matrix(grid);
-  const Eigen::MatrixXi GF = face_matrix(grid);
-  Eigen::MatrixXd centres(GF.rows(), 3);
-  Eigen::VectorXd area(GF.rows());
-  for (Eigen::Index f = 0; f < GF.rows(); ++f) {
-    const Vec3 a = GV.row(GF(f, 0)), b = GV.row(GF(f, 1)), c = GV.row(GF(f, 2));
-    area[f] = triangle_area(a, b, c);
-    Vec3 g = (a + b + c) / 3.0;
-    centres.row(f) = (sphere ? Vec3(g.normalized()) : g).transpose();
-  }
-  area *= (sphere ? 4 * M_PI : M_PI) / area.sum();  // the flat faces under-cover the domain
-  return {GV, GF, m * log_density_at(rep, centres).array().exp().matrix().cwiseProduct(area)};
 }
 
 struct Accumulator {
@@ -168,8 +125,8 @@ Eigen::MatrixXd lloyd_step(const Representation& rep, const Eigen::MatrixXd& sit
     C.row(t) = sphere ? Vec3((b - a).cross(c - a).normalized()) : circumcentre_2d(a, b, c);
   }
   // The weights' scale cancels in the centroids, so --density-scale does not enter.
-  const Eigen::VectorXd dP = (exponent * log_density_at(rep, P.topRows(n)).array()).exp();
-  const Eigen::VectorXd dC = (exponent * log_density_at(rep, C).array()).exp();
+  const Eigen::VectorXd dP = (exponent * log_density_on_domain(rep, P.topRows(n)).array()).exp();
+  const Eigen::VectorXd dC = (exponent * log_density_on_domain(rep, C).array()).exp();
   auto density = [&](int i) { return dP[origin[i]]; };  // a reflection has its site's density
   Accumulator acc{Eigen::MatrixXd::Zero(n, 3), Eigen::VectorXd::Zero(n)};
   for (Eigen::Index t = 0; t < T.rows(); ++t) {
@@ -247,10 +204,6 @@ Eigen::MatrixXi drop_boundary_slivers(const Eigen::MatrixXd& P, Eigen::MatrixXi 
 
 }  // namespace
 
-double expected_point_count(const Representation& rep, double density_scale) {
-  return integration_grid(rep, density_scale).expected.sum();
-}
-
 Eigen::MatrixXi spherical_delaunay(const Eigen::MatrixXd& points) {
   const auto tris = convex_hull(points, nullptr);
   Eigen::MatrixXi T(static_cast<Eigen::Index>(tris.size()), 3);
@@ -296,7 +249,7 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   const bool sphere = is_sphere(rep);
   const double m = o.density_scale;
 
-  const IntegrationGrid grid = integration_grid(rep, m);
+  const DensityGrid grid = density_grid(rep, m);
   const Eigen::MatrixXd& GV = grid.vertices;
   const Eigen::MatrixXi& GF = grid.faces;
   const Eigen::VectorXd& expected = grid.expected;
@@ -364,12 +317,12 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   res.min_angle_deg = min_angle * 180 / M_PI;
   res.fraction_min_angle_ge_25 = static_cast<double>(good) / static_cast<double>(F);
   if (is_coords(rep)) {  // the surface itself: the coordinate channels at the sites
-    res.positions = values_at(rep, P);
+    res.positions = values_on_domain(rep, P);
     res.target_h = Eigen::VectorXd::Zero(F);
     res.target_area = fa * (rep.surface_area / fa.sum());
     return res;
   }
-  const Eigen::MatrixXd vals = values_at(rep, fc);
+  const Eigen::MatrixXd vals = values_on_domain(rep, fc);
   const Eigen::VectorXd w = vals.col(1).array().exp().matrix().cwiseProduct(fa);
   res.target_area = w * (rep.surface_area / w.sum());
   // h is a half-density: the tensor's, from an equal-area remesh, is at its mean face area

@@ -61,10 +61,6 @@ struct CvtResult {
   double min_angle_deg = 0, fraction_min_angle_ge_25 = 0;
 };
 
-/// m·∫𝔡 dA over the domain: the number of points the CVT of `rep` will have (for a
-/// coordinate tensor, its vertex count).
-double expected_point_count(const Representation& rep, double density_scale = 1.0);
-
 /// Throws InvalidInputError (point count out of range, bad options), SolverError (Qhull).
 CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& options);
 
