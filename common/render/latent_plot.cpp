@@ -90,4 +90,32 @@ LatentPicture render_latent_files(const std::vector<std::string>& paths,
   return pic;
 }
 
+LatentPicture render_latent(const LatentPictureOptions& o, const SheetOptions& sheet) {
+  auto [width, height] = picture_size(sheet.size, 200);
+  if (sheet.size == SheetOptions().size) width = 640, height = 520;
+  std::map<std::string, std::string> classes;
+  std::vector<std::string> inputs;
+  if (!o.classes.empty()) {
+    classes = read_class_map(o.classes);
+    inputs.push_back(o.classes);
+  }
+  LatentPicture pic =
+      render_latent_files(o.paths, split_captions(sheet.captions), classes, width, height);
+  inputs.insert(inputs.end(), o.paths.begin(), o.paths.end());
+  pic.inputs = inputs;
+  nlohmann::json panels = nlohmann::json::array();
+  for (const auto& p : pic.panels)
+    panels.push_back({{"latent", p.path},
+                      {"title", p.title},
+                      {"points", p.names.size()},
+                      {"silhouette", p.silhouette},
+                      {"silhouette_plane", p.silhouette_plane},
+                      {"pc_variance", p.pc_variance}});
+  pic.quality = {{"width", pic.image.width},
+                 {"height", pic.image.height},
+                 {"classes", pic.classes},
+                 {"panels", panels}};
+  return pic;
+}
+
 }  // namespace bonnet

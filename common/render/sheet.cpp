@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <sstream>
+#include <tuple>
 
+#include "core/enum_names.h"
 #include "core/errors.h"
 #include "eval/metrics.h"
 #include "mesh/io.h"
@@ -10,14 +12,28 @@
 
 namespace bonnet {
 
+std::pair<int, int> picture_size(const std::string& size, int min_side) {
+  int width = 0, height = 0;
+  if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < min_side ||
+      height < min_side)
+    throw InvalidInputError(
+        "--size '" + size + "': expected WIDTHxHEIGHT" +
+        (min_side > 1 ? ", >= " + std::to_string(min_side) + "x" + std::to_string(min_side)
+                      : std::string()));
+  return {width, height};
+}
+
+std::vector<std::string> split_captions(const std::string& captions) {
+  std::vector<std::string> out;
+  std::stringstream ss(captions);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  return out;
+}
+
 Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& o) {
   RenderOptions view = o.view;
-  if (std::sscanf(o.size.c_str(), "%dx%d", &view.width, &view.height) != 2 || view.width <= 0 ||
-      view.height <= 0)
-    throw InvalidInputError("--size '" + o.size + "': expected WIDTHxHEIGHT");
-  std::vector<std::string> captions;
-  std::stringstream ss(o.captions);
-  for (std::string c; std::getline(ss, c, ',');) captions.push_back(c);
+  std::tie(view.width, view.height) = picture_size(o.size);
+  const std::vector<std::string> captions = split_captions(o.captions);
 
   Sheet sheet;
   MeshChecks checks;
@@ -58,6 +74,11 @@ Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& o)
                 : pictures.size() == 1             ? pictures[0]
                                                    : contact_sheet(pictures, columns);
   sheet.range = view.range;
+  sheet.quality = {{"width", sheet.image.width},
+                   {"height", sheet.image.height},
+                   {"meshes", paths.size()},
+                   {"color", enum_name(o.view.color)},
+                   {"range", sheet.range}};
   return sheet;
 }
 

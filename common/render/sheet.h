@@ -2,7 +2,10 @@
 // The `render` stage's job: meshes read from files, optionally aligned to a reference, drawn
 // with one colour range and tiled into a contact sheet with captions.
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "render/render.h"
 
@@ -38,9 +41,16 @@ struct Sheet {
   Image image;
   double range = 0;                 ///< the h colour range used (shared by all pictures)
   std::vector<std::string> inputs;  ///< every file read
+  nlohmann::json quality;           ///< the manifest's "quality": size, meshes, colour, range
 };
 
 /// Renders the meshes at `paths`. Throws InvalidInputError (bad size, unreadable meshes).
 Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& options);
+
+/// --size: "WIDTHxHEIGHT", each side >= min_side. Throws InvalidInputError.
+std::pair<int, int> picture_size(const std::string& size, int min_side = 1);
+
+/// --captions: the comma-separated list, split.
+std::vector<std::string> split_captions(const std::string& captions);
 
 }  // namespace bonnet

@@ -259,6 +259,16 @@ TensorPicture render_tensor_file(const TensorPictureOptions& o, double range) {
     rows.push_back(render_tensor(reps[r], caption, o.panel_height, shared, &pic.h_range));
   }
   pic.image = contact_sheet(rows, 1);
+  pic.inputs = {o.path};
+  pic.quality = {{"width", pic.image.width},
+                 {"height", pic.image.height},
+                 {"tensor", o.path},
+                 {"domain", pic.domain},
+                 {"items", pic.names},
+                 {"channels", pic.channels},
+                 {"h_range", pic.h_range},
+                 {"channel_min", pic.channel_min},
+                 {"channel_max", pic.channel_max}};
   return pic;
 }
 

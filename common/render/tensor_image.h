@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "raster/representation.h"
 #include "render/render.h"
@@ -69,6 +70,8 @@ struct TensorPicture {
   std::vector<std::string> names, channels;      ///< the items drawn; the channel names
   double h_range = 0;                            ///< the h colour range (shared by all rows)
   std::vector<double> channel_min, channel_max;  ///< over the items drawn, per channel
+  std::vector<std::string> inputs;               ///< the file read
+  nlohmann::json quality;                        ///< the manifest's "quality": the above
 };
 
 /// Reads `options.path` (InvalidInputError naming the file: not a representation, index out

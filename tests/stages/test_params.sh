@@ -12,7 +12,7 @@ P=$ROOT/pipelines/params
 . "$(dirname "$0")/stage_commands.sh"
 # Flags of --help that are not parameters: common ones and a few stage switches.
 NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe
-  latent classes stack"
+  stack"
 
 for s in $ORDER; do
   stage_built "$s" || continue
@@ -55,6 +55,8 @@ for key, value in dflt.items():
         ok = (shown or "") == value
     elif isinstance(value, bool):
         ok = shown in ("true", "false", "1", "0") and (shown in ("true", "1")) == value
+    elif isinstance(value, list):  # CLI11 shows a list's default as [a,b]
+        ok = shown == "[" + ",".join(map(str, value)) + "]"
     else:
         ok = shown is not None and float(shown) == float(value)
     if not ok:
