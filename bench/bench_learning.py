@@ -25,7 +25,12 @@ Variants (--variants, comma-separated):
                      on those 192
   curvature-pooled-norotate   the same without the augmentation
   ...-betaB          any variant with --kl-weight B --kl-warmup 10
-  coords             the coordinate baseline (x, y, z on the sphere), rotation free
+  ...-eN             any variant trained N epochs instead of --epochs
+  coords             the coordinate baseline (x, y, z on the domain), rotation free
+  coords-willmore    the coordinate baseline in a frame (any frame word above)
+
+--teeth DIR runs the same on the paper's teeth (DIR/pnas, DIR/hdm: disks at 5000 vertices, the
+two collections as the classes, the disk's free angle in place of the sphere's rotation).
 
 --rebuild N turns tensors into meshes (cvt, dirac-reconstruct, area-calibrate; cvt alone for
 coordinates): the held-out shapes decoded at z = mu and their own tensors, against their
@@ -127,9 +132,15 @@ FRAMES = {"register": "registered", "moments": "moments", "willmore": "willmore"
 
 
 def channels_of(variant):
-    if variant == "coords":
-        return "coords"
-    return next(("curvature-" + k for k in FRAMES if k in variant), "curvature")
+    """The channel set a variant trains on: "curvature" or "coords", then "-" and its frame."""
+    base = "coords" if variant.startswith("coords") else "curvature"
+    return next((base + "-" + k for k in FRAMES if k in variant), base)
+
+
+def frame_of(channels):
+    """The frame word of a channel set ("coords-willmore" -> "willmore"), or None: canonical."""
+    word = channels.split("-", 1)[1] if "-" in channels else None
+    return word if word in FRAMES else None
 
 
 def frame_flags(kind, reference):
@@ -146,7 +157,7 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
     randomness; this moves every vertex by a fraction of an edge); "finer": the same surfaces
     generated one icosphere level finer, then remeshed alike (also a finer input surface).
     Returns the stack's path."""
-    kind = channels[len("curvature-"):] if channels[len("curvature-"):] in FRAMES else "canonical"
+    kind = frame_of(channels) or "canonical"
     source = os.path.join(work, "meshes")
     if sampling == "finer":
         source = os.path.join(work, "meshes-finer")
@@ -163,7 +174,7 @@ def noise_floor(a, b, work, pipe, test, channels, sampling):
     if sampling == "remesh":
         resolved = json.loads(run([b + "/bonnet-remesh", "--print-params"] + params("remesh")))
         more = ["--iterations", str(resolved["iterations"] + 1)]
-    coords = channels == "coords"
+    coords = channels.startswith("coords")
     raster_name = "raster-coords" if coords else "raster"
     def one(n):
         p = lambda stage, ext: os.path.join(d, "%s.%s.%s" % (n, stage, ext))
@@ -204,7 +215,7 @@ def held_out_references(a, b, work, pipe, out, test, results, raster):
         if a.noise > 0:
             # Only the noise shapes: the floor is judged on its own subset.
             floors = {sampling: noise_floor(a, b, work, pipe, test, channels, sampling)
-                      for sampling in ("remesh", "finer")}
+                      for sampling in (("remesh",) if a.teeth else ("remesh", "finer"))}
             sub = os.path.join(out, "%s-test-noise-subset.h5" % channels)
             subset = [n for n in test if int(n.rsplit("_", 1)[1]) // a.test_every < a.noise]
             if not os.path.exists(sub):
@@ -230,7 +241,9 @@ def main():
     ap.add_argument("--classes", default="elongated,flattened,four-lobed,folded,sulcal")
     ap.add_argument("--per-class", type=int, default=120)
     ap.add_argument("--seed", type=int, default=7)
-    ap.add_argument("--vertices", type=int, default=1000)
+    ap.add_argument("--teeth", help="a teeth directory (pnas/, hdm/): its disks instead of a generated family, "
+                                    "the two collections as the classes")
+    ap.add_argument("--vertices", type=int, help="remesh target (default 1000; teeth 5000)")
     ap.add_argument("--patch", type=int, default=16)
     ap.add_argument("--test-every", type=int, default=5, help="every n-th shape of a class is held out")
     ap.add_argument("--epochs", type=int, default=60)
@@ -251,12 +264,22 @@ def main():
                     help="samples per prior rebuilt as meshes (cvt, dirac, calibrate) and checked for validity; "
                          "the held-out reconstructions are all rebuilt and compared with their remesh (0: none)")
     a = ap.parse_args()
+    a.vertices = a.vertices or (5000 if a.teeth else 1000)
     b = os.path.abspath(a.bin)
     work = os.path.abspath(a.work)
     meshes, pipe, out = os.path.join(work, "meshes"), os.path.join(work, "pipeline"), os.path.join(work, "runs")
     os.makedirs(out, exist_ok=True)
     t0 = time.time()
 
+    if a.teeth and not os.path.isdir(meshes):
+        # Named CLASS_INDEX like the family's shapes, so that the split and the class labels
+        # of every tool below read them alike.
+        os.makedirs(meshes + ".tmp", exist_ok=True)
+        for c in ("pnas", "hdm"):
+            for i, f in enumerate(sorted(os.listdir(os.path.join(a.teeth, c)))):
+                os.symlink(os.path.abspath(os.path.join(a.teeth, c, f)),
+                           os.path.join(meshes + ".tmp", "%s_%03d.off" % (c, i)))
+        os.rename(meshes + ".tmp", meshes)
     if not os.path.isdir(meshes):
         run([b + "/bonnet-generate-family", "-o", meshes, "--per-class", str(a.per_class), "--classes",
              a.classes, "--random-pose", "--seed", str(a.seed)])
@@ -284,19 +307,26 @@ def main():
         if not any(kind in v for v in variants):
             continue
         # Every shape aligned again in the frame (registration: to the first training shape's
-        # aligned map) and rasterized into WORK/sub.
+        # aligned map) and rasterized into WORK/sub (coordinates, where a variant needs them,
+        # into WORK/sub-coords).
         d = os.path.join(work, sub)
-        os.makedirs(d, exist_ok=True)
-        todo = [n for n in names if not os.path.exists(os.path.join(d, n + ".h5"))]
+        coords = any(channels_of(v) == "coords-" + kind for v in variants)
+        for path in [d] + [d + "-coords"] * coords:
+            os.makedirs(path, exist_ok=True)
+        todo = [n for n in names if not os.path.exists(os.path.join(d + "-coords" if coords else d, n + ".h5"))]
         log("frame %s: %d shapes to align again" % (kind, len(todo)))
         flags = " ".join(frame_flags(kind, os.path.join(pipe, "align", train[0] + ".ply")))
+        raster_cmd = "%s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply %s/$n.ply --patch %d --quiet" % (
+            rb, pipe, d, a.patch)
         script = ("set -e; n=$1; %s/bonnet-align %s/conformal-map/$n.ply --surface %s/remesh/$n.ply "
-                  "%s -o %s/$n.ply --quiet; %s/bonnet-rasterize-to-icosphere %s/remesh/$n.ply "
-                  "%s/$n.ply -o %s/$n.h5 --patch %d --quiet") % (rb, pipe, pipe, flags, d, rb, pipe, d, d, a.patch)
+                  "%s -o %s/$n.ply --quiet; %s -o %s/$n.h5") % (rb, pipe, pipe, flags, d, raster_cmd, d)
+        if coords:
+            script += "; %s --channels coords -o %s-coords/$n.h5" % (raster_cmd, d)
         if todo:
             subprocess.run(["xargs", "-P", str(os.cpu_count() or 2), "-n", "1", "bash", "-c", script, "_"],
                            input="\n".join(todo), text=True, check=True)
         raster["curvature-" + kind] = d
+        raster["coords-" + kind] = d + "-coords"
 
     def stack(channels, which, items):
         path = os.path.join(out, "%s-%s.h5" % (channels, which))
@@ -310,16 +340,19 @@ def main():
     for v in variants:
         channels = channels_of(v)
         model = os.path.join(out, v)
-        cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", str(a.epochs),
+        words = v.split("-")  # e.g. curvature-pooled-norotate-beta10, curvature-rotate-e600
+        epochs = next((w[1:] for w in words if w[:1] == "e" and w[1:].isdigit()), str(a.epochs))
+        cmd = [b + "/bonnet-train-vae", stack(channels, "train", train), "-o", model, "--epochs", epochs,
                "--batch", str(a.batch), "--lr", str(a.lr), "--threads", "1", "--quiet"] + a.train_args.split()
-        if v in ("curvature-rotate", "curvature-pooled"):
+        if "rotate" in words or ("pooled" in words and "norotate" not in words):
             cmd += ["--augment", "rotate"]
-        if "-flips" in v:
+        if "flips" in words:
             cmd += ["--augment", "flips"]
-        if v.startswith("curvature-pooled"):
+        if "pooled" in words:
             cmd += ["--invariant", str(a.invariant)]
-        if "-beta" in v:  # e.g. curvature-pooled-norotate-beta10: β = 10, warmed up over 10 epochs
-            cmd += ["--kl-weight", v.split("-beta")[1], "--kl-warmup", "10"]
+        beta = next((w[4:] for w in words if w.startswith("beta")), None)
+        if beta:  # β, warmed up over 10 epochs
+            cmd += ["--kl-weight", beta, "--kl-warmup", "10"]
         results[v] = {"channels": channels, "model": model, "test_stack": stack(channels, "test", test)}
         if os.path.exists(os.path.join(model, "model.pt")):
             continue
@@ -339,7 +372,7 @@ def main():
                  "--quiet"])
         # Generation: --samples codes from each prior, decoded, judged against the held-out
         # tensors in the histogram space (curvature models: their channels are h, log density).
-        if a.samples > 0 and r["channels"] != "coords":
+        if a.samples > 0 and not r["channels"].startswith("coords"):
             # The held-out shapes' own reconstructions (z = mu) are the reference: a decoded
             # tensor is a posterior mean, smoother than any input, whatever its code.
             for prior in ("standard", "fitted", "reconstruct"):
@@ -366,7 +399,7 @@ def main():
         if a.rebuild > 0:
             # Meshes: the held-out shapes decoded at z = mu and their own tensors (the round
             # trip's floor), against their remesh; and --rebuild samples of each prior, checked.
-            coords = r["channels"] == "coords"
+            coords = r["channels"].startswith("coords")
             rdir = os.path.join(out, v + "-reconstruct-samples")
             if not os.path.exists(os.path.join(rdir, "samples.json")):
                 run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
