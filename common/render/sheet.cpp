@@ -25,8 +25,19 @@ std::pair<int, int> picture_size(const std::string& size, int min_side) {
 
 std::vector<std::string> split_captions(const std::string& captions) {
   std::vector<std::string> out;
-  std::stringstream ss(captions);
-  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  std::string c;
+  for (size_t i = 0; i < captions.size(); ++i) {
+    if (captions[i] == '\\' && i + 1 < captions.size() && captions[i + 1] == ',') {
+      c += ',';  // "\," is a comma inside a caption
+      ++i;
+    } else if (captions[i] == ',') {
+      out.push_back(c);
+      c.clear();
+    } else {
+      c += captions[i];
+    }
+  }
+  if (!c.empty()) out.push_back(c);
   return out;
 }
 

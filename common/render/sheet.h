@@ -29,7 +29,7 @@ template <class F>
 void for_each_option(SheetOptions& o, F&& f) {
   for_each_option(o.view, f);
   f("size", o.size, "WIDTHxHEIGHT of each picture");
-  f("captions", o.captions, "comma-separated captions, one per mesh");
+  f("captions", o.captions, "comma-separated captions, one per mesh ('\\,': a comma in one)");
   f("columns", o.columns, "contact sheet columns (0: all in one row)");
   f("layout", o.layout,
     "grid (--columns) | triangle (k(k+1)/2 pictures: the order of sample --mode interpolate "
@@ -50,7 +50,7 @@ Sheet render_sheet(const std::vector<std::string>& paths, const SheetOptions& op
 /// --size: "WIDTHxHEIGHT", each side >= min_side. Throws InvalidInputError.
 std::pair<int, int> picture_size(const std::string& size, int min_side = 1);
 
-/// --captions: the comma-separated list, split.
+/// --captions: the comma-separated list, split; "\," is a comma inside a caption.
 std::vector<std::string> split_captions(const std::string& captions);
 
 }  // namespace bonnet

@@ -144,6 +144,18 @@ Eigen::Vector2d extreme_point(const Image& im, const TensorLayout& L, int c, Sco
 
 }  // namespace
 
+TEST_CASE("render: captions split at commas, a backslash keeps one; sizes parse", "[render]") {
+  using V = std::vector<std::string>;
+  CHECK(split_captions("a,b") == V{"a", "b"});
+  CHECK(split_captions("a,,b,") == V{"a", "", "b"});
+  CHECK(split_captions("") == V{});
+  CHECK(split_captions("N(0\\, I) 0,fitted") == V{"N(0, I) 0", "fitted"});
+  CHECK(split_captions("a\\b") == V{"a\\b"});
+  CHECK(picture_size("640x520", 200) == std::pair<int, int>(640, 520));
+  CHECK_THROWS_WITH(picture_size("100x300", 200), Catch::Contains(">= 200x200"));
+  CHECK_THROWS_AS(picture_size("400", 1), InvalidInputError);
+}
+
 TEST_CASE("render: the icosahedron net covers each face once, viewed from outside", "[render]") {
   const IcosahedronNet& net = IcosahedronNet::get();
   std::set<std::set<int>> faces;
