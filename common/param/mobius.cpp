@@ -154,13 +154,18 @@ MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
     r.eigenvalues[k] = eig.eigenvalues()[2 - k];
     r.R.row(k) = eig.eigenvectors().col(2 - k).transpose();
   }
-  // Σ m_T (ĉ_T·e)³ along row k, which is turned to make it ≥ 0.
+  // Σ m_T (ĉ_T·e)³ along row k of R.
+  auto third_moment = [&](int k) {
+    return m.dot((C * r.R.row(k).transpose()).array().cube().matrix());
+  };
+  auto flip = [&](int k) {
+    r.R.row(k) *= -1;
+    r.third_moments[k] *= -1;
+  };
+  // Row k turned so that its third moment is >= 0.
   auto sign_by_third_moment = [&](int k) {
-    r.third_moments[k] = m.dot((C * r.R.row(k).transpose()).array().cube().matrix());
-    if (r.third_moments[k] < 0) {
-      r.R.row(k) *= -1;
-      r.third_moments[k] *= -1;
-    }
+    r.third_moments[k] = third_moment(k);
+    if (r.third_moments[k] < 0) flip(k);
   };
   if (!sphere) {
     // In the plane: the largest axis, signed; the second follows as z × e1, the third is z
@@ -172,7 +177,7 @@ MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
     r.R.row(1) = Eigen::Vector3d(-r.R(0, 1), r.R(0, 0), 0).transpose();
     r.R.row(2) = Eigen::Vector3d::UnitZ().transpose();
     r.eigenvalues[2] = 0;
-    r.third_moments[1] = m.dot((C * r.R.row(1).transpose()).array().cube().matrix());
+    r.third_moments[1] = third_moment(1);
     return r;
   }
   for (int k = 0; k < 3; ++k) sign_by_third_moment(k);
@@ -180,8 +185,7 @@ MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
     // A rotation, not a reflection: give up the sign that is least determined.
     Eigen::Index k = 0;
     r.third_moments.minCoeff(&k);
-    r.R.row(k) *= -1;
-    r.third_moments[k] *= -1;
+    flip(static_cast<int>(k));
   }
   return r;
 }

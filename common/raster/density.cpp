@@ -8,7 +8,7 @@
 namespace bonnet {
 
 Eigen::MatrixXd values_on_domain(const Representation& rep, Eigen::MatrixXd P) {
-  if (rep.domain != "sphere")
+  if (!is_sphere(rep))
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
       const double r = P.row(i).head<2>().norm();
       if (r > 1 - 1e-9) P.row(i).head<2>() *= (1 - 1e-9) / r;
@@ -20,13 +20,13 @@ Eigen::MatrixXd values_on_domain(const Representation& rep, Eigen::MatrixXd P) {
 Eigen::VectorXd log_density_on_domain(const Representation& rep, const Eigen::MatrixXd& P) {
   if (is_coords(rep))
     return Eigen::VectorXd::Constant(P.rows(), std::log(static_cast<double>(rep.vertex_count) /
-                                                        (rep.domain == "sphere" ? 4 : 1) / M_PI));
+                                                        (is_sphere(rep) ? 4 : 1) / M_PI));
   return values_on_domain(rep, P).col(1);
 }
 
 DensityGrid density_grid(const Representation& rep, double m) {
   using Vec3 = Eigen::Vector3d;
-  const bool sphere = rep.domain == "sphere";
+  const bool sphere = is_sphere(rep);
   const Mesh grid = sphere ? icosphere(5) : disk(96);
   const Eigen::MatrixXd GV = vertex_matrix(grid);
   const Eigen::MatrixXi GF = face_matrix(grid);

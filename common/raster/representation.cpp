@@ -291,6 +291,10 @@ std::vector<std::string> channel_names(RasterChannels channels) {
   return {"h", "log_density"};
 }
 
+bool is_sphere(const Representation& rep) {
+  return rep.domain == "sphere";
+}
+
 bool is_coords(const Representation& rep) {
   return rep.channels == channel_names(RasterChannels::kCoords);
 }

@@ -130,6 +130,8 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
 
 /// True when the channels are the coordinate baseline's x, y, z.
 bool is_coords(const Representation& rep);
+/// Whether the tensor lives on the sphere (else on the disk).
+bool is_sphere(const Representation& rep);
 
 /// Each channel's minimum and maximum over the tensor, in channel order.
 std::vector<std::pair<double, double>> channel_ranges(const Representation& rep);

@@ -59,10 +59,6 @@ double uniform(std::mt19937_64& gen) {
   return static_cast<double>(gen() >> 11) * 0x1.0p-53;
 }
 
-bool is_sphere(const Representation& rep) {
-  return rep.domain == "sphere";
-}
-
 struct Accumulator {
   Eigen::MatrixXd sum;
   Eigen::VectorXd weight;
