@@ -127,14 +127,16 @@ def fidelity_summary(names, evals):
 
 
 # Variants whose free rotation is fixed before rasterizing: the word in the variant's name ->
-# the directory under WORK of its maps and tensors. Their channel set is "curvature-" + word.
+# the directory under WORK of its maps and tensors. Their channel set is "curvature-" or
+# "coords-" + word.
 FRAMES = {"register": "registered", "moments": "moments", "willmore": "willmore"}
 
 
 def channels_of(variant):
     """The channel set a variant trains on: "curvature" or "coords", then "-" and its frame."""
-    base = "coords" if variant.startswith("coords") else "curvature"
-    return next((base + "-" + k for k in FRAMES if k in variant), base)
+    words = variant.split("-")
+    base = "coords" if words[0] == "coords" else "curvature"
+    return next((base + "-" + k for k in FRAMES if k in words), base)
 
 
 def frame_of(channels):
@@ -304,7 +306,7 @@ def main():
               "coords": os.path.join(pipe, "rasterize-to-icosphere-coords")}
     rb = a.rebuild_bin or b
     for kind, sub in FRAMES.items():
-        if not any(kind in v for v in variants):
+        if not any(frame_of(channels_of(v)) == kind for v in variants):
             continue
         # Every shape aligned again in the frame (registration: to the first training shape's
         # aligned map) and rasterized into WORK/sub (coordinates, where a variant needs them,
