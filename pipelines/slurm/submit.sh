@@ -27,11 +27,8 @@ work=$(mk print-WORK)
 case $work in /*) ;; *) work=$repo/$work ;; esac
 vars+=("WORK=$work")
 
-# The stages in DAG order: name and output pattern (relative to WORK).
-stages=(remesh:remesh/%.ply conformal-map:conformal-map/%.ply align:align/%.ply
-  rasterize:rasterize-to-icosphere/%.h5 cvt:cvt/%.ply dirac-reconstruct:dirac-reconstruct/%.ply
-  area-calibrate:area-calibrate/%.ply evaluate:evaluate/%.json
-  baseline:dirac-reconstruct-vertex/%.ply render:render/%.png tensor-picture:render/%.tensor.png)
+# The stages in DAG order: name and output pattern (relative to WORK), from the DAG's table.
+read -r -a stages <<<"$(mk print-SHAPE_PATTERNS)"
 
 # Shared stamps (parameters, binaries) are refreshed here once, so concurrent tasks only ever
 # write their own shape's stamps.

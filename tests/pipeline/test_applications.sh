@@ -158,4 +158,12 @@ PY
   grep -q 'data-broken="[^"]*latent-clusters.png"' "$T/dom2.html" && ok || bad "a missing picture went unnoticed"
   mv "$T/moved.png" "$W/render/latent-clusters.png"
 fi
+
+# `make clean` removes what every rule above wrote, the stamps, locks and logs: only the
+# generated family's dataset folder (raw) is left.
+clean() { make -s -C "$ROOT" -f Makefile.pipeline PARAMS="$T/params" BIN="$BIN" "$@" clean >/dev/null; }
+clean DATASET="$T/animals" WORK="$T/awork" && clean DATASET="$T/blobby" WORK="$T/twork" &&
+  clean DATASET=generated FAMILY_ARGS_FILE="$T/family.args" WORK="$W" || bad "make clean failed"
+left=$(cd "$T" && find awork twork work -mindepth 1 -maxdepth 1 ! -path work/raw | sort | tr '\n' ' ')
+[ -z "$left" ] && ok || bad "make clean left $left"
 report
