@@ -9,7 +9,6 @@
 #include <random>
 #include <sstream>
 
-#include "cli/progress.h"
 #include "core/errors.h"
 #include "core/files.h"
 #include "eval/cluster.h"
@@ -17,7 +16,6 @@
 #include "io/hdf5.h"
 #include "io/staged_outputs.h"
 #include "learn/network.h"
-#include "render/plot.h"
 
 namespace bonnet {
 
@@ -305,31 +303,6 @@ void write_history_csv(const std::string& path, const std::vector<EpochRecord>& 
   write_file(path, out.str());
 }
 
-void write_loss_plot(const std::string& path, const std::vector<EpochRecord>& h, bool has_val) {
-  PlotOptions p;
-  p.title = "VAE loss per epoch";
-  p.x_label = "epoch";
-  p.y_label = "loss (log scale)";
-  p.log_y = true;
-  PlotSeries train{"train loss", {}, {}, {31, 119, 180}, true};
-  PlotSeries val{"validation loss", {}, {}, {214, 39, 40}, true};
-  PlotSeries recon{"validation recon (MSE)", {}, {}, {44, 160, 44}, true};
-  for (const auto& r : h) {
-    train.x.push_back(r.epoch);
-    train.y.push_back(r.train_loss);
-    val.x.push_back(r.epoch);
-    val.y.push_back(r.val_loss);
-    recon.x.push_back(r.epoch);
-    recon.y.push_back(r.val_recon);
-  }
-  std::vector<PlotSeries> series = {train};
-  if (has_val) {
-    series.push_back(val);
-    series.push_back(recon);
-  }
-  write_png(path, plot(series, p));
-}
-
 }  // namespace
 
 std::vector<int64_t> stratified_holdout(const std::vector<std::string>& names, double share,
@@ -355,91 +328,68 @@ std::vector<int64_t> stratified_holdout(const std::vector<std::string>& names, d
   return held;
 }
 
-TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
-                      const ModelFiles& files, const TrainOptions& o, const StageFile& stage) {
-  if (o.epochs < 1) throw InvalidInputError("train-vae: --epochs must be at least 1");
-  if (o.batch < 2) throw InvalidInputError("train-vae: --batch must be at least 2 (batch norm)");
-  if (!(o.val_split >= 0 && o.val_split < 1))
-    throw InvalidInputError("train-vae: --val-split must be in [0, 1)");
-  if (!(o.lr > 0) || !(o.kl_weight >= 0))
-    throw InvalidInputError("train-vae: --lr must be > 0 and --kl-weight >= 0");
-  if (!(o.weight_decay >= 0) || !(o.kl_warmup >= 0) || !(o.free_bits >= 0))
-    throw InvalidInputError("train-vae: --weight-decay, --kl-warmup and --free-bits must be >= 0");
-  if (o.threads > 0) torch::set_num_threads(o.threads);
-  keep_freed_memory();
+namespace {
 
-  const RepresentationStack& info = data.info();
-  TrainResult res;
-  res.config = vae_config_for(info.grid, o.latent, o.invariant);
-  VaeConfig& config = res.config;
-  config.dataset_sha256 = dataset_sha256;
-
-  // Split, stratified by class, deterministic given the seed.
+// The stratified split of the stack's shapes (their names recorded in `res`).
+struct Split {
+  std::vector<int64_t> train, val;
+};
+Split split_shapes(const RepresentationStack& info, const TrainOptions& o, TrainResult& res) {
+  Split s;
   const int64_t N = info.count();
-  const std::vector<int64_t> val_idx = stratified_holdout(info.names, o.val_split, o.seed);
-  std::vector<int64_t> train_idx;
+  s.val = stratified_holdout(info.names, o.val_split, o.seed);
   for (int64_t i = 0, k = 0; i < N; ++i)
-    if (k < static_cast<int64_t>(val_idx.size()) && val_idx[static_cast<size_t>(k)] == i)
+    if (k < static_cast<int64_t>(s.val.size()) && s.val[static_cast<size_t>(k)] == i)
       ++k;
     else
-      train_idx.push_back(i);
-  if (train_idx.size() < 2)
+      s.train.push_back(i);
+  if (s.train.size() < 2)
     throw InvalidInputError("train-vae: " + std::to_string(N) +
                             " shapes leave fewer than 2 to "
                             "train on after the validation split");
-  for (auto i : train_idx) res.train_names.push_back(info.names[static_cast<size_t>(i)]);
-  for (auto i : val_idx) res.val_names.push_back(info.names[static_cast<size_t>(i)]);
+  for (auto i : s.train) res.train_names.push_back(info.names[static_cast<size_t>(i)]);
+  for (auto i : s.val) res.val_names.push_back(info.names[static_cast<size_t>(i)]);
+  return s;
+}
 
-  std::vector<int64_t> all(static_cast<size_t>(N));
-  for (int64_t i = 0; i < N; ++i) all[static_cast<size_t>(i)] = i;
-  const Items items(data, all, o.memory_budget);
-  res.streamed = items.streamed();
-  channel_statistics(items, train_idx, config);
+// The training shapes' mean surface area and vertex count (what sample scales its meshes to).
+void shape_means(const RepresentationStack& info, const std::vector<int64_t>& train,
+                 VaeConfig& config) {
   config.mean_surface_area = config.mean_vertex_count = 0;
-  for (auto i : train_idx) {
+  for (auto i : train) {
     config.mean_surface_area += info.surface_area[static_cast<size_t>(i)];
     config.mean_vertex_count += info.vertex_count[static_cast<size_t>(i)];
   }
-  config.mean_surface_area /= static_cast<double>(train_idx.size());
-  config.mean_vertex_count /= static_cast<double>(train_idx.size());
-  auto batch_of = [&](const std::vector<int64_t>& idx, size_t lo, size_t hi) {
+  config.mean_surface_area /= static_cast<double>(train.size());
+  config.mean_vertex_count /= static_cast<double>(train.size());
+}
+
+// What the epochs share: the data, the net, its optimizer and the two random streams.
+struct Trainer {
+  const TrainOptions& o;
+  const VaeConfig& config;
+  const Items& items;
+  VaeNet& net;
+  torch::optim::AdamW& opt;
+  at::Generator& noise;
+  std::mt19937_64& order_rng;
+  const TrainLog& log;
+  int64_t n_batches = 0, steps_total = 0;
+
+  // Normalized items idx[lo, hi).
+  torch::Tensor batch(const std::vector<int64_t>& idx, size_t lo, size_t hi) const {
     return normalize(
         config, items.get(std::vector<int64_t>(idx.begin() + static_cast<std::ptrdiff_t>(lo),
                                                idx.begin() + static_cast<std::ptrdiff_t>(hi))));
-  };
-
-  torch::manual_seed(o.seed);
-  VaeNet net(config);
-  for (const auto& p : net->parameters()) config.parameters += p.numel();
-  torch::optim::AdamW opt(net->parameters(),
-                          torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay));
-  at::Generator noise = at::detail::createCPUGenerator(o.seed + 1);
-  std::mt19937_64 order_rng(o.seed + 2);
-
-  const nlohmann::json key = resumable(o, dataset_sha256);
-  Checkpoint ck;
-  if (o.resume && std::filesystem::exists(files.checkpoint())) {
-    ck = load_checkpoint(files.checkpoint(), net, opt, noise, order_rng, key);
-    res.resumed_from = ck.epoch;
-    Log::info("resuming " + files.checkpoint() + " after epoch " + std::to_string(ck.epoch));
-  } else if (o.resume) {
-    Log::info("no checkpoint in " + files.dir + ": starting afresh");
   }
-  std::filesystem::create_directories(files.dir);
 
-  const int64_t n_train = static_cast<int64_t>(train_idx.size());
-  // Batches of batch..2·batch−1 shapes, so none has a single one (batch norm needs two).
-  const int64_t n_batches = std::max<int64_t>(1, n_train / o.batch);
-  const int64_t steps_total = n_batches * o.epochs;
-  const auto t_start = std::chrono::steady_clock::now();
-  int64_t batches_done = 0;
-  const int64_t batches_total = n_batches * (o.epochs - ck.epoch);
-  for (int epoch = ck.epoch + 1; epoch <= o.epochs; ++epoch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    EpochRecord rec;
-    rec.epoch = epoch;
+  // One pass over the training shapes in a fresh order; the losses into rec's train fields.
+  // `eta` gives the time left after each batch, for the progress lines.
+  void train_epoch(int epoch, const std::vector<int64_t>& train, EpochRecord& rec,
+                   const std::function<double()>& eta) {
+    const int64_t n_train = static_cast<int64_t>(train.size());
     net->train();
-    std::vector<int64_t> perm = train_idx;
+    std::vector<int64_t> perm = train;
     shuffle(perm, order_rng);
     for (int64_t b = 0; b < n_batches; ++b) {
       const int64_t step = static_cast<int64_t>(epoch - 1) * n_batches + b;
@@ -452,7 +402,7 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
                               : o.kl_weight;
       const size_t lo = static_cast<size_t>(b * n_train / n_batches),
                    hi = static_cast<size_t>((b + 1) * n_train / n_batches);
-      torch::Tensor x = batch_of(perm, lo, hi);
+      torch::Tensor x = batch(perm, lo, hi);
       if (o.augment != Augment::kNone)
         x = rotate_batch(config, x, order_rng, o.augment == Augment::kFlips);
       auto [mu, logvar] = net->encode(x);
@@ -470,40 +420,137 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
       rec.train_loss += w * loss;
       rec.train_recon += w * t.recon.item<double>();
       rec.train_kl += w * t.kl.item<double>();
-      ++batches_done;
       if (!o.quiet) {
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
         char line[160];
         std::snprintf(line, sizeof(line), "epoch %d/%d batch %lld/%lld loss %.5f ETA %s", epoch,
                       o.epochs, static_cast<long long>(b + 1), static_cast<long long>(n_batches),
-                      loss,
-                      duration(el / static_cast<double>(batches_done) *
-                               static_cast<double>(batches_total - batches_done))
-                          .c_str());
-        Log::info(line);
+                      loss, duration(eta()).c_str());
+        log(line);
       }
     }
-    if (!val_idx.empty()) {
+  }
+
+  // The validation shapes decoded at z = μ: their losses, overall and per channel, into rec.
+  void validate(const std::vector<int64_t>& val, EpochRecord& rec) {
+    torch::NoGradGuard no_grad;
+    net->eval();
+    const size_t n = val.size();
+    for (size_t lo = 0; lo < n; lo += static_cast<size_t>(o.batch)) {
+      const size_t hi = std::min(n, lo + static_cast<size_t>(o.batch));
+      const torch::Tensor x = batch(val, lo, hi);
+      auto [mu, logvar] = net->encode(x);
+      const torch::Tensor x_hat = net->decode(mu);
+      const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight, 0);
+      const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
+      const torch::Tensor per = channels_first(config, (x_hat - x).pow(2)).mean(1);
+      rec.val_recon_channels.resize(static_cast<size_t>(per.size(0)), 0.0);
+      for (int64_t c = 0; c < per.size(0); ++c)
+        rec.val_recon_channels[static_cast<size_t>(c)] += w * per[c].item<double>();
+      rec.val_loss += w * t.loss.item<double>();
+      rec.val_recon += w * t.recon.item<double>();
+      rec.val_kl += w * t.kl.item<double>();
+    }
+  }
+
+  // The model directory's files but the checkpoint: weights, the training shapes' latent means
+  // (the fitted prior of bonnet-sample), config and history.
+  void write_model(const ModelFiles& files, const StageFile& stage,
+                   const std::vector<int64_t>& train, const TrainResult& res) {
+    net->eval();
+    {
+      torch::serialize::OutputArchive ar;
+      net->save(ar);
+      write_file(stage(files.weights()), archive_bytes(ar));
+    }
+    {
       torch::NoGradGuard no_grad;
-      net->eval();
-      const size_t n = val_idx.size();
-      for (size_t lo = 0; lo < n; lo += static_cast<size_t>(o.batch)) {
-        const size_t hi = std::min(n, lo + static_cast<size_t>(o.batch));
-        const torch::Tensor x = batch_of(val_idx, lo, hi);
-        auto [mu, logvar] = net->encode(x);
-        const torch::Tensor x_hat = net->decode(mu);
-        const LossTerms t = vae_loss(x, x_hat, mu, logvar, o.kl_weight, 0);
-        const double w = static_cast<double>(hi - lo) / static_cast<double>(n);
-        const torch::Tensor per = channels_first(config, (x_hat - x).pow(2)).mean(1);
-        rec.val_recon_channels.resize(static_cast<size_t>(per.size(0)), 0.0);
-        for (int64_t c = 0; c < per.size(0); ++c)
-          rec.val_recon_channels[static_cast<size_t>(c)] += w * per[c].item<double>();
-        rec.val_loss += w * t.loss.item<double>();
-        rec.val_recon += w * t.recon.item<double>();
-        rec.val_kl += w * t.kl.item<double>();
-      }
+      std::vector<torch::Tensor> mu;
+      for (size_t lo = 0; lo < train.size(); lo += 16)
+        mu.push_back(net->encode(batch(train, lo, std::min(train.size(), lo + 16))).first);
+      H5File f = H5File::create(stage(files.latent()));
+      f.write_tensor("mu", from_torch(torch::cat(mu, 0)), false);
+      f.write_strings("names", res.train_names);
+      f.close();
     }
+    write_file(stage(files.config()), nlohmann::json(config).dump(2) + "\n");
+    write_history_csv(stage(files.history()), res.history, config.channels);
+  }
+};
+
+void check(const TrainOptions& o) {
+  if (o.epochs < 1) throw InvalidInputError("train-vae: --epochs must be at least 1");
+  if (o.batch < 2) throw InvalidInputError("train-vae: --batch must be at least 2 (batch norm)");
+  if (!(o.val_split >= 0 && o.val_split < 1))
+    throw InvalidInputError("train-vae: --val-split must be in [0, 1)");
+  if (!(o.lr > 0) || !(o.kl_weight >= 0))
+    throw InvalidInputError("train-vae: --lr must be > 0 and --kl-weight >= 0");
+  if (!(o.weight_decay >= 0) || !(o.kl_warmup >= 0) || !(o.free_bits >= 0))
+    throw InvalidInputError("train-vae: --weight-decay, --kl-warmup and --free-bits must be >= 0");
+}
+
+}  // namespace
+
+TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
+                      const ModelFiles& files, const TrainOptions& o, const StageFile& stage,
+                      const TrainLog& log) {
+  check(o);
+  if (o.threads > 0) torch::set_num_threads(o.threads);
+  keep_freed_memory();
+
+  const RepresentationStack& info = data.info();
+  TrainResult res;
+  res.config = vae_config_for(info.grid, o.latent, o.invariant);
+  VaeConfig& config = res.config;
+  config.dataset_sha256 = dataset_sha256;
+
+  // Split, stratified by class, deterministic given the seed; statistics of the training part.
+  const Split split = split_shapes(info, o, res);
+  std::vector<int64_t> all(static_cast<size_t>(info.count()));
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int64_t>(i);
+  const Items items(data, all, o.memory_budget);
+  res.streamed = items.streamed();
+  channel_statistics(items, split.train, config);
+  shape_means(info, split.train, config);
+
+  torch::manual_seed(o.seed);
+  VaeNet net(config);
+  for (const auto& p : net->parameters()) config.parameters += p.numel();
+  torch::optim::AdamW opt(net->parameters(),
+                          torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay));
+  at::Generator noise = at::detail::createCPUGenerator(o.seed + 1);
+  std::mt19937_64 order_rng(o.seed + 2);
+
+  const nlohmann::json key = resumable(o, dataset_sha256);
+  Checkpoint ck;
+  if (o.resume && std::filesystem::exists(files.checkpoint())) {
+    ck = load_checkpoint(files.checkpoint(), net, opt, noise, order_rng, key);
+    res.resumed_from = ck.epoch;
+    log("resuming " + files.checkpoint() + " after epoch " + std::to_string(ck.epoch));
+  } else if (o.resume) {
+    log("no checkpoint in " + files.dir + ": starting afresh");
+  }
+  std::filesystem::create_directories(files.dir);
+
+  Trainer trainer{o, config, items, net, opt, noise, order_rng, log};
+  // Batches of batch..2·batch−1 shapes, so none has a single one (batch norm needs two).
+  trainer.n_batches = std::max<int64_t>(1, static_cast<int64_t>(split.train.size()) / o.batch);
+  trainer.steps_total = trainer.n_batches * o.epochs;
+  const auto t_start = std::chrono::steady_clock::now();
+  int64_t batches_done = 0;
+  const int64_t batches_total = trainer.n_batches * (o.epochs - ck.epoch);
+  const auto eta = [&] {
+    ++batches_done;
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return el / static_cast<double>(batches_done) *
+           static_cast<double>(batches_total - batches_done);
+  };
+  for (int epoch = ck.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EpochRecord rec;
+    rec.epoch = epoch;
+    trainer.train_epoch(epoch, split.train, rec, eta);
+    if (!split.val.empty()) trainer.validate(split.val, rec);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ck.history.push_back(rec);
     ck.epoch = epoch;
@@ -513,34 +560,15 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
                   "epoch %d/%d: train %.5f (recon %.5f, KL %.2f), val %.5f (recon %.5f) in %.1f s",
                   epoch, o.epochs, rec.train_loss, rec.train_recon, rec.train_kl, rec.val_loss,
                   rec.val_recon, rec.seconds);
-    Log::info(line);
+    log(line);
   }
   res.history = ck.history;
-  if (!val_idx.empty())
+  if (!split.val.empty())
     res.best_val_epoch =
         std::min_element(res.history.begin(), res.history.end(), [](const auto& a, const auto& b) {
           return a.val_recon < b.val_recon;
         })->epoch;
-
-  net->eval();
-  {
-    torch::serialize::OutputArchive ar;
-    net->save(ar);
-    write_file(stage(files.weights()), archive_bytes(ar));
-  }
-  {  // The training shapes' latent means, for the fitted prior of bonnet-sample.
-    torch::NoGradGuard no_grad;
-    std::vector<torch::Tensor> mu;
-    for (size_t lo = 0; lo < train_idx.size(); lo += 16)
-      mu.push_back(net->encode(batch_of(train_idx, lo, std::min(train_idx.size(), lo + 16))).first);
-    H5File f = H5File::create(stage(files.latent()));
-    f.write_tensor("mu", from_torch(torch::cat(mu, 0)), false);
-    f.write_strings("names", res.train_names);
-    f.close();
-  }
-  write_file(stage(files.config()), nlohmann::json(config).dump(2) + "\n");
-  write_history_csv(stage(files.history()), res.history, config.channels);
-  write_loss_plot(stage(files.loss_plot()), res.history, !val_idx.empty());
+  trainer.write_model(files, stage, split.train, res);
   return res;
 }
 

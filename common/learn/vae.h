@@ -165,12 +165,17 @@ struct ModelFiles {
 /// Maps a final output path to the temporary to write it to (StagedOutputs::stage).
 using StageFile = std::function<std::string(const std::string&)>;
 
+/// Where train_vae's progress lines go (each batch's loss and the time left unless
+/// options.quiet, each epoch's losses, a resume).
+using TrainLog = std::function<void(const std::string& line)>;
+
 /// Trains on a stack. Writes MODEL_DIR/checkpoint.pt atomically after every epoch; writes the
-/// weights, config, history CSV and loss plot through `stage`. Throws InvalidInputError (too
-/// few shapes, corrupt checkpoint, checkpoint of another dataset or options) or SolverError
-/// (non-finite loss).
+/// weights, latent means, config and history CSV through `stage` (the loss plot is the
+/// caller's, from TrainResult::history). Throws InvalidInputError (too few shapes, corrupt
+/// checkpoint, checkpoint of another dataset or options) or SolverError (non-finite loss).
 TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
-                      const ModelFiles& files, const TrainOptions& options, const StageFile& stage);
+                      const ModelFiles& files, const TrainOptions& options, const StageFile& stage,
+                      const TrainLog& log);
 
 /// The stratified split of train_vae: per class (class_from_name; the classes of a single
 /// shape pooled into one), a seeded shuffle of its items and the first round(share · n) of

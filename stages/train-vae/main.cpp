@@ -4,9 +4,37 @@
 // MODEL_DIR gets model.pt, config.json, history.csv, loss.png and checkpoint.pt.
 #include <cstdio>
 
+#include "cli/progress.h"
 #include "cli/stage_app.h"
 #include "core/errors.h"
 #include "learn/vae.h"
+#include "render/plot.h"
+
+namespace {
+
+// Loss per epoch on a log scale: training, and with a validation split its loss and
+// reconstruction error.
+bonnet::Image loss_plot(const std::vector<bonnet::EpochRecord>& history, bool has_val) {
+  using namespace bonnet;
+  PlotOptions p;
+  p.title = "VAE loss per epoch";
+  p.x_label = "epoch";
+  p.y_label = "loss (log scale)";
+  p.log_y = true;
+  PlotSeries train{"train loss", {}, {}, {31, 119, 180}, true};
+  PlotSeries val{"validation loss", {}, {}, {214, 39, 40}, true};
+  PlotSeries recon{"validation recon (MSE)", {}, {}, {44, 160, 44}, true};
+  for (const auto& r : history) {
+    train.x.push_back(r.epoch), train.y.push_back(r.train_loss);
+    val.x.push_back(r.epoch), val.y.push_back(r.val_loss);
+    recon.x.push_back(r.epoch), recon.y.push_back(r.val_recon);
+  }
+  std::vector<PlotSeries> series = {train};
+  if (has_val) series.insert(series.end(), {val, recon});
+  return plot(series, p);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace bonnet;
@@ -35,9 +63,10 @@ int main(int argc, char** argv) {
     opt.threads = run.threads;
     opt.quiet = run.quiet;
     const ModelFiles files{run.output};
-    const TrainResult r =
-        train_vae(data, run.manifest.inputs.back().sha256, files, opt,
-                  [&](const std::string& path) { return run.outputs.stage(path); });
+    const auto stage = [&](const std::string& path) { return run.outputs.stage(path); };
+    const TrainResult r = train_vae(data, run.manifest.inputs.back().sha256, files, opt, stage,
+                                    [](const std::string& line) { Log::info(line); });
+    write_png(stage(files.loss_plot()), loss_plot(r.history, !r.val_names.empty()));
     run.manifest.quality = r;
   });
 }
