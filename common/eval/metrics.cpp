@@ -95,9 +95,9 @@ Eigen::Matrix3d icp(const TriangleTree& tree, const Eigen::MatrixXd& P, Eigen::M
 
 // Point-to-plane ICP (rotation only: both shapes are centred) of points P onto the surface
 // (tree, unit face normals N), from R until the update is below 1e-12 rad or `iterations`.
-// Point-to-point ICP converges linearly and slowly near the optimum: a cvt mesh embedded on
-// the very surface it is compared with measured 0.12 % CD-L1 after 30 iterations and 0.04 %
-// after 200; point to plane converges in a few.
+// Point-to-point ICP converges linearly and slowly near the optimum (a cvt mesh embedded on
+// the very surface it is compared with kept a visible CD-L1 after 200 iterations); point to
+// plane converges in a few.
 Eigen::Matrix3d icp_point_to_plane(const TriangleTree& tree, const Eigen::MatrixXd& N,
                                    const Eigen::MatrixXd& P, Eigen::Matrix3d R, int iterations) {
   for (int it = 0; it < iterations; ++it) {
@@ -150,11 +150,10 @@ Eigen::MatrixXd subsample(const Eigen::MatrixXd& P, Eigen::Index count) {
 // ICP iterations of ~200 of B's points, the best 64 by four more of ~300 points, against A's
 // face planes (a k-d tree of the face centroids, then the distance to that face's plane: no
 // sampling floor, and cheap); returns the `keep` best. Why a grid at all: a folded near-sphere
-// has PCA eigenvalues within 2–4 % of each other, so its frames are arbitrary, and ICP from a
-// wrong start stops in a fold-scale local minimum (the sulcal round trips measured 1.33 %
-// CD-L1 instead of 0.48 %). There ICP came back from 15° but rarely from 20°; every rotation is
-// within 16° of one of the 2400 (9° on average, measured). With 100 points in the first stage
-// the right start was ranked out on one of three rotations of a finer folded test shape.
+// has nearly equal PCA eigenvalues, so its frames are arbitrary, and ICP from a wrong start
+// stops in a fold-scale local minimum. ICP comes back from about 15°, and every rotation lies
+// within 16° of one of the 2400; fewer first-stage points ranked the right start out on a
+// finer folded shape (docs/design.md#metrics; the figures in docs/notes.md, 2026-12-16).
 std::vector<Eigen::Matrix3d> coarse_rotations(const Eigen::MatrixXd& A, const Eigen::MatrixXi& Fa,
                                               const Eigen::MatrixXd& normals,
                                               const Eigen::MatrixXd& B, int count, int keep) {
@@ -258,8 +257,7 @@ Aligned align(const Mesh& a, const Mesh& b, const EvalOptions& o) {
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   // The 4 best distinct starts go to convergence (point to plane), and the one with the lowest
   // mean distance both ways (what CD-L1 measures) wins: ICP minimizes B's squared distances to
-  // A alone, and on a result far from A that preferred an alignment with a higher CD-L1
-  // (camel's round trip 4.64 % with the PCA starts, 4.90 % with the grid's best by ICP error).
+  // A alone, and on a result far from A that preferred an alignment with a higher CD-L1.
   const TriangleTree tree_b(B, Fb);
   const Eigen::MatrixXd SA = subsample(r.A, 1500);
   std::vector<Eigen::Matrix3d> taken;

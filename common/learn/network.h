@@ -89,8 +89,8 @@ torch::Tensor to_torch(const Tensor& t);
 Tensor from_torch(const torch::Tensor& t);
 
 /// Keeps freed memory in the process: without it glibc returns every large activation buffer
-/// to the kernel (mmap / munmap per layer and batch), and page faults took 70 % of a training
-/// epoch (5.3 s -> 1.5 s on 11 shapes at P = 32, docs/stages/train-vae.md).
+/// to the kernel (mmap / munmap per layer and batch), and the page faults dominated a training
+/// epoch (docs/stages/train-vae.md).
 void keep_freed_memory();
 
 /// Loads MODEL_DIR's config and weights. Throws InvalidInputError naming the file.

@@ -17,7 +17,8 @@
 // Every hidden layer is followed by batch normalization and LeakyReLU(0.2); outputs are
 // linear. The "Deconv2D 4×4 stride 2" of the tables is a 3×3 conv to 4× the channels followed
 // by a pixel shuffle (a sub-pixel convolution: the same function class as a 4×4 stride-2
-// transposed conv, and ~80× faster than LibTorch's CPU transposed conv).
+// transposed conv, and far faster than LibTorch's CPU transposed conv;
+// docs/stages/train-vae.md).
 //
 // Loss per batch = recon + β·KL/n with recon the mean squared error per element of the
 // normalized tensor, KL the per-shape KL divergence of N(μ, σ²) from N(0, I) in nats, n the

@@ -61,15 +61,13 @@ struct RasterOptions {
   double idw_power = 6.0;
   // How h reaches the grid: idw (each grid value from the nearest faces) or fit (the grid
   // values whose bilinear lookup at the face barycentres is closest to h in Σ_f (h − h_f)²,
-  // the W-norm). auto = fit on the sphere, where every round trip measured held or improved
-  // (cow CD-L1 3.2 -> 1.5 %), idw on the disk, where two of four got worse
-  // (docs/design.md#representation).
+  // the W-norm). auto = fit on the sphere, where no measured round trip got worse, idw on
+  // the disk, where some did (docs/design.md#representation, the figures in docs/results.md).
   RasterFit h_fit = RasterFit::kAuto;
   // The same for log 𝔡 (per vertex, at the vertices; fitted values are kept within the range
-  // of the vertices IDW weighs). auto = fit on a limb-free sphere (kLimbFreeBelow), where the
-  // folded round trips' Hausdorff went 2.2 / 3.5 / 3.1 -> 2.0 / 2.3 / 2.4 %; idw on limbed
-  // spheres and on disks, where it went both ways (cow CD-L1 1.5 -> 2.1 %, mannequin-devil
-  // 1.09 -> 1.65 %, hand and lion-head better; docs/design.md#representation).
+  // of the vertices IDW weighs). auto = fit on a limb-free sphere (kLimbFreeBelow), where it
+  // lowered the folded round trips' Hausdorff; idw on limbed spheres and on disks, where it
+  // went both ways (docs/design.md#representation, "The density fit" in docs/results.md).
   RasterFit density_fit = RasterFit::kAuto;
   double fit_regularization = 0.3;
 };
