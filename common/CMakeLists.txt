@@ -24,9 +24,11 @@ add_library(bonnet_common STATIC
   param/conformal_map.cpp
   param/mobius.cpp
   param/parameterize.cpp
+  param/transfer.cpp
   raster/icosphere_grid.cpp
   raster/disk_grid.cpp
   recon/dirac.cpp
+  recon/placement.cpp
   recon/spin.cpp
   recon/targets.cpp
   recon/cvt.cpp

@@ -20,6 +20,7 @@ add_executable(bonnet_tests
   raster/test_representation.cpp
   recon/test_dirac.cpp
   recon/test_reconstruction.cpp
+  recon/test_placement.cpp
   linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
   eval/test_cluster.cpp

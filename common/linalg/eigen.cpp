@@ -148,17 +148,21 @@ EigenPair smallest_eigenpair(const ComplexSparse& E, const Eigen::VectorXd& m,
       if (s.residual <= o.tolerance) break;
     }
   };
-  auto lanczos = [&](const Eigen::VectorXcd& v) {
+  auto lanczos = [&](const Eigen::VectorXcd& v, const EigenSolveOptions& lo) {
     const int before = s.iterations;
-    Eigen::VectorXcd phi = arpack_smallest(m, v, shift, chol, o, s, what);
+    Eigen::VectorXcd phi = arpack_smallest(m, v, shift, chol, lo, s, what);
     s.iterations += before;
     return phi;
   };
-  polish(o.solver == Eigensolver::kArpack ? lanczos(start) : std::move(start));
+  polish(o.solver == Eigensolver::kArpack ? lanczos(start, o) : std::move(start));
   // Where λ₂ is close to λ₁ inverse iteration crawls; Lanczos from where it got to does not
-  // (the vertex operator on folded surfaces at a few hundred vertices).
+  // (the vertex operator on folded surfaces at a few hundred vertices). The rescue gets at
+  // least kFallbackRestarts restarts, whatever cap starved the inverse iteration.
   if (!(s.residual <= o.accept) && o.solver == Eigensolver::kInverseIteration) {
-    polish(lanczos(s.vector));
+    constexpr int kFallbackRestarts = 30;
+    EigenSolveOptions fallback = o;
+    fallback.max_iterations = std::max(o.max_iterations, kFallbackRestarts);
+    polish(lanczos(s.vector, fallback));
     s.fell_back_to_arpack = true;
   }
   s.solve_seconds = seconds_since(t0);

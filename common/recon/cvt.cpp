@@ -236,12 +236,39 @@ Eigen::MatrixXi planar_delaunay(const Eigen::MatrixXd& points) {
   return T;
 }
 
+namespace {
+// The tensor's h averaged over each face T (#F × 3 into P): its mean at the n² centres of
+// the face's regular n-fold subdivision (on the sphere, projected onto it), so that a face
+// asks for the mean curvature over its area rather than at one point.
+Eigen::VectorXd face_mean_h(const Representation& rep, const Eigen::MatrixXd& P,
+                            const Eigen::MatrixXi& T, bool sphere, int n) {
+  std::vector<Eigen::Vector2d> bary;  // (u, v) of b − a, c − a
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      bary.emplace_back((i + 1.0 / 3) / n, (j + 1.0 / 3) / n);  // upright sub-triangle
+      if (i + j < n - 1) bary.emplace_back((i + 2.0 / 3) / n, (j + 2.0 / 3) / n);
+    }
+  const Eigen::Index F = T.rows(), k = static_cast<Eigen::Index>(bary.size());
+  Eigen::MatrixXd Q(F * k, 3);
+  for (Eigen::Index f = 0; f < F; ++f) {
+    const Vec3 a = P.row(T(f, 0)), b = P.row(T(f, 1)), c = P.row(T(f, 2));
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const Vec3 q =
+          a + bary[static_cast<size_t>(s)][0] * (b - a) + bary[static_cast<size_t>(s)][1] * (c - a);
+      Q.row(f * k + s) = (sphere ? Vec3(q.normalized()) : q).transpose();
+    }
+  }
+  const Eigen::VectorXd v = values_on_domain(rep, Q).col(0);
+  return Eigen::Map<const Eigen::MatrixXd>(v.data(), k, F).colwise().mean().transpose();
+}
+}  // namespace
+
 CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o) {
   if (o.iterations < 0 || !(o.density_scale > 0) || !(o.tolerance >= 0) ||
-      !(o.lloyd_exponent >= 0 && o.lloyd_exponent <= 4))
+      !(o.lloyd_exponent >= 0 && o.lloyd_exponent <= 4) || o.h_subdivision < 0)
     throw InvalidInputError(
-        "cvt: iterations >= 0, density scale > 0, tolerance >= 0 and Lloyd exponent in [0, 4] "
-        "required");
+        "cvt: iterations >= 0, density scale > 0, tolerance >= 0, Lloyd exponent in [0, 4] "
+        "and h subdivision >= 0 required");
   const bool sphere = is_sphere(rep);
   const double m = o.density_scale;
 
@@ -320,12 +347,15 @@ CvtResult cvt_from_representation(const Representation& rep, const CvtOptions& o
   }
   const Eigen::MatrixXd vals = values_on_domain(rep, fc);
   const Eigen::VectorXd w = vals.col(1).array().exp().matrix().cwiseProduct(fa);
+  const int sub = o.h_subdivision > 0 ? o.h_subdivision : (sphere ? 3 : 1);
+  const Eigen::VectorXd h =
+      sub > 1 ? face_mean_h(rep, P, T, sphere, sub) : Eigen::VectorXd(vals.col(0));
   res.target_area = w * (rep.surface_area / w.sum());
   // h is a half-density: the tensor's, from an equal-area remesh, is at its mean face area
   // Ā = surface area / 2V, and each face takes it to its own target area, h_f = value·√(A*_f/Ā)
   // (docs/design.md#cvt). Cvt's faces are not equal (std log of the target areas ≈ 0.2).
   const double mean_area = rep.surface_area / (2.0 * static_cast<double>(rep.vertex_count));
-  res.target_h = vals.col(0).cwiseProduct((res.target_area / mean_area).cwiseSqrt());
+  res.target_h = h.cwiseProduct((res.target_area / mean_area).cwiseSqrt());
   return res;
 }
 

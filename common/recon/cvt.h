@@ -34,6 +34,10 @@ struct CvtOptions {
   uint64_t seed = 0;            ///< sampling seed (the stage's --seed)
   int64_t min_points = 100;
   int64_t max_points = 1000000;
+  /// Each face's h is the tensor's mean over n² points of the face (the centres of its
+  /// regular n-fold subdivision), n = this; 1: the value at the centroid; 0 (auto): 3 on the
+  /// sphere, 1 on the disk (docs/design.md#cvt).
+  int h_subdivision = 0;
 };
 
 /// The flags of CvtOptions with their help: the one place they are described.
@@ -47,6 +51,9 @@ void for_each_option(CvtOptions& o, F&& f) {
     "density the seeding drew (a CVT's points go as the square root of its weight)");
   f("min-points", o.min_points, "fewer expected points is an invalid input");
   f("max-points", o.max_points, "more expected points is an invalid input");
+  f("h-subdivision", o.h_subdivision,
+    "a face's h is the tensor's mean over n^2 points of it (its n-fold subdivision's centres); "
+    "1: the value at the centroid; 0 (auto): 3 on the sphere, 1 on the disk");
 }
 
 struct CvtResult {

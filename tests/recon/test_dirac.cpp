@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <catch2/catch.hpp>
 
 #include "../helpers.h"
@@ -144,6 +146,13 @@ TEST_CASE("dirac: bad input", "[recon]") {
   o.eigen_tolerance = 0;
   Eigen::VectorXd h = mean_curvature_half_density(m);
   h.head(40).array() += 3.0;  // far from the domain: one inverse iteration cannot converge
+  // The ARPACK fallback gets its own restarts, so the starved inverse iteration is rescued...
+  DiracResult r;
+  CHECK_NOTHROW(r = dirac_reconstruct(m, h, test::resolved_for_own_target(o)));
+  CHECK(std::any_of(r.steps.begin(), r.steps.end(),
+                    [](const DiracStepReport& s) { return s.arpack_fallback; }));
+  // ...while ARPACK itself held to one restart at a zero tolerance cannot converge.
+  o.eigensolver = Eigensolver::kArpack;
   CHECK_THROWS_AS(dirac_reconstruct(m, h, test::resolved_for_own_target(o)), SolverError);
 }
 

@@ -9,6 +9,7 @@ declare -A CMD=(
   [rasterize-to-icosphere]="$T/r.ply $T/a.ply -o $T/x.h5"
   [cvt]="$T/x.h5 -o $T/v.ply"
   [dirac-reconstruct]="$T/v.ply -o $T/d.ply --steps 1"
+  [place]="$T/v.ply $T/a.ply $T/r.ply -o $T/pl.ply"
   [area-calibrate]="$T/d.ply -o $T/f.ply"
   [evaluate]="$T/r.ply $T/f.ply -o $T/e.json --samples 2000"
   [render]="$T/f.ply -o $T/p.png --size 64x64"
@@ -18,7 +19,7 @@ declare -A CMD=(
   [sample]="$T/m -o $T/g --count 2"
   [evaluate-latent]="--stack $T/s.h5 -o $T/el.json"
 )
-ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct area-calibrate
+ORDER="remesh conformal-map align rasterize-to-icosphere cvt dirac-reconstruct place area-calibrate
   evaluate render stack interpolate train-vae sample evaluate-latent"
 
 # stage_built STAGE: true when $BIN has the stage. A missing one is a failure, except a learning

@@ -51,7 +51,32 @@ assert f["alignment"] == "procrustes" and "relative_willmore" in f, f
 assert f["relative_willmore"] < v["relative_willmore"], (f, v)
 PY
 
+# place: the cvt mesh carried onto the hand lies on it; the flow runs toward it; a face's h at
+# its centroid (--h-subdivision 1; the sphere's default is the mean over 9 points) keeps the
+# same mesh.
+"$BIN/bonnet-place" "$T/cvt.ply" "$T/hand.a.ply" "$T/hand.ply" -o "$T/placed.ply" --quiet && ok ||
+  bad "place"
+"$BIN/bonnet-evaluate" "$T/hand.ply" "$T/placed.ply" >"$T/placed.json" --quiet &&
+  "$BIN/bonnet-dirac-reconstruct" "$T/cvt.ply" --target-surface "$T/placed.ply" -o "$T/toward.ply" \
+    --steps 3 --quiet && ok || bad "evaluate / dirac-reconstruct toward the placed mesh"
+"$BIN/bonnet-cvt" "$T/hand.h5" -o "$T/cvt1.ply" --h-subdivision 1 --quiet && ok || bad "cvt --h-subdivision"
+python3 - "$T" <<'PY' && ok || bad "place figures"
+import json, sys
+t = sys.argv[1]
+e = json.load(open(t + "/placed.json"))
+q = json.load(open(t + "/placed.ply.manifest.json"))["quality"]
+# On the surface: the chords between its vertices are all that separates them.
+assert e["chamfer_l1"] < 0.003 and e["validity"]["valid"], e
+assert 0 < q["relative_willmore_smoothed"] < q["relative_willmore"] < 2, q
+assert 0 < q["area_log_std"] < 1 and q["willmore_surface"] > 0, q
+auto, one = (json.load(open(t + f + ".manifest.json"))["quality"] for f in ("/cvt.ply", "/cvt1.ply"))
+assert auto["vertices"] == one["vertices"], (auto, one)
+PY
+
 # Bad input: exit 3 / 4 with one line, no output left behind.
+expect_exit 3 "connectivity" "$BIN/bonnet-place" "$T/cvt.ply" "$T/cvt.ply" "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "no face field" "$BIN/bonnet-place" "$T/hand.ply" "$T/hand.a.ply" "$T/hand.ply" -o "$T/bad.ply"
+expect_exit 3 "subdivision" "$BIN/bonnet-cvt" "$T/hand.h5" --h-subdivision -1 -o "$T/bad.ply"
 expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e-3 -o "$T/bad.ply"
 expect_exit 3 "points" "$BIN/bonnet-cvt" "$T/hand.h5" --density-scale 1e4 -o "$T/bad.ply"
 : >"$T/empty.h5"
