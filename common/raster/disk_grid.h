@@ -6,6 +6,7 @@
 // normalized by the square's symmetry: centre -> 0, corner (1, 1) -> e^{iπ/4}.
 // Grid point (i, j) is x = −1 + 2j/(n−1), y = −1 + 2i/(n−1): row i along y, column j along x.
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -30,6 +31,12 @@ class DiskGrid {
   Eigen::MatrixXd square_, disk_;
   Eigen::MatrixXi faces_;
   std::unique_ptr<TriangleTree> tree_;
+  // Point location: the triangles whose bounding box meets each of bins_n_² square bins over
+  // [−1, 1]² (CSR: bin b's triangles are bin_faces_[bin_start_[b] .. bin_start_[b + 1])); the
+  // tree answers only for points no triangle contains (on the rim between its chords).
+  int bins_n_ = 0;
+  std::vector<int> bin_start_, bin_faces_;
+  int bin_of(double x, double y) const;
 };
 
 }  // namespace bonnet
