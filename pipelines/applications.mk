@@ -54,8 +54,10 @@ INTERP_OUT := $(WORK)/interpolate/$(INTERP_TAG)
 BLEND_IDS := $(shell seq -f 'blend_%03g' 0 $$(($(INTERP_STEPS) - 1)))
 INTERP_TENSORS := $(INTERP_PAIR:%=$(WORK)/rasterize-landmarks/%.h5)
 landmarks_of = $(abspath $(LANDMARKS)/$(1).json)
+# (not align.in: a landmark alignment registers to no reference)
 define landmark_rules
-$(call shape_rule,align,align-landmarks,$(1),$(call align.in,$(1)) $(call landmarks_of,$(1)),$\
+$(call shape_rule,align,align-landmarks,$(1),$\
+  $(WORK)/conformal-map/$(1).ply $(WORK)/remesh/$(1).ply $(call landmarks_of,$(1)),$\
   $(WORK)/conformal-map/$(1).ply --surface $(WORK)/remesh/$(1).ply --mode landmarks $\
   --landmarks $(call landmarks_of,$(1)))
 $(call shape_rule,rasterize-to-icosphere,rasterize-landmarks,$(1),$\
@@ -172,12 +174,11 @@ VAL_COPIES := $(wordlist $(first_val),$(words $(SHAPES)),$(SHAPES))
 TRAIN_COPIES := $(filter-out $(VAL_COPIES),$(SHAPES))
 # $(1) = channel set: stacks of the training and the held-out copies, the model, the
 # held-out copies encoded and decoded, rebuilt and evaluated.
-copy_tensors = $(2:%=$(WORK)/$(call raster_dir,$(1))/%.h5)
 define transformed_rules
-$(call stage_rule,stack,$(WORK)/stack/$(1)-train.h5,$(call copy_tensors,$(1),$(TRAIN_COPIES)),$\
-  $(call copy_tensors,$(1),$(TRAIN_COPIES)))
-$(call stage_rule,stack,$(WORK)/stack/$(1)-val.h5,$(call copy_tensors,$(1),$(VAL_COPIES)),$\
-  $(call copy_tensors,$(1),$(VAL_COPIES)))
+$(call stage_rule,stack,$(WORK)/stack/$(1)-train.h5,$(call tensors_of,$(1),$(TRAIN_COPIES)),$\
+  $(call tensors_of,$(1),$(TRAIN_COPIES)))
+$(call stage_rule,stack,$(WORK)/stack/$(1)-val.h5,$(call tensors_of,$(1),$(VAL_COPIES)),$\
+  $(call tensors_of,$(1),$(VAL_COPIES)))
 $(call stage_rule,train-vae,$(WORK)/train-vae/$(1)-train/model.pt,$(WORK)/stack/$(1)-train.h5,$\
   $(WORK)/stack/$(1)-train.h5)
 $(call stage_rule,sample,$(WORK)/sample/$(1)-val/samples.json,$\

@@ -208,4 +208,12 @@ ev = json.load(open(w + "/evaluate-density/mushroom-m0.5.json"))
 assert ev["chamfer_l1"] < 0.05, ev
 PY
 
+# ALIGN_REFERENCE registers the canonical alignment only: the landmark alignment of the
+# interpolation does not wait for the reference's aligned map (make -n: nothing is run).
+mkdir -p "$T/pair" && cp "$MESHES/cow.off" "$MESHES/bull.off" "$T/pair/"
+out=$(make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" PARAMS="$T/params" \
+  BIN="$BIN" ALIGN_REFERENCE=cow "$T/workp/align-landmarks/bull.ply" 2>&1) &&
+  grep -q "bonnet-align .*--mode landmarks" <<<"$out" && ! grep -q "workp/align/cow.ply" <<<"$out" &&
+  ok || bad "the landmark alignment depends on ALIGN_REFERENCE's map"
+
 report
