@@ -26,7 +26,7 @@ Codes read_histograms(const std::string& path, int bins) {
   const RepresentationStack s = read_representation_stack(path);
   Codes c;
   c.names = s.names;
-  c.X = channel_histograms(s.data.shape, s.data.data, s.grid.domain == "disk" ? 0 : 1, bins);
+  c.X = channel_histograms(s.data.shape, s.data.data, channel_axis(s.grid), bins);
   return c;
 }
 
@@ -191,7 +191,7 @@ LatentEvaluation evaluate_latent(const std::vector<std::string>& latent_paths,
     both.shape[0] += gen.data.shape[0];
     both.data.insert(both.data.end(), gen.data.data.begin(), gen.data.data.end());
     const Eigen::MatrixXd H =
-        channel_histograms(both.shape, both.data, ref.grid.domain == "disk" ? 0 : 1, o.bins);
+        channel_histograms(both.shape, both.data, channel_axis(ref.grid), o.bins);
     std::vector<int> ref_labels;
     for (const auto& n : ref.names) {
       const auto it = std::lower_bound(e.classes.begin(), e.classes.end(), class_name(n));

@@ -26,7 +26,7 @@ Matrix rows_of(const RepresentationStack& s) {
 // [C, n, n].
 std::vector<int> element_channels(const RepresentationStack& s) {
   const std::vector<int64_t>& shape = s.grid.tensor.shape;
-  const size_t axis = s.grid.domain == "disk" ? 0 : 1;
+  const size_t axis = channel_axis(s.grid);
   int64_t inner = 1, total = 1;
   for (size_t a = 0; a < shape.size(); ++a) {
     total *= shape[a];

@@ -34,7 +34,7 @@ int64_t parameter_count(const torch::nn::Module& m) {
 
 std::vector<int64_t> VaeConfig::item_shape() const {
   const int64_t C = static_cast<int64_t>(channels.size());
-  if (domain == "disk") return {C, patch, patch};
+  if (!on_sphere()) return {C, patch, patch};
   return {20 * (int64_t{1} << (2 * level)), C, patch, patch};
 }
 
@@ -88,7 +88,7 @@ std::string grid_rule_broken(const std::string& domain, int patch) {
 // billions of weights. Throws InvalidInputError (without the file's name).
 void check_loaded_config(const VaeConfig& c) {
   auto refuse = [](const std::string& what) { throw InvalidInputError(what); };
-  const bool sphere = c.domain == "sphere";
+  const bool sphere = c.on_sphere();
   if (!sphere && c.domain != "disk") refuse("domain '" + c.domain + "' (sphere | disk)");
   if (sphere && (c.level < 0 || c.level > 5)) refuse("level outside [0, 5]");
   if (const std::string broken = grid_rule_broken(c.domain, c.patch); !broken.empty())
@@ -121,7 +121,7 @@ VaeConfig vae_config_for(const Representation& grid, int latent, int invariant) 
   c.half_width = grid.half_width;
   c.channels = grid.channels;
   if (latent < 0) throw InvalidInputError("train-vae: latent size must be positive");
-  c.latent = latent > 0 ? latent : (c.domain == "disk" ? 100 : 200);
+  c.latent = latent > 0 ? latent : (c.on_sphere() ? 200 : 100);
   if (invariant < 0 || invariant > c.latent)
     throw InvalidInputError("train-vae: --invariant must be in [0, latent]");
   c.invariant = invariant;
@@ -131,7 +131,7 @@ VaeConfig vae_config_for(const Representation& grid, int latent, int invariant) 
 }
 
 VaeNetImpl::VaeNetImpl(const VaeConfig& config) : config_(config) {
-  sphere_ = config.domain == "sphere";
+  sphere_ = config.on_sphere();
   channels_ = static_cast<int64_t>(config.channels.size());
   size_ = config.patch;
   const int64_t Z = config.latent;
@@ -391,7 +391,7 @@ namespace {
 torch::Tensor channel_view(const VaeConfig& c, const std::vector<double>& v) {
   std::vector<float> f(v.begin(), v.end());
   torch::Tensor t = torch::tensor(f);
-  return c.domain == "disk" ? t.view({1, -1, 1, 1}) : t.view({1, 1, -1, 1, 1});
+  return c.on_sphere() ? t.view({1, 1, -1, 1, 1}) : t.view({1, -1, 1, 1});
 }
 }  // namespace
 
@@ -404,7 +404,7 @@ torch::Tensor denormalize(const VaeConfig& c, const torch::Tensor& x) {
 }
 
 torch::Tensor channels_first(const VaeConfig& c, const torch::Tensor& x) {
-  const int64_t cdim = c.domain == "disk" ? 1 : 2;  // channel axis in [B, ...item]
+  const int64_t cdim = c.on_sphere() ? 2 : 1;  // channel axis in [B, ...item]
   return x.transpose(0, cdim).reshape({x.size(cdim), -1});
 }
 

@@ -217,7 +217,7 @@ void channel_statistics(const Items& items, const std::vector<int64_t>& idx, Vae
 // order from `gen`; their resamplings are built in parallel.
 torch::Tensor rotate_batch(const VaeConfig& config, const torch::Tensor& x, std::mt19937_64& gen,
                            bool flips_only) {
-  const bool sphere = config.domain == "sphere";
+  const bool sphere = config.on_sphere();
   const int64_t B = x.size(0), C = static_cast<int64_t>(config.channels.size());
   std::vector<Eigen::Matrix3d> R(static_cast<size_t>(B));
   std::vector<double> angle(static_cast<size_t>(B));

@@ -40,9 +40,10 @@ namespace bonnet {
 /// What rebuilds a trained network and its data convention (MODEL_DIR/config.json).
 struct VaeConfig {
   std::string domain = "sphere";  ///< "sphere" | "disk"
-  int level = 2;                  ///< sphere: icosphere level L
-  int patch = 32;                 ///< sphere: P; disk: grid size n
-  double half_width = 0;          ///< sphere: patch half-width l of the grid
+  bool on_sphere() const { return domain == "sphere"; }
+  int level = 2;          ///< sphere: icosphere level L
+  int patch = 32;         ///< sphere: P; disk: grid size n
+  double half_width = 0;  ///< sphere: patch half-width l of the grid
   std::vector<std::string> channels = {"h", "log_density"};
   int latent = 200;
   /// The first `invariant` latent dimensions come from features pooled over the grid (mean

@@ -295,14 +295,17 @@ bool is_sphere(const Representation& rep) {
   return rep.domain == "sphere";
 }
 
+int channel_axis(const Representation& rep) {
+  return is_sphere(rep) ? 1 : 0;
+}
+
 bool is_coords(const Representation& rep) {
   return rep.channels == channel_names(RasterChannels::kCoords);
 }
 
 std::vector<std::pair<double, double>> channel_ranges(const Representation& rep) {
-  // The channel axis is the second of [F, C, P, P] and the first of [C, n, n].
   const auto& s = rep.tensor.shape;
-  const bool sphere = rep.domain == "sphere";
+  const bool sphere = is_sphere(rep);
   const int64_t C = static_cast<int64_t>(rep.channels.size());
   const int64_t outer = sphere ? s[0] : 1;
   const int64_t inner = rep.tensor.size() / (outer * C);
@@ -358,7 +361,7 @@ Eigen::MatrixXd lookup_disk(const Representation& rep, const Eigen::MatrixXd& po
 }
 
 Eigen::MatrixXd lookup(const Representation& rep, const Eigen::MatrixXd& points) {
-  return rep.domain == "disk" ? lookup_disk(rep, points) : lookup_sphere(rep, points);
+  return is_sphere(rep) ? lookup_sphere(rep, points) : lookup_disk(rep, points);
 }
 
 namespace {
@@ -474,7 +477,7 @@ namespace {
 void write_grid_attributes(H5File& f, const Representation& rep) {
   const std::string ds = "representation";
   f.set_attribute(ds, "domain", rep.domain);
-  if (rep.domain == "sphere") {
+  if (is_sphere(rep)) {
     f.set_attribute(ds, "level", static_cast<int64_t>(rep.level));
     f.set_attribute(ds, "patch", static_cast<int64_t>(rep.patch));
     f.set_attribute(ds, "patch_half_width", rep.half_width);
@@ -541,7 +544,7 @@ Representation read_grid_attributes(const H5File& f, const std::string& path,
 // The sphere's patch half-width, checked against the grid (after the shape check, so that a
 // tensor of the wrong shape is reported as such).
 void read_half_width(const H5File& f, const std::string& path, Representation& rep) {
-  if (rep.domain != "sphere") return;
+  if (!is_sphere(rep)) return;
   rep.half_width = f.number_attribute("representation", "patch_half_width");
   const double expected = IcosphereGrid::get(rep.level, rep.patch).half_width();
   if (!(std::abs(rep.half_width - expected) <= 1e-9))

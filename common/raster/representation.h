@@ -130,6 +130,9 @@ Representation rasterize_disk(const Mesh& surface, const Eigen::MatrixXd& D,
 bool is_coords(const Representation& rep);
 /// Whether the tensor lives on the sphere (else on the disk).
 bool is_sphere(const Representation& rep);
+/// The axis of the channels in one item's shape: 1 of the sphere's [F, C, P, P], 0 of the
+/// disk's [C, n, n].
+int channel_axis(const Representation& rep);
 
 /// Each channel's minimum and maximum over the tensor, in channel order.
 std::vector<std::pair<double, double>> channel_ranges(const Representation& rep);

@@ -84,8 +84,8 @@ IcosahedronNet build_net() {
 // Channel c of tensor element i: sphere [F, C, P, P], disk [C, n, n].
 int channel_of(const Representation& rep, size_t i) {
   const size_t C = rep.channels.size();
-  const size_t block = rep.domain == "sphere" ? static_cast<size_t>(rep.patch) * rep.patch
-                                              : rep.tensor.data.size() / C;
+  const size_t block =
+      is_sphere(rep) ? static_cast<size_t>(rep.patch) * rep.patch : rep.tensor.data.size() / C;
   return static_cast<int>((i / block) % C);
 }
 
@@ -123,8 +123,8 @@ bool IcosahedronNet::sphere_point(const Eigen::Vector2d& q, Eigen::Vector3d& p) 
   return false;
 }
 
-TensorLayout::TensorLayout(const std::string& domain, int panel_height)
-    : sphere(domain == "sphere"), height(panel_height) {
+TensorLayout::TensorLayout(const Representation& rep, int panel_height)
+    : sphere(is_sphere(rep)), height(panel_height) {
   width = sphere ? static_cast<int>(std::lround(panel_height * 5.5 / (3 * kH))) : panel_height;
   text_scale = std::max(1, panel_height / 160);
   top = 20 * text_scale;
@@ -140,7 +140,7 @@ Eigen::Vector2d TensorLayout::panel_point(int x, int y) const {
 Image render_tensor(const Representation& rep, const std::string& caption, int panel_height,
                     double range, double* h_range) {
   if (panel_height < 40) throw InvalidInputError("render: --tensor-height must be >= 40");
-  const TensorLayout L(rep.domain, panel_height);
+  const TensorLayout L(rep, panel_height);
   const int pw = L.width, ph = L.height;
   // Pixel centres of the panel -> sampling points; -1 marks background.
   std::vector<int> index(static_cast<size_t>(pw) * ph, -1);

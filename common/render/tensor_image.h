@@ -55,7 +55,7 @@ struct TensorLayout {
   int width = 0, height = 0, top = 0, bar = 0, text_scale = 1;
   int panel_x(int c) const { return 4 + c * (width + bar); }
   Eigen::Vector2d panel_point(int x, int y) const;
-  TensorLayout(const std::string& domain, int panel_height);
+  TensorLayout(const Representation& rep, int panel_height);
 };
 
 /// One row of panels (one per channel) for `rep`, captioned `caption`. h spans [−range,

@@ -182,7 +182,7 @@ TEST_CASE("render --tensor: an analytic field shows its known extremes", "[rende
     const Representation rep = analytic(domain);
     double hr = 0;
     const Image im = render_tensor(rep, "analytic", 200, 0, &hr);
-    const TensorLayout L(domain, 200);
+    const TensorLayout L(rep, 200);
     CHECK(im.width == 2 * (L.width + L.bar) + 8);
     CHECK(hr == Approx(0.98).margin(0.03));  // 98th percentile of |z| (or |y|)
     // Channel h (diverging): reddest pixel at h = +1, bluest at −1.
