@@ -406,9 +406,15 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const double compressed_share = compressed.cast<double>().mean();
   const bool limb_free = compressed_share < o.limb_free_below;
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
+  const double initial_c = c;
   int halvings = 0;
+  // The current surface's area misfit, std log(A/A*), where target areas are known.
+  const auto area_misfit_of = [&](const Mesh& m) {
+    return has_target_areas ? log_area_std(face_areas(m).cwiseQuotient(o.target_face_areas)) : NAN;
+  };
+  double area_misfit = area_misfit_of(mesh);
   auto stiffen = [&]() {
-    if (o.op != SpinOperator::kFace || !limb_free || !(c > 0) ||
+    if (o.op != SpinOperator::kFace || !limb_free || !(c > 0) || o.stiffening == Stiffening::kOff ||
         4 * c > o.max_regularization * (1 + 1e-12))
       return false;
     c *= 4;
@@ -426,11 +432,23 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     normalize_area(next, area);
     const double rw_next = flow_error(next, target_h, smoothing);
     rep.relative_willmore = rw_next;
-    rep.accepted = std::isfinite(rw_next) && (rw_next < rw || !o.undo_worse_steps);
+    rep.relative_willmore_faces = relative_willmore(next, target_h);
+    rep.area_log_std = area_misfit_of(next);
+    rep.displacement = std::sqrt(
+        (vertex_matrix(next) - vertex_matrix(mesh)).rowwise().squaredNorm().mean() / area);
+    const bool lowers_w = std::isfinite(rw_next) && (rw_next < rw || !o.undo_worse_steps);
+    // Past a stall, a tensor's target asks for an h that no surface has; a stiffened step that
+    // buys r.W with a worse metric leaves the shape (docs/design.md#spin-flow): the flow ends.
+    const bool metric_worse = lowers_w && c > initial_c &&
+                              o.stiffening == Stiffening::kAreaGuarded && has_target_areas &&
+                              !(rep.area_log_std < area_misfit);
+    rep.accepted = lowers_w && !metric_worse;
     rep.seconds = seconds_since(t0);
     result.steps.push_back(rep);
     if (progress) progress(rep);
+    if (metric_worse) break;
     if (rep.accepted) {
+      area_misfit = rep.area_log_std;
       const double gain = (rw - rw_next) / rw;
       mesh = std::move(next);
       rw = rw_next;

@@ -20,7 +20,9 @@
 // target area. The flow runs until r.W/W stops improving (relative `tolerance`, at most `steps`
 // accepted steps): a step that raises r.W = Σ(h − h*)² is retried with half the step length
 // (up to max_halvings times); on limb-free domains (closed or disk) the regularization starts
-// higher and a flow that stalls goes on with 4x of it, up to max_regularization. Boundaries are
+// higher and a flow that stalls goes on with 4x of it, up to max_regularization (with target
+// face areas, `stiffening` area-guarded: only while each step also lowers the area misfit
+// std log(A/A*), docs/design.md#spin-flow). Boundaries are
 // allowed (disk domains): a boundary edge couples its face to itself, ρ keeps its mean (the bending
 // of a cap), and with target face areas the face operator pins |φ|⁴ to the area ratio, t of the way
 // per step: (E + w M/F) φ = (w M/F) s∘φ/|φ|, alternated from the eigenvector
@@ -48,6 +50,14 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SpinOperator,
 NLOHMANN_JSON_SERIALIZE_ENUM(Eigensolver, {{Eigensolver::kInverseIteration, "inverse-iteration"},
                                            {Eigensolver::kArpack, "arpack"}})
 
+/// What a stalled flow on a limb-free domain does: stop (off), go on with 4x the
+/// regularization (always), or go on so only while every step also lowers the area misfit
+/// std log(A/A*) against the target face areas (area-guarded; always where none are known).
+enum class Stiffening { kOff, kAlways, kAreaGuarded };
+NLOHMANN_JSON_SERIALIZE_ENUM(Stiffening, {{Stiffening::kOff, "off"},
+                                          {Stiffening::kAlways, "always"},
+                                          {Stiffening::kAreaGuarded, "area-guarded"}})
+
 struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
   int steps = 60;
@@ -59,6 +69,7 @@ struct DiracOptions {
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
+  Stiffening stiffening = Stiffening::kAreaGuarded;
   double limb_free_below = kLimbFreeBelow;
   Eigensolver eigensolver = Eigensolver::kInverseIteration;
   int max_inverse_iterations = 50;
@@ -93,6 +104,9 @@ void for_each_option(DiracOptions& o, F&& f) {
     "face operator: c / max|e| to start with on limb-free domains (closed or disk)");
   f("max-regularization", o.max_regularization,
     "face operator, limb-free domains: a stalled flow goes on with 4x c up to this");
+  f("stiffening", o.stiffening,
+    "face operator, limb-free domains, after a stall: off | always | area-guarded (go on "
+    "stiffer only while each step also lowers std log(A/A*) against the target areas)");
   f("limb-free-below", o.limb_free_below,
     "a domain is limb-free when fewer than this share of its faces are compressed (their "
     "share of its area under 1% of their share of the target area)");
@@ -114,9 +128,15 @@ void for_each_option(DiracOptions& o, F&& f) {
 }
 
 struct DiracStepReport {
-  double step_length = 0;        ///< t used
-  double regularization = 0;     ///< c / max|e| used
-  double relative_willmore = 0;  ///< r.W / W after the step, W = Σ h*²
+  double step_length = 0;              ///< t used
+  double regularization = 0;           ///< c / max|e| used
+  double relative_willmore = 0;        ///< r.W / W after the step, W = Σ h*²
+  double relative_willmore_faces = 0;  ///< the same without the averaging
+  /// std of log(A_i / A*_i) after the step where target face areas are known, else NaN: the
+  /// metric the calibration will have to fix.
+  double area_log_std = NAN;
+  /// RMS vertex displacement of the step over √(total area): how far the step moved the surface.
+  double displacement = 0;
   double eigenvalue = 0;
   double second_eigenvalue = NAN;  ///< λ₂ (--eigensolver arpack), else NaN
   double eigen_residual = 0;       ///< ‖E φ − λ M φ‖ / ‖M φ‖
@@ -125,7 +145,8 @@ struct DiracStepReport {
   double seconds = 0;              ///< total; the split below
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0, poisson_seconds = 0;
   double density_seconds = 0;  ///< disks: the area pin (its factorization and solves)
-  bool accepted = true;        ///< false: r.W rose and the step was undone
+  /// false: the step was undone (r.W rose, or a guarded stiffened step raised the area misfit)
+  bool accepted = true;
 };
 
 struct DiracResult {

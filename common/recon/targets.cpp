@@ -94,6 +94,10 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
     steps.push_back({{"step_length", s.step_length},
                      {"regularization", s.regularization},
                      {"relative_willmore", s.relative_willmore},
+                     {"relative_willmore_faces", s.relative_willmore_faces},
+                     {"area_log_std", std::isfinite(s.area_log_std) ? nlohmann::json(s.area_log_std)
+                                                                    : nlohmann::json()},
+                     {"displacement", s.displacement},
                      {"eigenvalue", s.eigenvalue},
                      {"second_eigenvalue", std::isfinite(s.second_eigenvalue)
                                                ? nlohmann::json(s.second_eigenvalue)

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include <catch2/catch.hpp>
 
@@ -96,6 +97,15 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
   CHECK(best <= 0.01);
   CHECK(procrustes_error(r.vertices, vertex_matrix(m)) <= 0.01);
   CHECK(face_areas(mesh_from_matrices(r.vertices, face_matrix(m))).sum() == Approx(o.target_area));
+  // The per-step report: no target areas here, so no area misfit; the unsmoothed error is the
+  // flow's own (no averaging for a target of the domain's own tessellation); the first step
+  // moves the sphere most.
+  for (const auto& s : r.steps) {
+    CHECK(std::isnan(s.area_log_std));
+    CHECK(s.relative_willmore_faces == Approx(s.relative_willmore));
+    CHECK(s.displacement > 0);
+    CHECK(s.displacement <= r.steps[0].displacement);
+  }
 }
 
 TEST_CASE("dirac: unset options are resolved in one place, and the flow takes no -1", "[recon]") {
@@ -173,7 +183,11 @@ TEST_CASE("dirac: a hemisphere rebuilt from its disk map and its h (disk domains
                      << ", Procrustes " << pinned);
   CHECK(r.initial_relative_willmore > 0.99);
   CHECK(r.final_relative_willmore < 0.002);
-  CHECK(pinned < 0.035);  // measured 0.026 (max vertex error, of the diagonal; 0.041 unpinned)
+  CHECK(pinned < 0.035);  // max vertex error, of the diagonal
+  // The area misfit each step reports (std log(A/A*)) is what the pin lowers.
+  REQUIRE(r.steps.size() > 1);
+  CHECK(r.steps.front().area_log_std > 0);
+  CHECK(r.steps.back().area_log_std < r.steps.front().area_log_std);
   // Without the area pin h alone leaves the disk's metric free: the cap comes out further off.
   o.density_weight = 0;
   const DiracResult free = dirac_reconstruct(domain, h, test::resolved_for_own_target(o));
@@ -209,4 +223,48 @@ TEST_CASE("dirac: the smoothed comparison's step follows its gradient", "[recon]
   }
   WARN("smallest eigenvalue of one round of smoothing ≈ " << 1 - mu);
   CHECK(1 - mu < -0.3);
+}
+
+TEST_CASE("dirac: a stalled flow stiffens as --stiffening says", "[recon]") {
+  // The ellipsoid from its sphere: a limb-free closed domain, so the flow starts stiff and,
+  // once it stalls, may go on stiffer.
+  const Mesh m = ellipsoid();
+  const Eigen::VectorXd h = mean_curvature_half_density(m);
+  const Mesh sphere =
+      mesh_from_matrices(test::aligned_parameterization(m, "ellipsoid"), face_matrix(m));
+  DiracOptions o;
+  o.steps = 40;
+  o.tolerance = 0.05;  // stall early, to reach the stiffened steps in a few steps
+  o.target_area = face_areas(m).sum();
+  const auto run = [&](Stiffening s, const Eigen::VectorXd& target_areas) {
+    o.stiffening = s;
+    o.target_face_areas = target_areas;
+    return dirac_reconstruct(sphere, h, test::resolved_for_own_target(o));
+  };
+  const auto stiffened = [](const DiracStepReport& s, const DiracResult& r) {
+    return s.regularization > r.steps.front().regularization;
+  };
+  const auto count_stiffened = [&](const DiracResult& r) {
+    return std::count_if(r.steps.begin(), r.steps.end(),
+                         [&](const auto& s) { return stiffened(s, r); });
+  };
+  const Eigen::VectorXd areas = face_areas(m);
+  const DiracResult off = run(Stiffening::kOff, areas), always = run(Stiffening::kAlways, areas);
+  CHECK(count_stiffened(off) == 0);
+  REQUIRE(count_stiffened(always) > 0);
+  // Toward the ellipsoid's own areas the stiffened steps bring the metric closer: the guard
+  // keeps them all.
+  const DiracResult kept = run(Stiffening::kAreaGuarded, areas);
+  CHECK(kept.steps.size() == always.steps.size());
+  CHECK(kept.final_relative_willmore == always.final_relative_willmore);
+  for (const auto& s : kept.steps)
+    if (stiffened(s, kept)) CHECK(s.accepted);
+  // Toward the sphere's areas (a metric the ellipsoid does not have) every step moves the
+  // metric away: the first stiffened step is undone and ends the flow where `off` ends.
+  const DiracResult stopped = run(Stiffening::kAreaGuarded, face_areas(sphere));
+  REQUIRE(count_stiffened(stopped) == 1);
+  CHECK_FALSE(stopped.steps.back().accepted);
+  CHECK(stopped.steps.back().relative_willmore < off.final_relative_willmore);  // r.W fell
+  CHECK(stopped.steps.back().area_log_std > stopped.steps[stopped.steps.size() - 2].area_log_std);
+  CHECK(stopped.final_relative_willmore == off.final_relative_willmore);
 }
