@@ -437,8 +437,9 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     rep.displacement = std::sqrt(
         (vertex_matrix(next) - vertex_matrix(mesh)).rowwise().squaredNorm().mean() / area);
     const bool lowers_w = std::isfinite(rw_next) && (rw_next < rw || !o.undo_worse_steps);
-    // Past a stall, a tensor's target asks for an h that no surface has; a stiffened step that
-    // buys r.W with a worse metric leaves the shape (docs/design.md#spin-flow): the flow ends.
+    // Past a stall the flow fits what no surface on this mesh has (a tensor's h) by bending the
+    // metric: a stiffened step that buys r.W with a worse area misfit is undone and ends the
+    // flow (docs/design.md#spin-flow).
     const bool metric_worse = lowers_w && c > initial_c &&
                               o.stiffening == Stiffening::kAreaGuarded && has_target_areas &&
                               !(rep.area_log_std < area_misfit);

@@ -48,8 +48,8 @@ Mesh folded_sphere(const Eigen::Matrix3d& turn, bool renumber, double stretch = 
 
 TEST_CASE("evaluate: a folded near-sphere is aligned although it has no PCA frame", "[eval]") {
   // Before the uniform rotation grid, the 24 PCA-frame starts left ICP in fold-scale local
-  // minima on such shapes: the sulcal round trips measured 1.33 / 0.49 / 1.39 % CD-L1 where
-  // the right alignment gives 0.48 / 0.49 / 0.45 %.
+  // minima on such shapes: two of three sulcal round trips came out nearly three times worse
+  // than their right alignment (docs/results.md).
   const Mesh a = folded_sphere(Eigen::Matrix3d::Identity(), false);
   const Mesh other = folded_sphere(test::random_rotation(2), true, 1.02);
   EvalOptions pca_only;
@@ -59,8 +59,8 @@ TEST_CASE("evaluate: a folded near-sphere is aligned although it has no PCA fram
     const Mesh b = test::transformed(other, test::random_rotation(seed), {0.2, -0.4, 1}, 1.3);
     const ShapeMetrics m = evaluate_shapes(a, b);
     CHECK_FALSE(m.same_connectivity);
-    CHECK(m.chamfer_l1 < 0.0025);  // measured 0.144 %: the stretch
-    CHECK(m.hausdorff < 0.01);     // measured 0.67 %
+    CHECK(m.chamfer_l1 < 0.0025);  // the stretch
+    CHECK(m.hausdorff < 0.01);
     if (evaluate_shapes(a, b, pca_only).chamfer_l1 > 3 * m.chamfer_l1) ++pca_misses;
   }
   CHECK(pca_misses == 2);  // the case needs the grid: the PCA starts alone miss it
@@ -91,8 +91,8 @@ TEST_CASE("evaluate: invariant to similarity, detects a mirror image", "[eval]")
 TEST_CASE("evaluate: the same surface tessellated unevenly evaluates as the same", "[eval]") {
   // Every face in one half of the hand split 1-to-3 at its centroid, twice: the surface is
   // exactly the same, the vertex distribution is not. With vertex-based RMS radius and PCA,
-  // and 30 point-to-point ICP iterations, this pair measured 0.35 % CD-L1 and a cvt mesh
-  // placed on the very surface it came from 0.41 % (Hausdorff 6.9 %).
+  // and 30 point-to-point ICP iterations, this pair and a cvt mesh placed on the very surface
+  // it came from measured far from zero.
   const Mesh hand = test::remeshed("hand", 800);
   Eigen::MatrixXd V = vertex_matrix(hand);
   Eigen::MatrixXi F = face_matrix(hand);
@@ -117,7 +117,7 @@ TEST_CASE("evaluate: the same surface tessellated unevenly evaluates as the same
   const ShapeMetrics m = evaluate_shapes(hand, uneven);
   CHECK_FALSE(m.same_connectivity);
   CHECK(m.scale == Approx(1 / 1.7).epsilon(1e-9));
-  CHECK(m.chamfer_l1 < 1e-9);  // measured 2e-16; the old alignment gave 0.35 %
+  CHECK(m.chamfer_l1 < 1e-9);
   CHECK(m.hausdorff < 1e-8);
 }
 

@@ -114,8 +114,8 @@ TEST_CASE("sphere map: the mean value map is a bijection and near-conformal wher
 TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean value map",
           "[param][real]") {
   // FLASH's untangling and cMCF both fail on these at 1000 vertices (docs/results.md); the
-  // chain ends with the mean value map, a bijection: no flips, poor angles (measured 18–47°
-  // mean) where the limbs are thinner than double precision holds.
+  // chain ends with the mean value map, a bijection: no flips, poor angles where the limbs
+  // are thinner than double precision holds.
   for (const std::string name : {"camel", "cow", "dino", "man"}) {
     INFO(name);
     const Mesh& m = test::remeshed(name, 1000);
@@ -136,9 +136,9 @@ TEST_CASE("sphere map never fails: limbed shapes at 1k fall back to the mean val
   CHECK(q.flipped_triangles == 0);
   CHECK(q.max_radius_error < 1e-12);
   // ... and where it folds: CGAL's poly2x^2+y^2 at 5k, whose sharp corner packs the conformal
-  // boundary 1e-10 apart. With the boundary by arc length the fallback measured 28.4° mean
-  // angle error; with the flattening's boundary under a floor of 1 % of the arc length share,
-  // then the harmonic extension, 3.19° (boundary-first flattening at 3k: 2.7°).
+  // boundary 1e-10 apart. The fallback keeps the flattening's boundary under a floor of 1 % of
+  // the arc length share, then extends harmonically (a boundary by arc length did much worse;
+  // the figures are in docs/results.md).
   const std::string poly = "poly2x^2+y^2-0.062500";
   const Mesh& pm = test::remeshed(poly, 5000);
   ParameterizeOptions bff_only;

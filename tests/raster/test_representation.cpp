@@ -174,7 +174,7 @@ TEST_CASE("rasterize: the h fit reads h back at the faces closer than IDW", "[ra
     };
     const double idw = error(RasterFit::kIdw), fit = error(RasterFit::kFit);
     WARN(name << ": lookup error / W: idw " << idw << ", fit " << fit);
-    CHECK(fit <= 0.65 * idw);  // measured: hand 0.026 -> 0.014, cow 3.2 -> 0.49
+    CHECK(fit <= 0.65 * idw);
   }
   RasterOptions bad;
   bad.h_fit = RasterFit::kFit;
@@ -186,7 +186,7 @@ TEST_CASE("rasterize: the h fit reads h back at the faces closer than IDW", "[ra
 TEST_CASE("rasterize: the log-density fit on limb-free spheres reads 𝔡 back closer than IDW",
           "[raster][real]") {
   // auto fits log 𝔡 where under kLimbFreeBelow of the faces are compressed 100-fold (blobby:
-  // none) and keeps IDW on limbs (hand 1.5 %, cow 24 %); the fit stays within the range of
+  // none) and keeps IDW on limbs (hand, cow); the fit stays within the range of
   // the vertex values, which exp would otherwise turn into a surplus of points.
   const Shape& b = prepared("blobby");
   const Eigen::VectorXd logd = domain_log_density(b.surface, b.aligned);
@@ -206,7 +206,7 @@ TEST_CASE("rasterize: the log-density fit on limb-free spheres reads 𝔡 back c
   WARN("blobby: mean squared log-density lookup error: idw " << idw << ", fit " << fit);
   CHECK(fitted_auto);
   CHECK_FALSE(fitted_idw);
-  CHECK(fit <= 0.5 * idw);  // measured: 5.4e-5 -> 9.2e-6
+  CHECK(fit <= 0.5 * idw);
   for (const char* name : {"hand", "cow"}) {
     INFO(name);
     const Representation rep = rasterize_sphere(prepared(name).surface, prepared(name).aligned, {});
@@ -338,7 +338,7 @@ TEST_CASE("rasterize disk: density integrates to the vertex count", "[raster][re
   WARN("mushroom: integral of density " << n << " for " << m.n_vertices() << " vertices; W " << W
                                         << ", from the tensor " << W2);
   CHECK(std::abs(n / m.n_vertices() - 1) <= 0.03);
-  CHECK(std::abs(W2 / W - 1) <= 0.2);  // measured 0.14: IDW smooths the face-to-face variation of h
+  CHECK(std::abs(W2 / W - 1) <= 0.2);  // IDW smooths the face-to-face variation of h
   write_representation(test::scratch_dir("disk") + "/m.h5", rep);
 }
 

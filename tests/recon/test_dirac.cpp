@@ -91,7 +91,7 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
   const DiracResult r = dirac_reconstruct(sphere, h, test::resolved_for_own_target(o));
   REQUIRE(!r.steps.empty());
   CHECK(r.initial_relative_willmore > 0.4);
-  CHECK(r.steps[0].relative_willmore < 0.03);  // one step, t = 1 (measured 0.016)
+  CHECK(r.steps[0].relative_willmore < 0.03);  // one step, t = 1
   double best = 1;
   for (const auto& s : r.steps) best = std::min(best, s.relative_willmore);
   CHECK(best <= 0.01);

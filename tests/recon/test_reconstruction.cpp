@@ -55,7 +55,7 @@ TEST_CASE("cvt: a domain mesh from an ellipsoid's tensor", "[recon]") {
         0.05 * rep.vertex_count);
   CHECK(topology(r.mesh).genus == 0);
   CHECK(r.iterations == 10);
-  CHECK(r.fraction_min_angle_ge_25 > 0.97);  // measured 1.0 on real tensors after 10 iterations
+  CHECK(r.fraction_min_angle_ge_25 > 0.97);
   CHECK(r.target_area.sum() == Approx(rep.surface_area));
   // The target h carries the shape's Willmore energy (≈ the ellipsoid's own).
   RemeshOptions ro;
@@ -103,8 +103,8 @@ TEST_CASE("cvt: the target h is a half-density of each face's own area", "[recon
           .log();
   INFO("std log A* " << stdev(a.log()) << ", std log h²/A* " << stdev(ratio)
                      << ", with the global factor " << stdev(global));
-  CHECK(stdev(ratio) < 0.12);                                // measured 0.092
-  CHECK(stdev(global) > 0.15);                               // measured 0.19
+  CHECK(stdev(ratio) < 0.12);
+  CHECK(stdev(global) > 0.15);
   CHECK(std::exp(ratio.mean()) == Approx(1).epsilon(0.03));  // H² = 1
 }
 
@@ -147,7 +147,7 @@ TEST_CASE("cvt: the points follow the density where the map compresses", "[recon
   const double squared = on_tops(vertex_matrix(cvt_from_representation(rep, o).mesh));
   INFO("remesh " << remesh_count << ", cvt " << squared << ", weighted by the density itself "
                  << plain);
-  CHECK(remesh_count > 150);                             // measured 193
+  CHECK(remesh_count > 150);
   CHECK(squared == Approx(remesh_count).epsilon(0.08));  // 188
   CHECK(plain < 0.88 * remesh_count);                    // 157
   o.lloyd_exponent = -1;
@@ -204,9 +204,9 @@ TEST_CASE("vertex baseline: a vanishing step reproduces the domain", "[recon]") 
 
 TEST_CASE("reconstruction from the parameterization with the original h (CGAL meshes, 5k)",
           "[recon][real]") {
-  // Measured (docs/results.md): after the face flow + prescribed calibration CD-L1 is
-  // 0.36–4.8 % (homer, hand, triceratops < 0.6 %; camel 4.8 %); calibration lowers the area
-  // distortion on all six; the face operator beats the vertex baseline on most shapes.
+  // After the face flow + prescribed calibration (figures in docs/results.md): calibration
+  // lowers the area distortion on all six; the face operator beats the vertex baseline on
+  // most shapes.
   int face_wins_rw = 0, face_wins_cd = 0;
   for (const char* name : {"cow", "bull", "homer", "camel", "triceratops", "hand"}) {
     INFO(name);
@@ -234,20 +234,19 @@ TEST_CASE("reconstruction from the parameterization with the original h (CGAL me
     }
     CHECK(cd[0] < 0.06);
     // The remaining r.W sits in the conformally compressed faces (domain area < 1 % of the
-    // mean): measured 83 % (cow) to 99 % of it on all but hand, whose r.W is small anyway.
+    // mean), on all but hand, whose r.W is small anyway.
     if (std::string(name) != "hand") CHECK(compressed_share[0] > 0.8);
     face_wins_rw += rw[0] < rw[1] ? 1 : 0;
     face_wins_cd += cd[0] < cd[1] ? 1 : 0;
   }
-  CHECK(face_wins_rw >= 4);  // measured 4 of 6 (not cow, camel)
-  CHECK(face_wins_cd >= 5);  // measured 5 of 6 (not camel)
+  CHECK(face_wins_rw >= 4);
+  CHECK(face_wins_cd >= 5);
 }
 
 TEST_CASE("limb-free control (blobby, 5k): the issue's reconstruction targets hold",
           "[recon][real]") {
   // Without limbs the conformal map compresses no face below 1 % of the mean area, and the
-  // flow meets the targets the six limbed shapes miss. Measured: r.W/W 0.0015 after 5 steps,
-  // after calibration Hausdorff 0.35 %, CD-L1 0.09 %, r.W/W 0.0015.
+  // flow meets the targets the six limbed shapes miss.
   const Mesh& surface = test::remeshed("blobby", 5000);
   REQUIRE(parameterize(surface, {}, "blobby").domain == Domain::kSphere);
   const Mesh domain =
@@ -275,7 +274,6 @@ TEST_CASE("round trip (blobby, 5k): comparing smoothed h brings the result close
   // exactly on mushroom's surface, a cvt mesh's own h differs from the tensor's by r.W/W 0.14,
   // and one round of face averaging of both brings that to 0.05. Comparing averaged h lets
   // the flow stop chasing the face-to-face part (docs/design.md#smoothed-comparison).
-  // Measured CD-L1 0.221 % unsmoothed, 0.108 % smoothed (at 2k: 0.224 / 0.229 %, no gain).
   const Mesh& surface = test::remeshed("blobby", 5000);
   const Eigen::MatrixXd S = test::aligned_parameterization(surface, "blobby");
   const Representation rep = rasterize_sphere(surface, S, {});
@@ -317,20 +315,20 @@ TEST_CASE("face flow on a disk domain (mushroom): boundary faces close, steps ke
   for (const auto& s : r.steps) accepted += s.accepted ? 1 : 0;
   CHECK(accepted >= 5);  // every step of the flow's first five accepted
   for (size_t k = 0; k < 5 && k < r.steps.size(); ++k) CHECK(r.steps[k].accepted);
-  CHECK(r.final_relative_willmore < 0.05);  // measured 0.0055 at 5000 vertices
+  CHECK(r.final_relative_willmore < 0.05);
   const AreaCalibrationResult c =
       calibrate_areas(mesh_from_matrices(r.vertices, face_matrix(surface)), {});
   const ShapeMetrics e =
       evaluate_shapes(surface, mesh_from_matrices(c.vertices, face_matrix(surface)));
   WARN("mushroom 2000: r.W/W " << r.final_relative_willmore << ", CD-L1 " << e.chamfer_l1);
-  CHECK(e.chamfer_l1 < 0.03);  // measured 0.95 % at 5000 vertices
+  CHECK(e.chamfer_l1 < 0.03);
 }
 
 TEST_CASE("direct flow on a disk with compressed parts (lion-head): the shorter step holds",
           "[recon][real]") {
   // Compared unsmoothed, a step of 0.5 moved the metric too far: the flow reached the same
-  // r.W/W (0.026 / 0.028) but the calibrated lion-head measured CD-L1 1.20 % against 0.34 %
-  // at the default 0.25 (the stage's runs; docs/notes.md, 2026-12-17 (night)).
+  // r.W/W but a worse calibrated lion-head than the default 0.25 (docs/notes.md,
+  // 2026-12-17 (night)).
   const Mesh& surface = test::remeshed("lion-head", 5000);
   const Eigen::MatrixXd uv = test::aligned_parameterization(surface, "lion-head");
   const Mesh domain = mesh_from_matrices(uv, face_matrix(surface));
@@ -366,7 +364,7 @@ TEST_CASE("cvt: a disk domain mesh keeps its boundary free of slivers", "[recon]
   const TopologyInfo t = topology(r.mesh);
   CHECK(t.boundary_loops == 1);
   CHECK(t.genus == 0);
-  CHECK(r.min_angle_deg > 10);  // the convex-hull slivers are dropped (measured 15–18°)
+  CHECK(r.min_angle_deg > 10);  // the convex-hull slivers are dropped
   CHECK(r.fraction_min_angle_ge_25 > 0.95);
   CHECK(std::abs(static_cast<double>(r.mesh.n_vertices()) - rep.vertex_count) <
         0.05 * rep.vertex_count);

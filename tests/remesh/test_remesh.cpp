@@ -23,10 +23,9 @@ void check_acceptance(const std::string& name, int target) {
   CHECK(q.output_topology.genus == q.input_topology.genus);
   CHECK(q.output_topology.boundary_loops == q.input_topology.boundary_loops);
   CHECK(q.output_topology.components == 1);
-  CHECK(q.triangles.fraction_min_angle_ge_20 >= 0.985);  // measured 98.70 % on camel (fold guard)
-  CHECK(q.triangles.area_log_std <=
-        0.36);  // measured 0.05–0.34 (camel): the fold guard costs uniformity
-  CHECK(q.hausdorff_relative <= 0.012);  // measured 0.26–1.07 %
+  CHECK(q.triangles.fraction_min_angle_ge_20 >= 0.985);  // camel is the lowest (fold guard)
+  CHECK(q.triangles.area_log_std <= 0.36);  // camel the highest: the fold guard costs uniformity
+  CHECK(q.hausdorff_relative <= 0.012);
   // No new folds: edges bending more than 2.5 rad (tan θ/2 > 3) make h explode.
   auto sharp = [](const Mesh& m) {
     const Eigen::VectorXd t = dihedral_angles(m);
@@ -103,9 +102,8 @@ int count_ears(const Mesh& m) {
 
 TEST_CASE("remesh: disks leave no ear (a face with two boundary edges)", "[remesh][real]") {
   // An ear's corners are consecutive boundary vertices, which the disk map puts on the
-  // circle: a sliver (tooth x03: 0.04°, 179.9°, 0.08°) where the flow's h blows up. Before the
-  // ear removal these four teeth had one or two at 5k (4 of 16 looked at), and x03's direct
-  // reconstruction was 5.8 % CD-L1 (0.59 % now).
+  // circle: a sliver where the flow's h blows up. Before the ear removal some teeth had one
+  // or two at 5k, and their direct reconstruction was far off (docs/notes.md).
   std::vector<std::pair<std::string, int>> cases = {{test::mesh_path("mushroom"), 1000},
                                                     {test::mesh_path("nefertiti"), 3000}};
   const char* env = std::getenv("BONNET_TEETH");

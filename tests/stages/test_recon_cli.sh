@@ -31,7 +31,7 @@ assert e["alignment"] == "pca+icp", e
 assert e["validity"]["valid"] and e["validity"]["self_intersections"] == 0, e["validity"]
 assert json.load(open(t + "/valid.json")) == {"validity": e["validity"]}
 assert 0.3 < e["willmore"] / e["willmore_reference"] < 1.5, e
-assert e["chamfer_l1"] < 0.05, e            # measured 1.1 % at 5000 vertices
+assert e["chamfer_l1"] < 0.05, e
 assert rec["relative_willmore"] < rec["relative_willmore_initial"], rec
 assert all(k in rec["steps"][0] for k in ("eigenvalue", "eigen_residual", "factorization_seconds")), rec
 assert cal["area_log_std_after"] < cal["area_log_std_before"], cal
