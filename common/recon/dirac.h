@@ -51,7 +51,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Eigensolver, {{Eigensolver::kInverseIteration, "inv
                                            {Eigensolver::kArpack, "arpack"}})
 
 /// What a stalled flow on a limb-free domain does: stop (off), go on with 4x the
-/// regularization (always), or go on so only while every step also lowers the area misfit
+/// regularization (always), or go on stiffer only while every step also lowers the area misfit
 /// std log(A/A*) against the target face areas (area-guarded; always where none are known).
 enum class Stiffening { kOff, kAlways, kAreaGuarded };
 NLOHMANN_JSON_SERIALIZE_ENUM(Stiffening, {{Stiffening::kOff, "off"},

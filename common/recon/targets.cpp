@@ -82,8 +82,8 @@ Eigen::VectorXd resolve_target_areas(const MeshFields& fields, const std::string
 std::string describe(const DiracStepReport& s) {
   std::ostringstream line;
   line << "step t=" << s.step_length << ": r.W/W " << s.relative_willmore
-       << (s.accepted ? "" : " (worse, undone)") << ", " << s.inverse_iterations
-       << " inverse iterations, " << s.seconds << " s";
+       << (s.accepted ? "" : " (undone)") << ", " << s.inverse_iterations << " inverse iterations, "
+       << s.seconds << " s";
   return line.str();
 }
 
