@@ -2,9 +2,11 @@
 // Shared test helpers: real meshes from Debian's libcgal-demo and scratch directories.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -42,12 +44,23 @@ inline const Mesh& remeshed(const std::string& name, int vertices = 5000) {
   return cache[{name, vertices}] = remesh(read_mesh(mesh_path(name)), opt);
 }
 
-/// A fresh empty directory under the system temp dir, unique per process and name.
+/// A fresh empty directory under the system temp dir, unique per process and name; removed
+/// when the test program exits (BONNET_KEEP_TEST_DIRS=1 keeps them for a look).
 inline std::string scratch_dir(const std::string& name) {
+  struct Made {
+    std::vector<std::filesystem::path> dirs;
+    ~Made() {
+      if (std::getenv("BONNET_KEEP_TEST_DIRS")) return;
+      std::error_code ignored;
+      for (const auto& d : dirs) std::filesystem::remove_all(d, ignored);
+    }
+  };
+  static Made made;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("bonnet-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  made.dirs.push_back(dir);
   return dir.string();
 }
 
