@@ -73,14 +73,18 @@ if(BONNET_FUZZ)
   return()
 endif()
 add_subdirectory(stages)
+if(BONNET_WITH_LEARN)
+  add_executable(bonnet-bench-gemm bench/gemm/main.cpp)  # the GEMM peak bench_vae.sh compares to
+  target_link_libraries(bonnet-bench-gemm PRIVATE bonnet_learn)
+endif()
 # `cmake --build build --target bench` prints the speed and memory figures.
 add_custom_target(bench
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_remesh.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_param.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_raster.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_recon.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
-  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_vae.sh ${CMAKE_BINARY_DIR}/bin
-  DEPENDS bonnet-train-vae bonnet-stack bonnet-generate-family bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_vae.sh ${CMAKE_BINARY_DIR}/bin 3 ${BONNET_MESH_DIR}
+  DEPENDS bonnet-train-vae bonnet-bench-gemm bonnet-stack bonnet-generate-family bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
   USES_TERMINAL)
 
 if(BONNET_BUILD_TESTS)

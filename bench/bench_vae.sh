@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Training speed and memory of bonnet-train-vae: seconds per epoch and peak RSS for
+# Training speed and memory of bonnet-train-vae: seconds per epoch, peak RSS and the FLOP rate
+# against LibTorch's sgemm peak (bonnet-bench-gemm) for
 #   sphere, 200 shapes at P = 16 and P = 32 (the generated family, replicated to 200).
-# The disk figure (the teeth) comes from bench/bench_generative.py.
-# usage: bench_vae.sh BIN_DIR [EPOCHS]
+#   disk, 128 shapes on the 256² grid.
+# usage: bench_vae.sh BIN_DIR [EPOCHS] [MESH_DIR]
 set -euo pipefail
 BIN=$(realpath "$1")
-EPOCHS=${2:-2}
+EPOCHS=${2:-3}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
+MESHES=${3:-$ROOT/build/data/meshes}
 W=${BONNET_BENCH_WORK:-/tmp/bonnet-bench-vae}
 mkdir -p "$W"
 export GLOG_minloglevel=2
@@ -15,16 +17,29 @@ cd "$ROOT"
 FAMILY=${BONNET_FAMILY_WORK:-$W/family}
 [ -n "${BONNET_FAMILY_WORK:-}" ] ||
   make -s -f Makefile.pipeline -j"$(nproc)" WORK="$W/family" DATASET=generated align QUIET=--quiet >/dev/null
-epoch() {  # stack, label
-  "$BIN/bonnet-train-vae" "$1" -o "$W/model-$2" --epochs "$EPOCHS" --batch 8 --quiet
-  python3 - "$W/model-$2/model.pt.manifest.json" "$2" <<'PY'
-import json, sys
+# The machine's peak: LibTorch's sgemm at 2048² with every core (the threads training uses).
+"$BIN/bonnet-bench-gemm" 2 | tee "$W/gemm.txt"
+PEAK=$(awk '/2048 x 2048/ {g = $(NF - 1)} END {print g}' "$W/gemm.txt")
+epoch() {  # stack, label, extra training flags...
+  local stack=$1 label=$2
+  shift 2
+  "$BIN/bonnet-train-vae" "$stack" -o "$W/model" --epochs "$EPOCHS" --batch 8 --quiet "$@"
+  "$BIN/bonnet-train-vae" "$stack" --describe "$@" >"$W/describe.txt"
+  python3 - "$W/model/model.pt.manifest.json" "$label" "$W/describe.txt" "$PEAK" <<'PY'
+import json, re, sys
 m = json.load(open(sys.argv[1]))
-h = m["quality"]["history"]
-s = sorted(e["seconds"] for e in h)
-print("%-28s %4d shapes  %7.1f s/epoch (median of %d)  peak %6.0f MiB" % (
-    sys.argv[2], m["quality"]["train_count"] + m["quality"]["val_count"], s[len(s) // 2], len(s),
-    m["peak_rss_mib"]))
+q = m["quality"]
+s = sorted(e["seconds"] for e in q["history"])
+sec = s[len(s) // 2]
+fwd, step = map(float, re.search(r"MFLOP per item: forward ([\d.]+), training step ([\d.]+)",
+                                 open(sys.argv[3]).read()).groups())
+# An epoch: a training step per training item, a forward pass per validation item.
+gflop = (q["train_count"] * step + q["val_count"] * fwd) * 1e-3
+rate = gflop / sec
+print("%-28s %4d shapes  %7.1f s/epoch (median of %d)  peak %6.0f MiB  %6.1f GFLOP/epoch"
+      "  %5.1f GFLOP/s = %4.1f %% of sgemm" % (
+          sys.argv[2], q["train_count"] + q["val_count"], sec, len(s), m["peak_rss_mib"], gflop,
+          rate, 100 * rate / float(sys.argv[4])))
 PY
 }
 for P in 16 32; do
@@ -41,4 +56,19 @@ for P in 16 32; do
   "$BIN/bonnet-stack" "${all[@]:0:200}" -o "$W/sphere-p$P.h5" --quiet
   epoch "$W/sphere-p$P.h5" "sphere L=2 P=$P"
 done
-echo "disk (teeth): bench/bench_generative.py prints the seconds per epoch of the teeth model"
+# disk, 128 shapes on the default 256² grid: two CGAL disks (mushroom, nefertiti) at 5k, the
+# same count and size as the teeth's training set.
+files=()
+for s in mushroom nefertiti; do
+  h5="$W/disk/$s.h5"
+  mkdir -p "$W/disk"
+  [ -s "$h5" ] || { "$BIN/bonnet-remesh" "$MESHES/$s.off" -o "$W/disk/$s.ply" --target-vertices 5000 --quiet &&
+    "$BIN/bonnet-conformal-map" "$W/disk/$s.ply" -o "$W/disk/$s.c.ply" --quiet &&
+    "$BIN/bonnet-align" "$W/disk/$s.c.ply" --surface "$W/disk/$s.ply" -o "$W/disk/$s.a.ply" --quiet &&
+    "$BIN/bonnet-rasterize-to-icosphere" "$W/disk/$s.ply" "$W/disk/$s.a.ply" -o "$h5" --quiet; }
+  files+=("$h5")
+done
+all=()
+while [ ${#all[@]} -lt 128 ]; do all+=("${files[@]}"); done
+"$BIN/bonnet-stack" "${all[@]}" -o "$W/disk-256.h5" --quiet
+epoch "$W/disk-256.h5" "disk 256x256"

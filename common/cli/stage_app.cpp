@@ -17,8 +17,11 @@ namespace bonnet {
 namespace {
 
 // OpenBLAS splits its reductions (dot products, the factorizations' updates) between its
-// threads, so the last bits of a result depend on OPENBLAS_NUM_THREADS. Looked up at run time:
-// the BLAS behind libblas.so.3 is chosen by the system's alternatives and may not be OpenBLAS.
+// threads, so the last bits of a result depend on OPENBLAS_NUM_THREADS; one thread keeps a
+// geometry stage's outputs byte-identical whatever the environment. The learning stages run
+// on LibTorch's threads, beside which OpenBLAS's waiting threads only spin
+// (docs/design.md#threads). Looked up at run time: the BLAS behind libblas.so.3 is chosen by
+// the system's alternatives and may not be OpenBLAS.
 void use_one_blas_thread() {
   using SetThreads = void (*)(int);
   if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
@@ -42,7 +45,8 @@ StageApp::StageApp(std::string stage, std::string description)
   app_.add_flag("--print-params", print_params_,
                 "print the parameters (defaults, --params, flags) as JSON and exit");
   param("--seed", run_.seed, "random seed (runs are deterministic given the seed)");
-  app_.add_option("--threads", run_.threads, "worker threads (0 = library default)");
+  app_.add_option("--threads", run_.threads,
+                  "worker threads (0 = the stage's default, docs/design.md#threads)");
   app_.add_flag("--quiet", run_.quiet, "no progress or log lines on stderr");
 }
 
@@ -136,7 +140,7 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   if (const int rc = resolve_params(); rc != kExitOk) return rc;
   Log::configure(prog, run_.quiet);
   if (run_.threads > 0) Eigen::setNbThreads(run_.threads);
-  if (!threaded_blas_) use_one_blas_thread();
+  use_one_blas_thread();
 
   const auto start = std::chrono::steady_clock::now();
   Manifest& m = run_.manifest;

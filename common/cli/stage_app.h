@@ -36,7 +36,7 @@ enum ExitCode : int {
 struct StageRun {
   std::string output;     ///< -o/--output
   uint64_t seed = 0;      ///< --seed
-  int threads = 0;        ///< --threads (0 = library default)
+  int threads = 0;        ///< --threads (0 = the stage's default)
   bool quiet = false;     ///< --quiet
   StagedOutputs outputs;  ///< call outputs.stage(path) to get the temporary to write
   Manifest manifest;      ///< fill manifest.quality; inputs via add_input()
@@ -111,12 +111,6 @@ class StageApp {
     });
   }
 
-  /// Leaves BLAS's thread count to the library (OPENBLAS_NUM_THREADS) instead of one thread.
-  /// Only the learning stages call it: LibTorch's products run on BLAS, and their results
-  /// differ across thread counts anyway. Every other stage's BLAS runs on one thread, so its
-  /// outputs are byte-identical whatever the environment (docs/design.md#threads).
-  void threaded_blas() { threaded_blas_ = true; }
-
   /// A required positional input file.
   CLI::Option* input(const std::string& name, std::string& path, const std::string& help);
 
@@ -141,7 +135,6 @@ class StageApp {
   std::vector<Binding> params_;
   std::vector<std::string> params_files_;
   bool print_params_ = false;
-  bool threaded_blas_ = false;
   StageRun run_;
 };
 

@@ -1,9 +1,13 @@
 #include "learn/network.h"
 
+#include <dlfcn.h>
 #include <malloc.h>
+#include <sched.h>
 
+#include <chrono>
 #include <climits>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/errors.h"
@@ -13,6 +17,7 @@ namespace bonnet {
 namespace {
 
 constexpr double kLeakySlope = 0.2;
+constexpr int64_t kFewChannels = 8;  // up to this many in or out: the conv runs channels-last
 
 bool is_power_of_two(int64_t n) {
   return n > 0 && (n & (n - 1)) == 0;
@@ -218,7 +223,13 @@ VaeNetImpl::Dense VaeNetImpl::dense(const std::string& name, int64_t in, int64_t
 
 torch::Tensor VaeNetImpl::apply(Conv c, torch::Tensor x) {
   if (c.same) x = torch::constant_pad_nd(x, {1, 2, 1, 2});
+  // A conv with few channels runs channels-last: oneDNN's planar kernels pad the channels to
+  // its vector width and were the slowest layers of a training step, forward and backward
+  // (docs/stages/train-vae.md). Only the conv: batch norm's channels-last kernels are slower.
+  const bool few = std::min(x.size(1), c.conv->weight.size(0)) <= kFewChannels;
+  if (few) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   x = c.conv->forward(x);
+  if (few) x = x.contiguous();
   if (c.upsample) x = torch::pixel_shuffle(x, 2);
   if (!c.bn.is_empty()) x = torch::leaky_relu(c.bn->forward(x), kLeakySlope);
   return x;
@@ -238,6 +249,15 @@ std::vector<int64_t> conv_shape(const torch::Tensor& x, int64_t faces, bool sphe
   s.insert(s.end(), {x.size(2), x.size(3), x.size(1)});
   return s;
 }
+// Multiply-adds ×2 of a conv or linear layer for one item, from its weight [out, fan-in…] and
+// the item's output shape: each output value is a dot product over the fan-in. (A sub-pixel
+// conv's pixel shuffle keeps the count of values.) Bias, norm and activation are left out.
+int64_t forward_flops(const torch::Tensor& weight, const std::vector<int64_t>& shape) {
+  if (!weight.defined()) return 0;
+  int64_t values = 1;
+  for (int64_t s : shape) values *= s;
+  return 2 * (weight.numel() / weight.size(0)) * values;
+}
 int64_t module_parameters(const torch::nn::Module& a) {
   return parameter_count(a);
 }
@@ -250,14 +270,16 @@ int64_t module_parameters(const torch::nn::Module& a, const Norm& norm) {
 std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
                                                            std::vector<LayerTrace>* trace) {
   const int64_t B = x.size(0);
-  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params) {
-    if (trace) trace->push_back({name, std::move(shape), params});
+  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params,
+                    const torch::Tensor& weight = {}) {
+    if (trace) trace->push_back({name, shape, params, forward_flops(weight, shape)});
   };
   if (sphere_) x = x.reshape({B * faces_, channels_, size_, size_});
   for (size_t i = 0; i < enc_conv_.size(); ++i) {
     x = apply(enc_conv_[i], x);
     record("Conv2D 4x4" + std::string(i == 0 && sphere_ ? " same" : " stride 2") + " + BN + LReLU",
-           conv_shape(x, faces_, sphere_), module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn));
+           conv_shape(x, faces_, sphere_), module_parameters(*enc_conv_[i].conv, enc_conv_[i].bn),
+           enc_conv_[i].conv->weight);
   }
   // The pooled branch: mean and max over the faces (disk: positions) of the conv features.
   torch::Tensor inv_mu, inv_logvar;
@@ -267,8 +289,8 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
     torch::Tensor pooled = torch::cat({f.mean(1), std::get<0>(f.max(1))}, 1);
     record("Mean, max over " + std::string(sphere_ ? "faces" : "positions"), {pooled.size(1)}, 0);
     pooled = apply(inv_fc_, pooled);
-    record("FC + BN + LReLU (pooled)", {pooled.size(1)},
-           module_parameters(*inv_fc_.fc, inv_fc_.bn));
+    record("FC + BN + LReLU (pooled)", {pooled.size(1)}, module_parameters(*inv_fc_.fc, inv_fc_.bn),
+           inv_fc_.fc->weight);
     inv_mu = inv_mu_->forward(pooled);
     inv_logvar = inv_logvar_->forward(pooled);
   }
@@ -280,7 +302,7 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
       x = apply(fc, x);
       n /= 4;
       d = x.size(1);
-      record("FC per face + BN + LReLU", {n, d}, module_parameters(*fc.fc, fc.bn));
+      record("FC per face + BN + LReLU", {n, d}, module_parameters(*fc.fc, fc.bn), fc.fc->weight);
     }
   }
   x = x.reshape({B, -1});
@@ -288,14 +310,15 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
   // otherwise sends the sampled codes, and the loss, far off (seen on 11 shapes at lr 1e-3).
   // Soft, not a clamp: a clamp has no gradient outside its range, so nothing pulls back.
   torch::Tensor mu = mu_->forward(x), logvar = logvar_->forward(x);
-  record("FC -> mu", {mu.size(1)}, module_parameters(*mu_));
-  record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_));
+  record("FC -> mu", {mu.size(1)}, module_parameters(*mu_), mu_->weight);
+  record("FC -> log sigma^2", {logvar.size(1)}, module_parameters(*logvar_), logvar_->weight);
   if (config_.invariant > 0) {  // the invariant dimensions first
     mu = torch::cat({inv_mu, mu}, 1);
     logvar = torch::cat({inv_logvar, logvar}, 1);
-    record("FC -> mu (pooled part first)", {mu.size(1)}, module_parameters(*inv_mu_));
+    record("FC -> mu (pooled part first)", {mu.size(1)}, module_parameters(*inv_mu_),
+           inv_mu_->weight);
     record("FC -> log sigma^2 (pooled part first)", {logvar.size(1)},
-           module_parameters(*inv_logvar_));
+           module_parameters(*inv_logvar_), inv_logvar_->weight);
   }
   logvar = -12.0 + torch::nn::functional::softplus(logvar + 12.0);
   logvar = 8.0 - torch::nn::functional::softplus(8.0 - logvar);
@@ -304,14 +327,15 @@ std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(torch::Tensor x,
 
 torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace) {
   const int64_t B = z.size(0);
-  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params) {
-    if (trace) trace->push_back({name, std::move(shape), params});
+  auto record = [&](const std::string& name, std::vector<int64_t> shape, int64_t params,
+                    const torch::Tensor& weight = {}) {
+    if (trace) trace->push_back({name, shape, params, forward_flops(weight, shape)});
   };
   // The first FC is normalized after its reshape, per face (sphere) or per channel (disk):
   // batch norm over a handful of shapes × 20480 features maps two shapes to ±1 in every
   // feature, which erased z (training stalled at the mean shape; docs/stages/train-vae.md).
   torch::Tensor x = dec_in_.fc->forward(z);
-  record("FC", {x.size(1)}, module_parameters(*dec_in_.fc));
+  record("FC", {x.size(1)}, module_parameters(*dec_in_.fc), dec_in_.fc->weight);
   if (sphere_) {
     int64_t n = 20;
     x = x.reshape({B * n, -1});
@@ -319,7 +343,8 @@ torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace
     record("Reshape + BN per face + LReLU", {n, x.size(1)}, module_parameters(*dec_in_face_bn_));
     for (const Dense& fc : dec_fc_) {
       x = apply(fc, x);
-      record("FC per face + BN + LReLU", {n, x.size(1)}, module_parameters(*fc.fc, fc.bn));
+      record("FC per face + BN + LReLU", {n, x.size(1)}, module_parameters(*fc.fc, fc.bn),
+             fc.fc->weight);
       x = x.reshape({B * n * 4, -1});  // split into the 4 children
       n *= 4;
       record("Reshape (split into 4 children)", {n, x.size(1)}, 0);
@@ -335,22 +360,32 @@ torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace
     const bool last = i + 1 == dec_conv_.size();
     record(std::string(c.upsample ? "Deconv2D 4x4 stride 2 (sub-pixel)" : "Deconv2D 4x4 same") +
                (last ? "" : " + BN + LReLU"),
-           conv_shape(x, faces_, sphere_), module_parameters(*c.conv, c.bn));
+           conv_shape(x, faces_, sphere_), module_parameters(*c.conv, c.bn), c.conv->weight);
   }
   if (sphere_) x = x.reshape({B, faces_, channels_, size_, size_});
   return x;
 }
 
-std::string describe_vae(const VaeConfig& config) {
+namespace {
+// The layers of a freshly built net, traced on one item of zeros.
+void trace_layers(const VaeConfig& config, std::vector<LayerTrace>* enc,
+                  std::vector<LayerTrace>* dec, int64_t* parameters) {
   torch::NoGradGuard no_grad;
   VaeNet net(config);
   net->eval();
   std::vector<int64_t> shape = {1};
   const auto item = config.item_shape();
   shape.insert(shape.end(), item.begin(), item.end());
+  net->decode(net->encode(torch::zeros(shape), enc).first, dec);
+  *parameters = parameter_count(*net);
+}
+}  // namespace
+
+std::string describe_vae(const VaeConfig& config) {
   std::vector<LayerTrace> enc, dec;
-  auto [mu, logvar] = net->encode(torch::zeros(shape), &enc);
-  net->decode(mu, &dec);
+  int64_t parameters = 0;
+  trace_layers(config, &enc, &dec, &parameters);
+  const auto item = config.item_shape();
   std::ostringstream out;
   auto dims = [](const std::vector<int64_t>& s) {
     std::string t;
@@ -364,15 +399,95 @@ std::string describe_vae(const VaeConfig& config) {
     out << title << "\n";
     for (const auto& l : layers) {
       char line[256];
-      std::snprintf(line, sizeof(line), "  %-44s %-24s %10lld\n", l.name.c_str(),
-                    dims(l.shape).c_str(), static_cast<long long>(l.parameters));
+      std::snprintf(line, sizeof(line), "  %-44s %-24s %10lld %10.2f\n", l.name.c_str(),
+                    dims(l.shape).c_str(), static_cast<long long>(l.parameters), l.flops * 1e-6);
       out << line;
     }
   };
-  table("Encoder (layer, output shape, parameters)", enc);
-  table("Decoder (layer, output shape, parameters)", dec);
-  out << "parameters: " << parameter_count(*net) << "\n";
+  table("Encoder (layer, output shape, parameters, forward MFLOP per item)", enc);
+  table("Decoder (layer, output shape, parameters, forward MFLOP per item)", dec);
+  const NetworkFlops f = network_flops(enc, dec);
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "parameters: %lld\nMFLOP per item: forward %.2f, training step %.2f"
+                " (forward + weight and input gradients)\n",
+                static_cast<long long>(parameters), f.forward * 1e-6, f.training * 1e-6);
+  out << line;
   return out.str();
+}
+
+NetworkFlops network_flops(const std::vector<LayerTrace>& encoder,
+                           const std::vector<LayerTrace>& decoder) {
+  NetworkFlops f;
+  for (const auto* layers : {&encoder, &decoder})
+    for (const LayerTrace& l : *layers) f.forward += l.flops;
+  // Backward: a weight gradient and an input gradient per layer, each a product of the
+  // forward's size; the first layer's input needs no gradient.
+  const int64_t first = encoder.empty() ? 0 : encoder.front().flops;
+  f.training = 3 * f.forward - first;
+  return f;
+}
+
+NetworkFlops network_flops(const VaeConfig& config) {
+  std::vector<LayerTrace> enc, dec;
+  int64_t parameters = 0;
+  trace_layers(config, &enc, &dec, &parameters);
+  return network_flops(enc, dec);
+}
+
+int set_learning_threads(int requested) {
+  int n = requested;
+  if (n <= 0) {
+    const char* omp = std::getenv("OMP_NUM_THREADS");
+    n = omp ? std::atoi(omp) : 0;
+  }
+  if (n <= 0) {
+    cpu_set_t cpus;
+    n = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
+  }
+  n = std::max(1, n);
+  torch::set_num_threads(n);
+  return n;
+}
+
+namespace {
+// GFLOP/s of `run` (flops per call) with `threads` LibTorch and BLAS threads, over `seconds`.
+double rate(int threads, double seconds, double flops, const std::function<void()>& run) {
+  torch::set_num_threads(threads);
+  // LibTorch's matrix products go to the system BLAS, whose threads are its own.
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(threads);
+  run();  // warm-up: threads started, pages touched, kernels chosen
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  int64_t runs = 0;
+  double elapsed = 0;
+  do {
+    run();
+    ++runs;
+    elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+  } while (elapsed < seconds);
+  return flops * static_cast<double>(runs) / elapsed * 1e-9;
+}
+}  // namespace
+
+double gemm_gflops(int64_t n, int threads, double seconds) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(0);
+  const torch::Tensor a = torch::randn({n, n}), b = torch::randn({n, n});
+  torch::Tensor c = torch::empty({n, n});
+  const double nd = static_cast<double>(n);
+  return rate(threads, seconds, 2 * nd * nd * nd, [&] { torch::mm_out(c, a, b); });
+}
+
+double conv_gflops(int threads, double seconds) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(0);
+  const int64_t n = 64, c = 128, s = 32;
+  const torch::Tensor x = torch::randn({n, c, s, s}), w = torch::randn({c, c, 3, 3});
+  const double flops = 2.0 * (c * 9) * static_cast<double>(n * c * s * s);
+  return rate(threads, seconds, flops, [&] { torch::conv2d(x, w, {}, 1, 1); });
 }
 
 LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const torch::Tensor& mu,

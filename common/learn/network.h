@@ -15,7 +15,12 @@ struct LayerTrace {
   std::string name;
   std::vector<int64_t> shape;  ///< without the batch dimension
   int64_t parameters = 0;
+  int64_t flops = 0;  ///< forward, per item: 2 × multiply-adds of its conv / linear
 };
+
+/// The totals of traced layers (learn/vae.h's network_flops).
+NetworkFlops network_flops(const std::vector<LayerTrace>& encoder,
+                           const std::vector<LayerTrace>& decoder);
 
 class VaeNetImpl : public torch::nn::Module {
  public:

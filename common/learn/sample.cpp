@@ -76,7 +76,7 @@ std::string index_id(const std::string& prefix, int64_t i) {
 }  // namespace
 
 SampleResult sample_vae(const ModelFiles& files, const SampleOptions& o) {
-  if (o.threads > 0) torch::set_num_threads(o.threads);
+  set_learning_threads(o.threads);
   keep_freed_memory();
   VaeConfig config;
   VaeNet net = load_model(files, &config);

@@ -45,6 +45,7 @@ void to_json(nlohmann::json& j, const TrainResult& r) {
        {"val_names", r.val_names},
        {"best_val_epoch", r.best_val_epoch},
        {"streamed", r.streamed},
+       {"threads", r.threads},
        {"resumed_from_epoch", r.resumed_from}};
 }
 
@@ -494,7 +495,7 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
                       const ModelFiles& files, const TrainOptions& o, const StageFile& stage,
                       const TrainLog& log) {
   check(o);
-  if (o.threads > 0) torch::set_num_threads(o.threads);
+  const int threads = set_learning_threads(o.threads);
   keep_freed_memory();
 
   const RepresentationStack& info = data.info();
@@ -509,6 +510,7 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int64_t>(i);
   const Items items(data, all, o.memory_budget);
   res.streamed = items.streamed();
+  res.threads = threads;
   channel_statistics(items, split.train, config);
   shape_means(info, split.train, config);
 

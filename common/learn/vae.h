@@ -68,8 +68,31 @@ void from_json(const nlohmann::json& j, VaeConfig& c);
 /// by 16) and for invariant > latent.
 VaeConfig vae_config_for(const Representation& grid, int latent, int invariant = 0);
 
-/// One line per layer: name, output shape (batch of one), parameters; then the total.
+/// One line per layer: name, output shape (batch of one), parameters, forward FLOPs; then the
+/// totals.
 std::string describe_vae(const VaeConfig& config);
+
+/// Floating-point operations of the net per item: the forward pass, and a training step
+/// (forward + backward). Counted as 2 × the multiply-adds of the conv and linear layers;
+/// norms, activations and the optimizer are left out (a few percent, and memory-bound).
+struct NetworkFlops {
+  int64_t forward = 0, training = 0;
+};
+NetworkFlops network_flops(const VaeConfig& config);
+
+/// Measured single-precision GEMM rate (GFLOP/s) of LibTorch's BLAS on n × n matrices with
+/// `threads` threads (it sets LibTorch's count), over `seconds`: the peak a training step's
+/// rate is judged against.
+double gemm_gflops(int64_t n, int threads, double seconds);
+
+/// The same for a wide convolution through LibTorch's conv path (oneDNN where it has it, whose
+/// kernels may use wider vectors than the BLAS): 3×3, 128 → 128 channels, 64 maps of 32².
+double conv_gflops(int threads, double seconds);
+
+/// Sets LibTorch's intra-op threads for a learning stage and returns the count: `requested`
+/// when positive, else OMP_NUM_THREADS when set, else every CPU this process may run on (its
+/// affinity mask: a Slurm job's allocation). LibTorch's own default is one thread.
+int set_learning_threads(int requested);
 
 /// The learning rate over the run: constant, or a cosine from lr down to lr / 100 over all
 /// optimizer steps (so --epochs is part of what a resumed run must match).
@@ -102,8 +125,8 @@ struct TrainOptions {
   Augment augment = Augment::kNone;
   double memory_budget = 1024;  ///< MiB of the stack held in memory; larger stacks stream
   uint64_t seed = 0;            ///< the stage's --seed
-  int threads = 0;      ///< LibTorch intra-op threads (0: its default; the stage's --threads)
-  bool resume = false;  ///< continue from MODEL_DIR/checkpoint.pt when it exists
+  int threads = 0;              ///< LibTorch intra-op threads (0: set_learning_threads' rule)
+  bool resume = false;          ///< continue from MODEL_DIR/checkpoint.pt when it exists
   bool quiet = false;
 };
 void to_json(nlohmann::json& j, const TrainOptions& o);
@@ -149,6 +172,7 @@ struct TrainResult {
   int resumed_from = 0;    ///< epochs taken from the checkpoint (0: fresh start)
   int best_val_epoch = 0;  ///< the epoch of the lowest validation recon (0: no split)
   bool streamed = false;   ///< items read batch by batch (over --memory-budget)
+  int threads = 1;         ///< LibTorch threads the run used (set_learning_threads)
 };
 void to_json(nlohmann::json& j, const TrainResult& r);
 

@@ -10,7 +10,6 @@
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("sample", "Generate, reconstruct, interpolate or encode with a trained VAE");
-  app.threaded_blas();
   std::string model_dir;
   SampleOptions opt;
   app.input("model", model_dir, "model directory of bonnet-train-vae");

@@ -39,7 +39,6 @@ bonnet::Image loss_plot(const std::vector<bonnet::EpochRecord>& history, bool ha
 int main(int argc, char** argv) {
   using namespace bonnet;
   StageApp app("train-vae", "Train the VAE on stacked representation tensors");
-  app.threaded_blas();
   std::string input;
   TrainOptions opt;
   bool describe = false;

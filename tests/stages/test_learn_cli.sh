@@ -76,6 +76,11 @@ for shape in "320 x 32 x 32 x 4" "320 x 16 x 16 x 8" "320 x 8 x 8 x 16" "320 x 4
   grep -q -- "  $shape " "$T/describe.txt" && ok || bad "describe sphere lacks '$shape'"
 done
 grep -q "FC -> mu  *200 " "$T/describe.txt" && ok || bad "sphere latent is not 200"
+# FLOPs by hand: six encoder convs of 2·16·C_in·(320·H·W·C_out) = 83.89 M, merges 2 × 20.97 M,
+# heads 2 × 4.10 M; decoder FC 8.19 M, splits 2 × 83.89 M, four sub-pixel convs of 188.74 M,
+# the output conv 83.89 M. Training: 3 × forward less the first conv's input gradient.
+grep -q "MFLOP per item: forward 1568.28, training step 4620.9[45]" "$T/describe.txt" && ok ||
+  bad "sphere FLOPs are not the hand count"
 "$BIN/bonnet-remesh" "$MESHES/mushroom.off" -o "$T/disk.ply" --target-vertices 800 --quiet &&
   "$BIN/bonnet-conformal-map" "$T/disk.ply" -o "$T/disk.c.ply" --quiet &&
   "$BIN/bonnet-align" "$T/disk.c.ply" --surface "$T/disk.ply" -o "$T/disk.a.ply" --quiet &&
@@ -86,6 +91,9 @@ for shape in "128 x 128 x 4" "64 x 64 x 8" "32 x 32 x 16" "16 x 16 x 32" "8192" 
   grep -q -- "  $shape " "$T/describe_disk.txt" && ok || bad "describe disk lacks '$shape'"
 done
 grep -q "FC -> mu  *100 " "$T/describe_disk.txt" && ok || bad "disk latent is not 100"
+# Four encoder convs of 4.19 M, heads 2 × 1.64 M, FC 1.64 M, four sub-pixel convs of 9.44 M.
+grep -q "MFLOP per item: forward 59.44, training step 174.1[34]" "$T/describe_disk.txt" && ok ||
+  bad "disk FLOPs are not the hand count"
 
 # Training; resume after 2 of 4 epochs reproduces the uninterrupted curve (one thread; a
 # constant learning rate, since a cosine schedule spans --epochs and so is refused below).
