@@ -42,6 +42,13 @@ print("%-28s %4d shapes  %7.1f s/epoch (median of %d)  peak %6.0f MiB  %6.1f GFL
           rate, 100 * rate / float(sys.argv[4])))
 PY
 }
+stack_of() {  # count, output, files...: the files repeated to count shapes, stacked
+  local n=$1 out=$2
+  shift 2
+  local all=()
+  while [ ${#all[@]} -lt "$n" ]; do all+=("$@"); done
+  "$BIN/bonnet-stack" "${all[@]:0:$n}" -o "$out" --quiet
+}
 for P in 16 32; do
   files=()
   for n in "$FAMILY"/remesh/*.ply; do
@@ -51,9 +58,7 @@ for P in 16 32; do
     [ -s "$h5" ] || "$BIN/bonnet-rasterize-to-icosphere" "$n" "$FAMILY/align/$s.ply" -o "$h5" --patch "$P" --quiet
     files+=("$h5")
   done
-  all=()
-  while [ ${#all[@]} -lt 200 ]; do all+=("${files[@]}"); done
-  "$BIN/bonnet-stack" "${all[@]:0:200}" -o "$W/sphere-p$P.h5" --quiet
+  stack_of 200 "$W/sphere-p$P.h5" "${files[@]}"
   epoch "$W/sphere-p$P.h5" "sphere L=2 P=$P"
 done
 # disk, 128 shapes on the default 256² grid: two CGAL disks (mushroom, nefertiti) at 5k, the
@@ -68,7 +73,5 @@ for s in mushroom nefertiti; do
     "$BIN/bonnet-rasterize-to-icosphere" "$W/disk/$s.ply" "$W/disk/$s.a.ply" -o "$h5" --quiet; }
   files+=("$h5")
 done
-all=()
-while [ ${#all[@]} -lt 128 ]; do all+=("${files[@]}"); done
-"$BIN/bonnet-stack" "${all[@]}" -o "$W/disk-256.h5" --quiet
+stack_of 128 "$W/disk-256.h5" "${files[@]}"
 epoch "$W/disk-256.h5" "disk 256x256"
