@@ -123,6 +123,21 @@ val = q["cos"]["val_names"]
 assert sorted(v.rsplit("_", 1)[0] for v in val) == ["elongated", "flattened", "folded", "four-lobed"], val
 assert 1 <= q["cos"]["best_val_epoch"] <= 2, q["cos"]
 PY
+# LibTorch's threads: --threads, else OMP_NUM_THREADS, else the CPUs of the affinity mask
+# (docs/design.md#threads); the manifest records the count used.
+threads_used() {  # model dir -> quality.threads
+  python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["quality"]["threads"])' \
+    "$1/model.pt.manifest.json"
+}
+"$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --epochs 1 --threads 3 -o "$T/th3" --quiet &&
+  [ "$(threads_used "$T/th3")" = 3 ] && ok || bad "--threads 3 is not 3 LibTorch threads"
+OMP_NUM_THREADS=2 "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --epochs 1 -o "$T/omp2" --quiet &&
+  [ "$(threads_used "$T/omp2")" = 2 ] && ok || bad "OMP_NUM_THREADS=2 is not 2 LibTorch threads"
+if command -v taskset >/dev/null; then
+  env -u OMP_NUM_THREADS taskset -c 0 "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 \
+    --epochs 1 -o "$T/cpu0" --quiet && [ "$(threads_used "$T/cpu0")" = 1 ] && ok ||
+    bad "one CPU in the affinity mask is not one LibTorch thread"
+fi
 # same_curve A B EPOCHS: A/history.csv and B/history.csv have EPOCHS rows, equal in every column
 # but the timing.
 same_curve() {
