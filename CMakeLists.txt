@@ -82,7 +82,7 @@ add_custom_target(bench
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_remesh.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_param.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_raster.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
-  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_recon.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_recon.sh ${CMAKE_BINARY_DIR}/bin ${BONNET_MESH_DIR} ${CMAKE_SOURCE_DIR}/../shared/data/teeth
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_vae.sh ${CMAKE_BINARY_DIR}/bin 3 ${BONNET_MESH_DIR}
   DEPENDS bonnet-train-vae bonnet-bench-gemm bonnet-stack bonnet-generate-family bonnet-remesh bonnet-conformal-map bonnet-align bonnet-rasterize-to-icosphere
   USES_TERMINAL)

@@ -6,11 +6,14 @@
 # original h by both operators, then calibrated; armadillo also through cvt from its tensor.
 # Prints one row per run: steps, wall time, peak memory and the split (assembly /
 # factorization / solves / Poisson / the rest: I/O, setup, r.W and normalization), per step
-# and in all, and the calibration.
-# usage: bench/bench_recon.sh [BIN_DIR] [MESH_DIR]
+# and in all, and the calibration. With the teeth data (TEETH_DIR), five teeth at 5k (pnas B03,
+# D09, H10; hdm M818, M820) directly and through their tensors (tests/stages/reconstruct_one.sh):
+# steps, seconds (flow + calibration) and CD-L1 of each, one at a time.
+# usage: bench/bench_recon.sh [BIN_DIR] [MESH_DIR] [TEETH_DIR]
 set -euo pipefail
 bin=${1:-build/bin}
 meshes=${2:-build/data/meshes}
+teeth=${3:-../shared/data/teeth}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 n=10000
@@ -57,3 +60,21 @@ for s in ("armadillo", "bunny00", "sulcal"):
               f"{c['wall_time_s']:7.2f} {c['peak_rss_mib']:5.0f} | "
               f"{r['wall_time_s'] + c['wall_time_s']:6.2f}")
 PY
+if [ -d "$teeth/pnas" ]; then
+  mkdir -p "$out/teeth"
+  for f in "$teeth"/pnas/{B03,D09,H10}.off "$teeth"/hdm/*_{M818,M820}.off; do
+    bash "$(dirname "$0")/../tests/stages/reconstruct_one.sh" "$bin" "$out/teeth" "$f"
+  done
+  python3 - "$out/teeth" <<'PY'
+import glob, json, sys
+print(f"{'tooth (5k)':24} {'direct: steps':>13} {'s':>6} {'CD-L1 %':>8} | {'trip: steps':>11} {'s':>6} {'CD-L1 %':>8}")
+for p in sorted(glob.glob(sys.argv[1] + "/*.json")):
+    r = json.load(open(p))
+    if "trip_steps" not in r:
+        continue
+    print(f"{r['shape']:24} {r['steps']:13d} {r['seconds']:6.1f} {100 * r['chamfer_l1']:8.3f} | "
+          f"{r['trip_steps']:11d} {r['trip_seconds']:6.1f} {100 * r['trip_chamfer_l1']:8.3f}")
+PY
+else
+  echo "bench_recon: no teeth data in $teeth: the tooth rows are skipped"
+fi
