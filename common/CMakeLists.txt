@@ -18,6 +18,7 @@ add_library(bonnet_common STATIC
   cli/stage_app.cpp
   remesh/remesh.cpp
   geometry/laplacian.cpp
+  linalg/blas_threads.cpp
   linalg/cholesky.cpp
   linalg/eigen.cpp
   linalg/quaternion_matrix.cpp

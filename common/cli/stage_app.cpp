@@ -1,6 +1,5 @@
 #include "cli/stage_app.h"
 
-#include <dlfcn.h>
 #include <Eigen/Core>
 
 #include <chrono>
@@ -11,24 +10,9 @@
 #include "cli/progress.h"
 #include "core/errors.h"
 #include "core/version.h"
+#include "linalg/blas_threads.h"
 
 namespace bonnet {
-
-namespace {
-
-// OpenBLAS splits its reductions (dot products, the factorizations' updates) between its
-// threads, so the last bits of a result depend on OPENBLAS_NUM_THREADS; one thread keeps a
-// geometry stage's outputs byte-identical whatever the environment. The learning stages run
-// on LibTorch's threads, beside which OpenBLAS's waiting threads only spin
-// (docs/design.md#threads). Looked up at run time: the BLAS behind libblas.so.3 is chosen by
-// the system's alternatives and may not be OpenBLAS.
-void use_one_blas_thread() {
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-    set(1);
-}
-
-}  // namespace
 
 void StageRun::add_input(const std::string& path) {
   manifest.inputs.push_back(file_record(path));
@@ -140,7 +124,12 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   if (const int rc = resolve_params(); rc != kExitOk) return rc;
   Log::configure(prog, run_.quiet);
   if (run_.threads > 0) Eigen::setNbThreads(run_.threads);
-  use_one_blas_thread();
+  // OpenBLAS splits its reductions (dot products, the factorizations' updates) between its
+  // threads, so the last bits of a result depend on its thread count; one thread keeps a
+  // geometry stage's outputs byte-identical whatever the environment. The learning stages run
+  // on LibTorch's threads, beside which OpenBLAS's waiting threads only spin
+  // (docs/design.md#threads).
+  set_blas_threads(1);
 
   const auto start = std::chrono::steady_clock::now();
   Manifest& m = run_.manifest;

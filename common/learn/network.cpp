@@ -1,6 +1,5 @@
 #include "learn/network.h"
 
-#include <dlfcn.h>
 #include <malloc.h>
 #include <sched.h>
 
@@ -11,6 +10,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "linalg/blas_threads.h"
 
 namespace bonnet {
 
@@ -367,25 +367,31 @@ torch::Tensor VaeNetImpl::decode(torch::Tensor z, std::vector<LayerTrace>* trace
 }
 
 namespace {
-// The layers of a freshly built net, traced on one item of zeros.
-void trace_layers(const VaeConfig& config, std::vector<LayerTrace>* enc,
-                  std::vector<LayerTrace>* dec, int64_t* parameters) {
+// FLOPs per item of traced layers: the forward pass, and a training step. Backward is a weight
+// gradient and an input gradient per layer, each a product of the forward's size; the first
+// layer's input needs no gradient.
+struct NetworkFlops {
+  int64_t forward = 0, training = 0;
+};
+NetworkFlops network_flops(const std::vector<LayerTrace>& encoder,
+                           const std::vector<LayerTrace>& decoder) {
+  NetworkFlops f;
+  for (const auto* layers : {&encoder, &decoder})
+    for (const LayerTrace& l : *layers) f.forward += l.flops;
+  f.training = 3 * f.forward - (encoder.empty() ? 0 : encoder.front().flops);
+  return f;
+}
+}  // namespace
+
+std::string describe_vae(const VaeConfig& config) {
   torch::NoGradGuard no_grad;
   VaeNet net(config);
   net->eval();
   std::vector<int64_t> shape = {1};
   const auto item = config.item_shape();
   shape.insert(shape.end(), item.begin(), item.end());
-  net->decode(net->encode(torch::zeros(shape), enc).first, dec);
-  *parameters = parameter_count(*net);
-}
-}  // namespace
-
-std::string describe_vae(const VaeConfig& config) {
   std::vector<LayerTrace> enc, dec;
-  int64_t parameters = 0;
-  trace_layers(config, &enc, &dec, &parameters);
-  const auto item = config.item_shape();
+  net->decode(net->encode(torch::zeros(shape), &enc).first, &dec);
   std::ostringstream out;
   auto dims = [](const std::vector<int64_t>& s) {
     std::string t;
@@ -411,28 +417,9 @@ std::string describe_vae(const VaeConfig& config) {
   std::snprintf(line, sizeof(line),
                 "parameters: %lld\nMFLOP per item: forward %.2f, training step %.2f"
                 " (forward + weight and input gradients)\n",
-                static_cast<long long>(parameters), f.forward * 1e-6, f.training * 1e-6);
+                static_cast<long long>(parameter_count(*net)), f.forward * 1e-6, f.training * 1e-6);
   out << line;
   return out.str();
-}
-
-NetworkFlops network_flops(const std::vector<LayerTrace>& encoder,
-                           const std::vector<LayerTrace>& decoder) {
-  NetworkFlops f;
-  for (const auto* layers : {&encoder, &decoder})
-    for (const LayerTrace& l : *layers) f.forward += l.flops;
-  // Backward: a weight gradient and an input gradient per layer, each a product of the
-  // forward's size; the first layer's input needs no gradient.
-  const int64_t first = encoder.empty() ? 0 : encoder.front().flops;
-  f.training = 3 * f.forward - first;
-  return f;
-}
-
-NetworkFlops network_flops(const VaeConfig& config) {
-  std::vector<LayerTrace> enc, dec;
-  int64_t parameters = 0;
-  trace_layers(config, &enc, &dec, &parameters);
-  return network_flops(enc, dec);
 }
 
 int set_learning_threads(int requested) {
@@ -454,11 +441,8 @@ namespace {
 // GFLOP/s of `run` (flops per call) with `threads` LibTorch and BLAS threads, over `seconds`.
 double rate(int threads, double seconds, double flops, const std::function<void()>& run) {
   torch::set_num_threads(threads);
-  // LibTorch's matrix products go to the system BLAS, whose threads are its own.
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-    set(threads);
-  run();  // warm-up: threads started, pages touched, kernels chosen
+  set_blas_threads(threads);  // LibTorch's matrix products run on the BLAS's own threads
+  run();                      // warm-up: threads started, pages touched, kernels chosen
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   int64_t runs = 0;

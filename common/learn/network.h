@@ -18,10 +18,6 @@ struct LayerTrace {
   int64_t flops = 0;  ///< forward, per item: 2 × multiply-adds of its conv / linear
 };
 
-/// The totals of traced layers (learn/vae.h's network_flops).
-NetworkFlops network_flops(const std::vector<LayerTrace>& encoder,
-                           const std::vector<LayerTrace>& decoder);
-
 class VaeNetImpl : public torch::nn::Module {
  public:
   explicit VaeNetImpl(const VaeConfig& config);

@@ -69,16 +69,10 @@ void from_json(const nlohmann::json& j, VaeConfig& c);
 VaeConfig vae_config_for(const Representation& grid, int latent, int invariant = 0);
 
 /// One line per layer: name, output shape (batch of one), parameters, forward FLOPs; then the
-/// totals.
+/// totals: parameters, and FLOPs per item of the forward pass and of a training step (forward
+/// + backward). FLOPs count 2 × the multiply-adds of the conv and linear layers; norms,
+/// activations and the optimizer are left out (memory-bound, few FLOPs).
 std::string describe_vae(const VaeConfig& config);
-
-/// Floating-point operations of the net per item: the forward pass, and a training step
-/// (forward + backward). Counted as 2 × the multiply-adds of the conv and linear layers;
-/// norms, activations and the optimizer are left out (a few percent, and memory-bound).
-struct NetworkFlops {
-  int64_t forward = 0, training = 0;
-};
-NetworkFlops network_flops(const VaeConfig& config);
 
 /// Measured single-precision GEMM rate (GFLOP/s) of LibTorch's BLAS on n × n matrices with
 /// `threads` threads (it sets LibTorch's count), over `seconds`: the peak a training step's
