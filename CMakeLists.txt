@@ -96,3 +96,8 @@ endif()
 add_executable(bonnet-generate-family examples/generate-family/main.cpp)
 target_link_libraries(bonnet-generate-family PRIVATE bonnet_common)
 target_precompile_headers(bonnet-generate-family REUSE_FROM bonnet_common)
+
+# `--target stages`: what the pipeline runs, without the tests and benches (the main job's
+# build, scripts/run-example.sh).
+get_property(bonnet_stage_targets GLOBAL PROPERTY BONNET_STAGES)
+add_custom_target(stages DEPENDS ${bonnet_stage_targets} bonnet-generate-family)

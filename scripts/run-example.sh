@@ -7,13 +7,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh
-# The generative half on a generated family (examples/datasets/family.args): train the
-# curvature VAE and the coordinate VAE, sample, interpolate and cluster, rebuild as meshes;
-# every map's free rotation fixed by its Willmore moment frame (docs/stages/align.md).
-make -f Makefile.pipeline -j"$(nproc)" WORK=work/family DATASET=generated ALIGN_ROTATION=willmore \
-  generate latent-interpolation clustering "$@"
-# The bundled shapes, with the applications that need no model; the report shows the
-# family's applications too.
-make -f Makefile.pipeline -j"$(nproc)" all density interpolation REPORT_ALSO=work/family "$@"
+BUILD_TARGET=stages scripts/build.sh
+# The generative half on a generated family (examples/datasets/family.args: train the
+# curvature VAE and the coordinate VAE, sample, interpolate and cluster, rebuild as meshes)
+# beside the bundled shapes with the applications that need no model, sharing the cores; then
+# the report of both (pipelines/run-example.mk).
+make -f pipelines/run-example.mk -j"$(nproc)" "$@"
 echo "run-example: report in work/report/index.html (and index.md)"

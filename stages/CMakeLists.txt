@@ -3,6 +3,7 @@ function(bonnet_stage name)
   add_executable(bonnet-${name} ${name}/main.cpp)
   target_link_libraries(bonnet-${name} PRIVATE bonnet_common ${ARGN})
   target_precompile_headers(bonnet-${name} REUSE_FROM bonnet_common)
+  set_property(GLOBAL APPEND PROPERTY BONNET_STAGES bonnet-${name})
 endfunction()
 
 bonnet_stage(remesh)
