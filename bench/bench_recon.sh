@@ -6,7 +6,7 @@
 # original h by both operators, then calibrated; armadillo also through cvt from its tensor.
 # Prints one row per run: steps, wall time, peak memory and the split (assembly /
 # factorization / solves / Poisson / the rest: I/O, setup, r.W and normalization), per step
-# and in all, and the calibration. With the teeth data (TEETH_DIR), five teeth at 5k (pnas B03,
+# and in all, the calibration, and CD-L1 of the calibrated result against the remesh. With the teeth data (TEETH_DIR), five teeth at 5k (pnas B03,
 # D09, H10; hdm M818, M820) directly and through their tensors (tests/stages/reconstruct_one.sh):
 # steps, seconds (flow + calibration) and CD-L1 of each, one at a time.
 # usage: bench/bench_recon.sh [BIN_DIR] [MESH_DIR] [TEETH_DIR]
@@ -29,6 +29,7 @@ for s in armadillo bunny00 sulcal; do
     "$bin/bonnet-dirac-reconstruct" "$out/$s.a.ply" --target-surface "$out/$s.s.ply" \
       --operator $op -o "$out/$s.$op.ply" --quiet
     "$bin/bonnet-area-calibrate" "$out/$s.$op.ply" -o "$out/$s.$op.cal.ply" --quiet
+    "$bin/bonnet-evaluate" "$out/$s.s.ply" "$out/$s.$op.cal.ply" -o "$out/$s.$op.e.json" --quiet
   done
 done
 "$bin/bonnet-rasterize-to-icosphere" "$out/armadillo.s.ply" "$out/armadillo.a.ply" -o "$out/r.h5" --quiet
@@ -42,7 +43,7 @@ print(f"cvt ({cvt['quality']['vertices']} points, {cvt['quality']['iterations']}
       f"{cvt['wall_time_s']:.2f} s, {cvt['peak_rss_mib']:.0f} MiB")
 print(f"{'surface':10} {'op':6} {'steps':>5} {'r.W/W':>8} {'flow s':>7} {'MiB':>5} | per step: "
       f"{'asm':>5} {'fact':>5} {'solve':>5} {'Pois':>5} {'total':>5} {'iters':>5} | {'rest s':>6} | "
-      f"{'calib s':>7} {'MiB':>5} | {'sum s':>6}")
+      f"{'calib s':>7} {'MiB':>5} | {'sum s':>6} {'CD-L1 %':>7}")
 for s in ("armadillo", "bunny00", "sulcal"):
     for op in ("face", "vertex"):
         r, c = m(f"{s}.{op}.ply"), m(f"{s}.{op}.cal.ply")
@@ -58,7 +59,8 @@ for s in ("armadillo", "bunny00", "sulcal"):
               f"{split['assembly']:5.3f} {split['factorization']:5.3f} {split['solve']:5.3f} "
               f"{split['poisson']:5.3f} {per:5.3f} {iters:5.1f} | {rest:6.2f} | "
               f"{c['wall_time_s']:7.2f} {c['peak_rss_mib']:5.0f} | "
-              f"{r['wall_time_s'] + c['wall_time_s']:6.2f}")
+              f"{r['wall_time_s'] + c['wall_time_s']:6.2f} "
+              f"{100 * json.load(open(f'{d}/{s}.{op}.e.json'))['chamfer_l1']:7.3f}")
 PY
 if [ -d "$teeth/pnas" ]; then
   mkdir -p "$out/teeth"

@@ -147,7 +147,8 @@ clustering: $(APP_PICTURES.clustering)
 # TRANSFORM_COUNT copies of TRANSFORM_SOURCE under random rotation, translation and scale
 # (pipelines/transformed_copies.py) form their own dataset in TRANSFORM_WORK, run by a
 # nested make with the parameter overlay TRANSFORM_PARAMS: every copy's rotation registered
-# to the first copy's, the last TRANSFORM_VAL copies held out; the curvature VAE and the
+# to TRANSFORM_REFERENCE's, the first copy (empty: left free as canonical alignment leaves it,
+# or fixed by ALIGN_ROTATION), the last TRANSFORM_VAL copies held out; the curvature VAE and the
 # coordinate VAE trained on the others; each held-out copy encoded, decoded and rebuilt, and
 # compared with its input by evaluate (CD-L1 after centring, scaling and rigid alignment:
 # the paper's CP̄); transformed-summary.json and a sheet of a few predictions.
@@ -157,6 +158,7 @@ TRANSFORM_VAL ?= 100
 TRANSFORM_SEED ?= 0
 TRANSFORM_WORK ?= $(WORK)/transformed
 TRANSFORM_PARAMS ?= pipelines/params-transformed
+TRANSFORM_REFERENCE ?= copy_0000
 TRANSFORM_MODELS := curvature coords
 CLEAN_FILES += $(TRANSFORM_WORK) $(WORK)/transformed-summary.json
 ifeq ($(TRANSFORMED_RUN),)
@@ -166,7 +168,7 @@ transformed:
 	  $(TRANSFORM_WORK)/copies --count $(TRANSFORM_COUNT) --seed $(TRANSFORM_SEED)
 	@$(MAKE) -s --no-print-directory -f $(firstword $(MAKEFILE_LIST)) TRANSFORMED_RUN=1 \
 	  DATASET=$(abspath $(TRANSFORM_WORK)/copies) WORK=$(TRANSFORM_WORK) \
-	  PARAMS_OVERLAY=$(TRANSFORM_PARAMS) ALIGN_REFERENCE=copy_0000 TRANSFORM_VAL=$(TRANSFORM_VAL) \
+	  PARAMS_OVERLAY=$(TRANSFORM_PARAMS) ALIGN_REFERENCE=$(TRANSFORM_REFERENCE) TRANSFORM_VAL=$(TRANSFORM_VAL) \
 	  transformed-run
 else
 first_val := $(shell echo $$(( $(words $(SHAPES)) - $(TRANSFORM_VAL) + 1 )))
