@@ -6,9 +6,10 @@
 # original h by both operators, then calibrated; armadillo also through cvt from its tensor.
 # Prints one row per run: steps, wall time, peak memory and the split (assembly /
 # factorization / solves / Poisson / the rest: I/O, setup, r.W and normalization), per step
-# and in all, the calibration, and CD-L1 of the calibrated result against the remesh. With the teeth data (TEETH_DIR), five teeth at 5k (pnas B03,
-# D09, H10; hdm M818, M820) directly and through their tensors (tests/stages/reconstruct_one.sh):
-# steps, seconds (flow + calibration) and CD-L1 of each, one at a time.
+# and in all, the calibration, and CD-L1 of the calibrated result against the remesh. With the
+# teeth data (TEETH_DIR), five teeth at 5k (pnas B03, D09, H10; hdm M818, M820) directly and
+# through their tensors (tests/stages/reconstruct_one.sh): steps, seconds (flow + calibration)
+# and CD-L1 of each, one at a time.
 # usage: bench/bench_recon.sh [BIN_DIR] [MESH_DIR] [TEETH_DIR]
 set -euo pipefail
 bin=${1:-build/bin}

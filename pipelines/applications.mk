@@ -147,8 +147,8 @@ clustering: $(APP_PICTURES.clustering)
 # TRANSFORM_COUNT copies of TRANSFORM_SOURCE under random rotation, translation and scale
 # (pipelines/transformed_copies.py) form their own dataset in TRANSFORM_WORK, run by a
 # nested make with the parameter overlay TRANSFORM_PARAMS: every copy's rotation registered
-# to TRANSFORM_REFERENCE's, the first copy (empty: left free as canonical alignment leaves it,
-# or fixed by ALIGN_ROTATION), the last TRANSFORM_VAL copies held out; the curvature VAE and the
+# to TRANSFORM_REFERENCE's (the first copy; empty: left as canonical alignment leaves it, or
+# fixed by ALIGN_ROTATION), the last TRANSFORM_VAL copies held out; the curvature VAE and the
 # coordinate VAE trained on the others; each held-out copy encoded, decoded and rebuilt, and
 # compared with its input by evaluate (CD-L1 after centring, scaling and rigid alignment:
 # the paper's CP̄); transformed-summary.json and a sheet of a few predictions.
@@ -168,8 +168,8 @@ transformed:
 	  $(TRANSFORM_WORK)/copies --count $(TRANSFORM_COUNT) --seed $(TRANSFORM_SEED)
 	@$(MAKE) -s --no-print-directory -f $(firstword $(MAKEFILE_LIST)) TRANSFORMED_RUN=1 \
 	  DATASET=$(abspath $(TRANSFORM_WORK)/copies) WORK=$(TRANSFORM_WORK) \
-	  PARAMS_OVERLAY=$(TRANSFORM_PARAMS) ALIGN_REFERENCE=$(TRANSFORM_REFERENCE) TRANSFORM_VAL=$(TRANSFORM_VAL) \
-	  transformed-run
+	  PARAMS_OVERLAY=$(TRANSFORM_PARAMS) ALIGN_REFERENCE=$(TRANSFORM_REFERENCE) \
+	  TRANSFORM_VAL=$(TRANSFORM_VAL) transformed-run
 else
 first_val := $(shell echo $$(( $(words $(SHAPES)) - $(TRANSFORM_VAL) + 1 )))
 VAL_COPIES := $(wordlist $(first_val),$(words $(SHAPES)),$(SHAPES))

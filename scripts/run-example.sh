@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the bundled data: installs dependencies, builds, and runs the pipeline on
-# the example set (real meshes from libcgal-demo). Extra arguments go to make, e.g. FULL=1.
+# the example set (real meshes from libcgal-demo). Extra arguments (variable settings, e.g.
+# FULL=1) reach every make.
 # Result: work/report/index.html (and index.md): the bundled shapes' round trips, density
 # remeshing and the cow-bull interpolation; the generated family's VAE samples, latent
 # interpolation and latent clustering.
