@@ -216,4 +216,12 @@ out=$(make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" 
   grep -q "bonnet-align .*--mode landmarks" <<<"$out" && ! grep -q "workp/align/cow.ply" <<<"$out" &&
   ok || bad "the landmark alignment depends on ALIGN_REFERENCE's map"
 
+# report-inputs (run-example makes the report last) runs the stages `all` runs, not the report.
+dry() { make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" PARAMS="$T/params" \
+  BIN="$BIN" "$@" 2>&1; }
+stage_calls() { grep -o 'bonnet-[a-z-]* [^ ]*' | sort; }
+all_calls=$(dry all | stage_calls) inputs=$(dry report-inputs)
+[ -n "$all_calls" ] && [ "$(stage_calls <<<"$inputs")" = "$all_calls" ] &&
+  ! grep -q "pipelines/report.py" <<<"$inputs" && ok || bad "report-inputs differs from all"
+
 report
