@@ -4,14 +4,15 @@
 # Variables given on the command line (FULL=1, ...) reach every sub-make.
 PIPE = $(MAKE) --no-print-directory -f Makefile.pipeline
 # Every map's free rotation fixed by its Willmore moment frame (docs/stages/align.md).
-FAMILY = WORK=work/family DATASET=generated ALIGN_ROTATION=willmore
+FAMILY_WORK = work/family
+FAMILY = WORK=$(FAMILY_WORK) DATASET=generated ALIGN_ROTATION=willmore
 
 .PHONY: all family family-stacks bundled
 all: family bundled
-	+$(PIPE) all density interpolation REPORT_ALSO=work/family
+	+$(PIPE) all density interpolation REPORT_ALSO=$(FAMILY_WORK)
 
 family-stacks:
-	+$(PIPE) $(FAMILY) work/family/stack/curvature.h5 work/family/stack/coords.h5
+	+$(PIPE) $(FAMILY) $(FAMILY_WORK)/stack/curvature.h5 $(FAMILY_WORK)/stack/coords.h5
 
 family: family-stacks
 	+$(PIPE) $(FAMILY) generate latent-interpolation clustering

@@ -208,17 +208,18 @@ ev = json.load(open(w + "/evaluate-density/mushroom-m0.5.json"))
 assert ev["chamfer_l1"] < 0.05, ev
 PY
 
-# ALIGN_REFERENCE registers the canonical alignment only: the landmark alignment of the
-# interpolation does not wait for the reference's aligned map (make -n: nothing is run).
+# What make would run on the pair (make -n: nothing is run).
 mkdir -p "$T/pair" && cp "$MESHES/cow.off" "$MESHES/bull.off" "$T/pair/"
-out=$(make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" PARAMS="$T/params" \
-  BIN="$BIN" ALIGN_REFERENCE=cow "$T/workp/align-landmarks/bull.ply" 2>&1) &&
+dry() { make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" PARAMS="$T/params" \
+  BIN="$BIN" "$@" 2>&1; }
+
+# ALIGN_REFERENCE registers the canonical alignment only: the landmark alignment of the
+# interpolation does not wait for the reference's aligned map.
+out=$(dry ALIGN_REFERENCE=cow "$T/workp/align-landmarks/bull.ply") &&
   grep -q "bonnet-align .*--mode landmarks" <<<"$out" && ! grep -q "workp/align/cow.ply" <<<"$out" &&
   ok || bad "the landmark alignment depends on ALIGN_REFERENCE's map"
 
 # report-inputs (run-example makes the report last) runs the stages `all` runs, not the report.
-dry() { make -n -C "$ROOT" -f Makefile.pipeline DATASET="$T/pair" WORK="$T/workp" PARAMS="$T/params" \
-  BIN="$BIN" "$@" 2>&1; }
 stage_calls() { grep -o 'bonnet-[a-z-]* [^ ]*' | sort; }
 all_calls=$(dry all | stage_calls) inputs=$(dry report-inputs)
 [ -n "$all_calls" ] && [ "$(stage_calls <<<"$inputs")" = "$all_calls" ] &&
