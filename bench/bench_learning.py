@@ -425,7 +425,10 @@ def main():
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
         r["separation"], r["scored_dims"] = sep["codes"][0], dims
-        hist = json.load(open(os.path.join(r["model"], "model.pt.manifest.json")))["quality"]["history"]
+        quality = json.load(open(os.path.join(r["model"], "model.pt.manifest.json")))["quality"]
+        hist = quality["history"]
+        r["latent_aggregate"] = quality.get("latent_aggregate")  # absent in models before 2026-12-24
+        r["val_kl_last"] = hist[-1]["val_kl"]
         r["val_recon_first"], r["val_recon_best"] = hist[0]["val_recon"], min(h["val_recon"] for h in hist)
         r["val_recon_channels_first"] = hist[0]["val_recon_channels"]
         r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
@@ -444,6 +447,16 @@ def main():
         print("%-20s %10.3f %7.1f%% %7.1f%% %8d %7.3f>%.3f %9.1f" % (
             v, e["silhouette"], 100 * e["knn_accuracy"], 100 * e["probe_accuracy"], e["dimension"],
             r["val_recon_first"], r["val_recon_best"], r["seconds_per_epoch"]))
+    print("training codes against N(0, I): active dimensions (E sigma^2 < 1/2); second moment E[mu^2 + sigma^2] "
+          "per dimension, median [min, max] (prior: 1); largest variance of mu (prior: 1); effective dimensions; "
+          "KL per shape = spread + narrowness; validation KL, last epoch")
+    for v in variants:
+        g = results[v].get("latent_aggregate")
+        if g:
+            print("%-26s %3d  %.3g [%.3g, %.3g]  %.3g  %.1f  %.1f + %.1f  %.1f" % (
+                v, g["active"], g["second_moment_median"], g["second_moment_min"], g["second_moment_max"],
+                g["widest_variance"], g["effective_dimensions"], g["kl_spread"], g["kl_narrowness"],
+                results[v]["val_kl_last"]))
     print("samples (histogram space): class mix by nearest held-out class (5-NN) / COV / MMD / 1-NNA;")
     print("  *_vs_decoded: against the held-out shapes' own decoded tensors instead of their inputs")
     for v in variants:

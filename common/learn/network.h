@@ -74,6 +74,9 @@ struct LossTerms {
 LossTerms vae_loss(const torch::Tensor& x, const torch::Tensor& x_hat, const torch::Tensor& mu,
                    const torch::Tensor& logvar, double kl_weight, double free_bits);
 
+/// TrainResult::aggregate of the codes μ, log σ² [N, Z] of N shapes.
+LatentAggregate latent_aggregate(const torch::Tensor& mu, const torch::Tensor& logvar);
+
 /// Normalizes [B, ...item] by the config's channel statistics, or undoes it.
 torch::Tensor normalize(const VaeConfig& config, const torch::Tensor& x);
 torch::Tensor denormalize(const VaeConfig& config, const torch::Tensor& x);

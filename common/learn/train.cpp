@@ -39,6 +39,7 @@ void to_json(nlohmann::json& j, const TrainOptions& o) {
 
 void to_json(nlohmann::json& j, const TrainResult& r) {
   j = {{"config", r.config},
+       {"latent_aggregate", r.aggregate},
        {"history", r.history},
        {"train_count", r.train_names.size()},
        {"val_count", r.val_names.size()},
@@ -454,9 +455,9 @@ struct Trainer {
   }
 
   // The model directory's files but the checkpoint: weights, the training shapes' latent means
-  // (the fitted prior of bonnet-sample), config and history.
+  // and log variances (the fitted prior of bonnet-sample), config and history; res.aggregate.
   void write_model(const ModelFiles& files, const StageFile& stage,
-                   const std::vector<int64_t>& train, const TrainResult& res) {
+                   const std::vector<int64_t>& train, TrainResult& res) {
     net->eval();
     {
       torch::serialize::OutputArchive ar;
@@ -465,11 +466,17 @@ struct Trainer {
     }
     {
       torch::NoGradGuard no_grad;
-      std::vector<torch::Tensor> mu;
-      for (size_t lo = 0; lo < train.size(); lo += 16)
-        mu.push_back(net->encode(batch(train, lo, std::min(train.size(), lo + 16))).first);
+      std::vector<torch::Tensor> mu, logvar;
+      for (size_t lo = 0; lo < train.size(); lo += 16) {
+        auto [m, v] = net->encode(batch(train, lo, std::min(train.size(), lo + 16)));
+        mu.push_back(m);
+        logvar.push_back(v);
+      }
+      const torch::Tensor m = torch::cat(mu, 0), v = torch::cat(logvar, 0);
+      res.aggregate = latent_aggregate(m, v);
       H5File f = H5File::create(stage(files.latent()));
-      f.write_tensor("mu", from_torch(torch::cat(mu, 0)), false);
+      f.write_tensor("mu", from_torch(m), false);
+      f.write_tensor("logvar", from_torch(v), false);
       f.write_strings("names", res.train_names);
       f.close();
     }
@@ -477,6 +484,33 @@ struct Trainer {
     write_history_csv(stage(files.history()), res.history, config.channels);
   }
 };
+
+}  // namespace
+
+LatentAggregate latent_aggregate(const torch::Tensor& mu, const torch::Tensor& logvar) {
+  const torch::Tensor m = mu.to(torch::kFloat64), lv = logvar.to(torch::kFloat64);
+  const torch::Tensor var = lv.exp().mean(0), m2 = m.pow(2).mean(0) + var;  // [Z]
+  const torch::Tensor d = m - m.mean(0);
+  const torch::Tensor cov = d.t().mm(d) / static_cast<double>(m.size(0));
+  std::vector<double> all(static_cast<size_t>(m2.size(0)));
+  LatentAggregate a;
+  for (size_t j = 0; j < all.size(); ++j) {
+    all[j] = m2[static_cast<int64_t>(j)].item<double>();
+    if (var[static_cast<int64_t>(j)].item<double>() < 0.5) ++a.active;
+  }
+  std::sort(all.begin(), all.end());
+  a.second_moment_min = all.front();
+  a.second_moment_max = all.back();
+  a.second_moment_median = all[all.size() / 2];
+  a.widest_variance = torch::linalg_eigvalsh(cov).max().item<double>();
+  const double trace = cov.trace().item<double>(), frob = cov.pow(2).sum().item<double>();
+  a.effective_dimensions = frob > 0 ? trace * trace / frob : 0;
+  a.kl_spread = 0.5 * (m2 - 1).sum().item<double>();
+  a.kl_narrowness = -0.5 * lv.mean(0).sum().item<double>();
+  return a;
+}
+
+namespace {
 
 void check(const TrainOptions& o) {
   if (o.epochs < 1) throw InvalidInputError("train-vae: --epochs must be at least 1");
@@ -571,6 +605,18 @@ TrainResult train_vae(const StackRows& data, const std::string& dataset_sha256,
           return a.val_recon < b.val_recon;
         })->epoch;
   trainer.write_model(files, stage, split.train, res);
+  {
+    const LatentAggregate& a = res.aggregate;
+    char line[320];
+    std::snprintf(line, sizeof(line),
+                  "codes of the training shapes against N(0, I): %d of %d dimensions active, "
+                  "second moment per dimension %.3g..%.3g (median %.3g), widest direction's "
+                  "variance %.3g, effective dimensions %.1f, KL %.1f (spread) + %.1f (narrowness)",
+                  a.active, config.latent, a.second_moment_min, a.second_moment_max,
+                  a.second_moment_median, a.widest_variance, a.effective_dimensions, a.kl_spread,
+                  a.kl_narrowness);
+    log(line);
+  }
   return res;
 }
 

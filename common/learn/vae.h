@@ -159,8 +159,26 @@ struct EpochRecord {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EpochRecord, epoch, train_loss, train_recon, train_kl, val_loss,
                                    val_recon, val_kl, val_recon_channels, seconds)
 
+/// The training shapes' codes (eval mode) against the prior N(0, I), which sample's
+/// `--prior standard` draws from (docs/stages/sample.md#priors).
+struct LatentAggregate {
+  int active = 0;  ///< dimensions j with E[σ_j²] < 1/2: the codes say something there
+  /// Per dimension, E[μ_j² + σ_j²]: the aggregate posterior's second moment (prior: 1).
+  double second_moment_min = 0, second_moment_median = 0, second_moment_max = 0;
+  /// Of the covariance of μ: its largest eigenvalue (the prior's variance is 1 in every
+  /// direction) and its effective dimension (tr C)² / tr C² (Z for N(0, I)).
+  double widest_variance = 0, effective_dimensions = 0;
+  /// The mean KL per shape, ½ Σ_j E[μ_j² + σ_j² − 1] + ½ Σ_j E[−log σ_j²]: the part from
+  /// the codes' spread and the part from the posteriors' narrowness.
+  double kl_spread = 0, kl_narrowness = 0;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LatentAggregate, active, second_moment_min, second_moment_median,
+                                   second_moment_max, widest_variance, effective_dimensions,
+                                   kl_spread, kl_narrowness)
+
 struct TrainResult {
   VaeConfig config;
+  LatentAggregate aggregate;
   std::vector<EpochRecord> history;  ///< every epoch, resumed ones included
   std::vector<std::string> train_names, val_names;
   int resumed_from = 0;    ///< epochs taken from the checkpoint (0: fresh start)
@@ -178,7 +196,8 @@ struct ModelFiles {
   std::string history() const { return dir + "/history.csv"; }
   std::string loss_plot() const { return dir + "/loss.png"; }
   std::string checkpoint() const { return dir + "/checkpoint.pt"; }
-  /// The training shapes' latent means (/mu [N, Z], /names): the fitted prior of sample.
+  /// The training shapes' latent means and log variances (/mu, /logvar [N, Z], /names): the
+  /// fitted prior of sample, and what TrainResult::aggregate summarizes.
   std::string latent() const { return dir + "/latent.h5"; }
 };
 

@@ -109,6 +109,28 @@ train -o "$T/stream" --epochs 2 --memory-budget 0 && ok || bad "train streamed"
 train -o "$T/aug" --epochs 2 --augment rotate --kl-warmup 1 --free-bits 0.5 --weight-decay 1e-4 &&
   ok || bad "train augmented"
 train -o "$T/flips" --epochs 1 --augment flips && ok || bad "train with half-turn augmentation"
+# The manifest's summary of the training codes against N(0, I) agrees with latent.h5's
+# μ and log σ² (recomputed here), which hold one row per training shape.
+[ "$(h5ls "$T/cos/latent.h5" | grep "^logvar " | sed 's/.*Dataset //')" = "{4, 16}" ] &&
+  h5ls "$T/cos/latent.h5" | grep -q "^mu  *Dataset {4, 16}" && ok || bad "latent.h5 lacks mu, logvar [4, 16]"
+python3 - "$T" <<'PY' && ok || bad "latent_aggregate against latent.h5"
+import json, math, re, subprocess, sys
+t = sys.argv[1]
+def read(name):
+    out = subprocess.run(["h5dump", "-d", name, "-y", "-w", "0", t + "/cos/latent.h5"], capture_output=True, text=True).stdout
+    v = [float(x) for x in re.findall(r"[-+]?[0-9.]+(?:e[-+]?[0-9]+)?", out[out.index("DATA {") + 6:])]
+    return [v[i * 16:(i + 1) * 16] for i in range(4)]
+mu, lv = read("/mu"), read("/logvar")
+a = json.load(open(t + "/cos/model.pt.manifest.json"))["quality"]["latent_aggregate"]
+m2 = sorted(sum(r[j] ** 2 + math.exp(q[j]) for r, q in zip(mu, lv)) / 4 for j in range(16))
+assert abs(a["second_moment_max"] - m2[-1]) < 1e-4 * m2[-1] and abs(a["second_moment_min"] - m2[0]) < 1e-4 * m2[0], (a, m2)
+spread = 0.5 * sum(x - 1 for x in m2)
+narrow = -0.5 * sum(sum(q) for q in lv) / 4
+assert abs(a["kl_spread"] - spread) < 1e-3 * (1 + abs(spread)) and abs(a["kl_narrowness"] - narrow) < 1e-3 * (1 + abs(narrow)), (a, spread, narrow)
+assert a["active"] == sum(sum(math.exp(q[j]) for q in lv) / 4 < 0.5 for j in range(16)), a
+# Four codes span at most three directions: the participation ratio is in [1, 3].
+assert 1 <= a["effective_dimensions"] <= 3 + 1e-6 and a["widest_variance"] > 0, a
+PY
 python3 - "$T" <<'PY' && ok || bad "streamed / augmented / stratified training"
 import json, sys
 t = sys.argv[1]
