@@ -231,8 +231,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SampleMode, {{SampleMode::kRandom, "random"},
 
 /// Where random codes come from: N(0, I), the VAE prior; or N(m, S), the mean and covariance
 /// of the training shapes' latent means (MODEL_DIR/latent.h5; "ex-post" density estimation).
-/// On small datasets the posteriors fill a low-dimensional part of the latent space far from
-/// the origin, and N(0, I) decodes to shapes near the mean; see docs/stages/sample.md.
+/// On small datasets the codes fill a thin slab of the latent space (a few directions far
+/// wider than the prior's), N(0, I) draws land outside everything the decoder was trained on,
+/// and they decode to shapes near the codes' centre; see docs/stages/sample.md#priors.
 enum class SamplePrior { kStandard, kFitted };
 NLOHMANN_JSON_SERIALIZE_ENUM(SamplePrior, {{SamplePrior::kStandard, "standard"},
                                            {SamplePrior::kFitted, "fitted"}})
