@@ -368,9 +368,10 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
                             " values for " + std::to_string(F) + " faces");
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
-  if (o.step_length == -1 || o.curvature_smoothing == -1)
+  if (o.step_length == -1 || o.curvature_smoothing == -1 || o.tolerance == -1)
     throw InvalidInputError(
-        "dirac: step length and curvature smoothing unset (-1): resolve_options() decides them");
+        "dirac: step length, curvature smoothing or tolerance unset (-1): resolve_options() "
+        "decides them");
   if (o.steps < 0 || !(o.step_length > 0) || o.curvature_smoothing < 0 ||
       o.max_inverse_iterations < 1 || o.max_halvings < 0 || !(o.regularization >= 0) ||
       !(o.tolerance >= 0) || !(o.density_weight >= 0) || o.density_iterations < 0)

@@ -61,7 +61,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Stiffening, {{Stiffening::kOff, "off"},
 struct DiracOptions {
   SpinOperator op = SpinOperator::kFace;
   int steps = 60;
-  double tolerance = 1e-3;
+  /// Relative r.W/W gain of an accepted step below which the flow has converged; -1 (unset):
+  /// resolve_options() decides (recon/targets.h).
+  double tolerance = -1;
   /// t, the fraction of (h* − h) one step prescribes; -1 (unset): resolve_options() decides
   /// (recon/targets.h). dirac_reconstruct takes resolved options only.
   double step_length = -1;
@@ -93,7 +95,8 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("operator", o.op, "face (the paper's, regularized) | vertex (Crane et al. 2011 baseline)");
   f("steps", o.steps, "at most this many accepted flow steps");
   f("tolerance", o.tolerance,
-    "converged when an accepted step lowers r.W/W by less than this fraction");
+    "converged when an accepted step lowers r.W/W by less than this fraction (-1: 5e-3 for a "
+    "tensor's target on a closed limb-free domain, else 1e-3)");
   f("step-length", o.step_length,
     "t, the fraction of (h* - h) one step prescribes (-1: 0.25 when h and h* are compared "
     "unsmoothed, 0.5 after the averaging)");

@@ -6,9 +6,19 @@
 #include "core/enum_names.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
+#include "geometry/quality.h"
 #include "mesh/topology.h"
 
 namespace bonnet {
+
+namespace {
+// resolve_options()'s tolerances. A tensor's h on a closed limb-free domain is no surface's h
+// on that mesh: the flow creeps toward a floor (r.W/W gains of 0.1-0.5 % per step for its
+// last 15-20 steps) and those steps leave CD-L1 within 0.01 % (docs/results.md, "the round
+// trip's tolerance"). On disks the late steps still fix the metric, and a target of the
+// domain's own tessellation is reachable, so both keep the finer tolerance.
+constexpr double kTensorTargetTolerance = 5e-3, kOwnTargetTolerance = 1e-3;
+}  // namespace
 
 DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
                                  const std::string& domain_path, const DiracTargetFiles& files) {
@@ -47,6 +57,12 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
   if (!t.h.allFinite())
     throw InvalidInputError(
         file_message(path.empty() ? domain_path : path, "target h has non-finite values"));
+  t.closed = topology(domain).boundary_loops == 0;
+  t.compressed_share = compressed_face_share(
+      face_areas(domain),
+      t.face_areas.size() == static_cast<Eigen::Index>(F) && t.face_areas.minCoeff() > 0
+          ? t.face_areas
+          : Eigen::VectorXd::Ones(static_cast<Eigen::Index>(F)));
   return t;
 }
 
@@ -56,6 +72,11 @@ DiracOptions resolve_options(DiracOptions o, const DiracTarget& target) {
   // it; a step of 0.5 there moves the metric too far on disks and folds (docs/notes.md).
   if (o.step_length == -1) o.step_length = o.curvature_smoothing == 0 ? 0.25 : 0.5;
   if (o.target_area <= 0) o.target_area = target.face_areas.sum();  // 0 when empty
+  if (o.tolerance < 0)
+    o.tolerance =
+        !target.own_tessellation && target.closed && target.compressed_share < o.limb_free_below
+            ? kTensorTargetTolerance
+            : kOwnTargetTolerance;
   o.target_face_areas = target.face_areas;
   return o;
 }
@@ -123,6 +144,7 @@ nlohmann::json to_json(const DiracResult& r, const DiracOptions& options,
            "without the averaging"},
           {"curvature_smoothing", r.curvature_smoothing},
           {"step_length", r.step_length},
+          {"tolerance", options.tolerance},
           {"relative_willmore_faces", r.final_face_relative_willmore},
           {"compressed_face_share", r.compressed_face_share},
           {"compressed_relative_willmore", r.compressed_relative_willmore},

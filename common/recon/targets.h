@@ -39,6 +39,8 @@ struct DiracTarget {
   std::vector<std::string> files;  ///< the files read besides the domain
   /// h is of this very tessellation (--target-surface), not looked up from a tensor.
   bool own_tessellation = false;
+  bool closed = false;          ///< the domain has no boundary (a sphere, not a disk)
+  double compressed_share = 0;  ///< compressed_face_share() of the domain against face_areas
 };
 
 /// Reads the target for `domain` (read from `domain_path` with its face `fields`). Throws
@@ -51,7 +53,9 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
 /// curvature_smoothing -1 becomes 0 for a target of the domain's own tessellation, else 1;
 /// step_length -1 becomes 0.25 unsmoothed, 0.5 after the averaging (docs/design.md#spin-flow);
 /// target_area 0 becomes the sum of the target's face areas (still 0 without them: the
-/// domain's area is kept); target_face_areas are the target's.
+/// domain's area is kept); target_face_areas are the target's; tolerance -1 becomes 5e-3 for
+/// a tensor's target on a closed limb-free domain (whose last steps fit what no surface on the
+/// mesh has: docs/design.md#spin-flow), else 1e-3.
 DiracOptions resolve_options(DiracOptions options, const DiracTarget& target);
 
 /// Where the target areas come from when not from the surface's own face field.

@@ -38,6 +38,28 @@ assert cal["area_log_std_after"] < cal["area_log_std_before"], cal
 assert cvt["fraction_min_angle_ge_25"] > 0.9, cvt
 PY
 
+# The tolerance resolved per target: 5e-3 for a tensor's target on a closed limb-free domain
+# (blobby's cvt mesh), 1e-3 toward a surface of the domain's own tessellation and on the
+# hand's limbed one; a tolerance given is kept.
+"$BIN/bonnet-remesh" "$MESHES/blobby.off" -o "$T/blobby.ply" --target-vertices 1000 --quiet &&
+  "$BIN/bonnet-conformal-map" "$T/blobby.ply" -o "$T/blobby.c.ply" --quiet &&
+  "$BIN/bonnet-align" "$T/blobby.c.ply" --surface "$T/blobby.ply" -o "$T/blobby.a.ply" --quiet &&
+  "$BIN/bonnet-rasterize-to-icosphere" "$T/blobby.ply" "$T/blobby.a.ply" -o "$T/blobby.h5" --quiet &&
+  "$BIN/bonnet-cvt" "$T/blobby.h5" -o "$T/blobby.cvt.ply" --quiet &&
+  "$BIN/bonnet-dirac-reconstruct" "$T/blobby.cvt.ply" -o "$T/blobby.rec.ply" --quiet &&
+  "$BIN/bonnet-dirac-reconstruct" "$T/blobby.cvt.ply" -o "$T/blobby.rec3.ply" --tolerance 1e-3 --steps 2 --quiet &&
+  "$BIN/bonnet-dirac-reconstruct" "$T/blobby.a.ply" --target-surface "$T/blobby.ply" -o "$T/blobby.direct.ply" \
+    --steps 2 --quiet && ok || bad "blobby's flows"
+python3 - "$T" <<'PY' && ok || bad "the resolved tolerance"
+import json, sys
+t = sys.argv[1]
+q = lambda n: json.load(open("%s/%s.manifest.json" % (t, n)))["quality"]
+b, hand = q("blobby.rec.ply"), q("rec.ply")
+assert b["compressed_face_share"] < 0.0075 and b["tolerance"] == 5e-3, b
+assert q("blobby.rec3.ply")["tolerance"] == 1e-3 and q("blobby.direct.ply")["tolerance"] == 1e-3
+assert hand["tolerance"] == (5e-3 if hand["compressed_face_share"] < 0.0075 else 1e-3), hand
+PY
+
 # Direct reconstruction from the parameterization with the surface's own h, both operators.
 for op in face vertex; do
   "$BIN/bonnet-dirac-reconstruct" "$T/hand.a.ply" --target-surface "$T/hand.ply" --operator $op -o "$T/$op.ply" --quiet && ok || bad "dirac $op"
