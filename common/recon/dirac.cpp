@@ -360,6 +360,13 @@ Eigen::VectorXd smooth_half_density_transpose(const Mesh& mesh, const Eigen::Vec
   return x;
 }
 
+Eigen::Array<bool, Eigen::Dynamic, 1> flow_compressed_faces(
+    const Eigen::VectorXd& domain_areas, const Eigen::VectorXd& target_face_areas) {
+  const Eigen::Index F = domain_areas.size();
+  const bool known = target_face_areas.size() == F && target_face_areas.minCoeff() > 0;
+  return compressed_faces(domain_areas, known ? target_face_areas : Eigen::VectorXd::Ones(F));
+}
+
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,
                               const DiracOptions& o, const DiracProgress& progress) {
   const int F = static_cast<int>(domain.n_faces());
@@ -401,9 +408,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   StepTarget target{target_h, topology(domain).boundary_loops == 0, {}, smoothing};
   if (!target.closed && has_target_areas && o.density_weight > 0 && o.op == SpinOperator::kFace)
     target.areas = o.target_face_areas;
-  // Compressed against the target's areas where they are known, else against equal areas.
-  const Eigen::Array<bool, Eigen::Dynamic, 1> compressed = compressed_faces(
-      domain_areas, has_target_areas ? o.target_face_areas : Eigen::VectorXd::Ones(F));
+  const Eigen::Array<bool, Eigen::Dynamic, 1> compressed =
+      flow_compressed_faces(domain_areas, o.target_face_areas);
   const double compressed_share = compressed.cast<double>().mean();
   const bool limb_free = compressed_share < o.limb_free_below;
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;

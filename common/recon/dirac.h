@@ -171,6 +171,13 @@ struct DiracResult {
 /// Per-step callback (for progress lines): the report of the attempt just made.
 using DiracProgress = std::function<void(const DiracStepReport&)>;
 
+/// The compressed faces (compressed_faces()) of a domain with face areas `domain_areas` as
+/// the flow counts them: against the target face areas where they are known (one per face,
+/// all positive), else against equal areas. A share of them below limb_free_below makes the
+/// domain limb-free.
+Eigen::Array<bool, Eigen::Dynamic, 1> flow_compressed_faces(
+    const Eigen::VectorXd& domain_areas, const Eigen::VectorXd& target_face_areas);
+
 /// Runs the flow from `domain` (e.g. a spherical parameterization or a CVT mesh) toward
 /// `target_h` (#F), with options resolved by resolve_options() (recon/targets.h) or set in
 /// full. Throws InvalidInputError (sizes, non-finite target, options, -1 left), SolverError

@@ -6,7 +6,6 @@
 #include "core/enum_names.h"
 #include "core/errors.h"
 #include "geometry/curvature.h"
-#include "geometry/quality.h"
 #include "mesh/topology.h"
 
 namespace bonnet {
@@ -58,11 +57,8 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
     throw InvalidInputError(
         file_message(path.empty() ? domain_path : path, "target h has non-finite values"));
   t.closed = topology(domain).boundary_loops == 0;
-  t.compressed_share = compressed_face_share(
-      face_areas(domain),
-      t.face_areas.size() == static_cast<Eigen::Index>(F) && t.face_areas.minCoeff() > 0
-          ? t.face_areas
-          : Eigen::VectorXd::Ones(static_cast<Eigen::Index>(F)));
+  t.compressed_share =
+      flow_compressed_faces(face_areas(domain), t.face_areas).cast<double>().mean();
   return t;
 }
 

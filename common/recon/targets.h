@@ -40,7 +40,7 @@ struct DiracTarget {
   /// h is of this very tessellation (--target-surface), not looked up from a tensor.
   bool own_tessellation = false;
   bool closed = false;          ///< the domain has no boundary (a sphere, not a disk)
-  double compressed_share = 0;  ///< compressed_face_share() of the domain against face_areas
+  double compressed_share = 0;  ///< the share of flow_compressed_faces() of the domain
 };
 
 /// Reads the target for `domain` (read from `domain_path` with its face `fields`). Throws
