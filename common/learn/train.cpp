@@ -492,16 +492,12 @@ LatentAggregate latent_aggregate(const torch::Tensor& mu, const torch::Tensor& l
   const torch::Tensor var = lv.exp().mean(0), m2 = m.pow(2).mean(0) + var;  // [Z]
   const torch::Tensor d = m - m.mean(0);
   const torch::Tensor cov = d.t().mm(d) / static_cast<double>(m.size(0));
-  std::vector<double> all(static_cast<size_t>(m2.size(0)));
+  const torch::Tensor sorted = std::get<0>(m2.sort());
   LatentAggregate a;
-  for (size_t j = 0; j < all.size(); ++j) {
-    all[j] = m2[static_cast<int64_t>(j)].item<double>();
-    if (var[static_cast<int64_t>(j)].item<double>() < 0.5) ++a.active;
-  }
-  std::sort(all.begin(), all.end());
-  a.second_moment_min = all.front();
-  a.second_moment_max = all.back();
-  a.second_moment_median = all[all.size() / 2];
+  a.active = static_cast<int>((var < 0.5).sum().item<int64_t>());
+  a.second_moment_min = sorted[0].item<double>();
+  a.second_moment_max = sorted[-1].item<double>();
+  a.second_moment_median = sorted[sorted.size(0) / 2].item<double>();
   a.widest_variance = torch::linalg_eigvalsh(cov).max().item<double>();
   const double trace = cov.trace().item<double>(), frob = cov.pow(2).sum().item<double>();
   a.effective_dimensions = frob > 0 ? trace * trace / frob : 0;
