@@ -81,3 +81,62 @@ PY
 else
   echo "bench_recon: no teeth data in $teeth: the tooth rows are skipped"
 fi
+# The peer: Keenan Crane's SpinXForm (2011, BSD-2), per step on the same three aligned 10k maps,
+# where SPINXFORM_SRC names a checkout of its sources (Mesh.h, Mesh.cpp, ...; not bundled).
+# rho per face is the curvature change of the Bonnet flow's first step there (step length
+# 0.25 of the gap between the target's mean curvature and the sphere's).
+if [ -n "${SPINXFORM_SRC:-}" ] && [ -f "$SPINXFORM_SRC/Mesh.h" ]; then
+  srcs=()
+  for f in Mesh Quaternion QuaternionMatrix Vector LinearSolver EigenSolver Image; do
+    srcs+=("$SPINXFORM_SRC/$f.cpp")
+  done
+  g++ -O3 -march=native -w -I"$SPINXFORM_SRC" "$(dirname "$0")/spinxform/step.cpp" "${srcs[@]}" \
+    -o "$out/spinxform-step"
+  for s in armadillo bunny00 sulcal; do
+    python3 - "$out/$s.a.ply" "$out/$s.obj" "$out/$s.rho" <<'PY'
+import math, struct, sys
+src, obj, rho = sys.argv[1:]
+data = open(src, "rb").read()
+head, body = data.split(b"end_header\n", 1)
+lines = head.decode().splitlines()
+nv = int(next(l for l in lines if l.startswith("element vertex")).split()[2])
+nf = int(next(l for l in lines if l.startswith("element face")).split()[2])
+vprops = face_doubles = 0
+section = None
+for l in lines:
+    if l.startswith("element"):
+        section = l.split()[1]
+    elif l.startswith("property double"):
+        if section == "vertex":
+            vprops += 1
+        else:
+            face_doubles += 1
+names = [l.split()[2] for l in lines if l.startswith("property double")][vprops:]
+h_at = names.index("h")
+p = [struct.unpack_from("<3d", body, 8 * vprops * i) for i in range(nv)]
+off = 8 * vprops * nv
+faces, h = [], []
+for _ in range(nf):
+    assert body[off] == 3
+    faces.append(struct.unpack_from("<3i", body, off + 1))
+    h.append(struct.unpack_from(f"<{face_doubles}d", body, off + 13)[h_at])
+    off += 13 + 8 * face_doubles
+def area(f):
+    a, b, c = (p[i] for i in f)
+    u = [b[k] - a[k] for k in range(3)]; v = [c[k] - a[k] for k in range(3)]
+    x = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    return 0.5 * math.sqrt(sum(t * t for t in x))
+areas = [area(f) for f in faces]
+radius = math.sqrt(sum(areas) / (4 * math.pi))
+with open(obj, "w") as o:
+    o.writelines(f"v {x} {y} {z}\n" for x, y, z in p)
+    o.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces)
+with open(rho, "w") as o:
+    o.writelines(f"{0.25 * (hf / math.sqrt(af) - 1 / radius)}\n" for hf, af in zip(h, areas))
+PY
+    printf '%-10s ' "$s"
+    "$out/spinxform-step" "$out/$s.obj" "$out/$s.rho" 3 2>&1 >"$out/$s.spinxform.log" | tail -1
+  done
+else
+  echo "bench_recon: SPINXFORM_SRC unset (a SpinXForm checkout): the peer's rows are skipped"
+fi

@@ -9,6 +9,7 @@
 
 #include "cli/progress.h"
 #include "core/errors.h"
+#include "core/memory.h"
 #include "core/version.h"
 #include "linalg/blas_threads.h"
 
@@ -130,6 +131,7 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   // on LibTorch's threads, beside which OpenBLAS's waiting threads only spin
   // (docs/design.md#threads).
   set_blas_threads(1);
+  keep_freed_memory();
 
   const auto start = std::chrono::steady_clock::now();
   Manifest& m = run_.manifest;

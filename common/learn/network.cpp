@@ -1,10 +1,8 @@
 #include "learn/network.h"
 
-#include <malloc.h>
 #include <sched.h>
 
 #include <chrono>
-#include <climits>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -526,11 +524,6 @@ Tensor from_torch(const torch::Tensor& t) {
   out.shape.assign(c.sizes().begin(), c.sizes().end());
   out.data.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
   return out;
-}
-
-void keep_freed_memory() {
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, INT_MAX);
 }
 
 VaeNet load_model(const ModelFiles& files, VaeConfig* config) {

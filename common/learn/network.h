@@ -92,11 +92,6 @@ torch::Tensor encode_means(VaeNet& net, const torch::Tensor& x, int64_t chunk);
 torch::Tensor to_torch(const Tensor& t);
 Tensor from_torch(const torch::Tensor& t);
 
-/// Keeps freed memory in the process: without it glibc returns every large activation buffer
-/// to the kernel (mmap / munmap per layer and batch), and the page faults dominated a training
-/// epoch (docs/stages/train-vae.md).
-void keep_freed_memory();
-
 /// Loads MODEL_DIR's config and weights. Throws InvalidInputError naming the file.
 VaeNet load_model(const ModelFiles& files, VaeConfig* config);
 

@@ -7,6 +7,7 @@
 
 #include "core/enum_names.h"
 #include "core/errors.h"
+#include "core/memory.h"
 #include "eval/cluster.h"
 #include "io/hdf5.h"
 #include "io/sha256.h"

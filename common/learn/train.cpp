@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/files.h"
+#include "core/memory.h"
 #include "eval/cluster.h"
 #include "geometry/quaternion.h"
 #include "io/hdf5.h"

@@ -3,6 +3,7 @@
 #include <Eigen/CholmodSupport>
 
 #include "core/errors.h"
+#include "linalg/blas_threads.h"
 
 namespace bonnet {
 
@@ -28,7 +29,10 @@ BasicSparseCholesky<Scalar>::~BasicSparseCholesky() = default;
 
 template <class Scalar>
 void BasicSparseCholesky<Scalar>::compute(const Matrix& A) {
-  impl_->llt.analyzePattern(A);
+  {
+    const SerialOpenMP serial;
+    impl_->llt.analyzePattern(A);
+  }
   impl_->analyzed = true;
   factorize(A);
 }
@@ -39,7 +43,10 @@ void BasicSparseCholesky<Scalar>::factorize(const Matrix& A) {
     compute(A);
     return;
   }
-  impl_->llt.factorize(A);
+  {
+    const SerialOpenMP serial;
+    impl_->llt.factorize(A);
+  }
   if (impl_->llt.info() != Eigen::Success)
     throw SolverError(what_ + ": Cholesky factorization failed (matrix not positive definite)");
 }
@@ -47,6 +54,7 @@ void BasicSparseCholesky<Scalar>::factorize(const Matrix& A) {
 template <class Scalar>
 typename BasicSparseCholesky<Scalar>::Dense BasicSparseCholesky<Scalar>::solve(
     const Dense& B) const {
+  const SerialOpenMP serial;
   Dense X = impl_->llt.solve(B);
   if (impl_->llt.info() != Eigen::Success || !X.allFinite())
     throw SolverError(what_ + ": solve failed or produced non-finite values");
