@@ -21,6 +21,7 @@ add_executable(bonnet_tests
   recon/test_dirac.cpp
   recon/test_reconstruction.cpp
   recon/test_placement.cpp
+  linalg/test_cholesky.cpp
   linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
   eval/test_cluster.cpp
