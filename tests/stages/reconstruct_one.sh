@@ -5,15 +5,15 @@
 # unless DIRECT_ONLY=1, the full round trip through its tensor (rasterize, cvt,
 # dirac-reconstruct, area-calibrate). Writes OUT/NAME.json with the figures (W, r.W/W, steps,
 # CD-L1 and Hausdorff against the remesh, relative to its bounding-box diagonal, seconds of
-# reconstruction + calibration). RASTER_ARGS and CVT_ARGS add flags to the round trip's
-# rasterize and cvt, e.g. RASTER_ARGS="--patch 64" CVT_ARGS="--lloyd-exponent 2
+# reconstruction + calibration). REMESH_ARGS adds flags to remesh; RASTER_ARGS and CVT_ARGS
+# add flags to the round trip's rasterize and cvt, e.g. RASTER_ARGS="--patch 64" CVT_ARGS="--lloyd-exponent 2
 # --iterations 40" (docs/results.md#lloyds-weight-and-the-round-trips-seed-noise).
 # usage: reconstruct_one.sh BIN_DIR OUT_DIR MESH.off [VERTICES]
 set -u
 BIN=$1 OUT=$2 f=$3 V=${4:-5000}
 s=$(basename "$f" .off) d=$OUT/$s
 run() { "$@" --quiet 2>>"$d.log" || { echo "$s: $(basename "$1") failed (log $d.log)" >&2; exit 1; }; }
-run "$BIN/bonnet-remesh" "$f" -o "$d.r.ply" --target-vertices "$V"
+run "$BIN/bonnet-remesh" "$f" -o "$d.r.ply" --target-vertices "$V" ${REMESH_ARGS:-}
 run "$BIN/bonnet-conformal-map" "$d.r.ply" -o "$d.c.ply"
 run "$BIN/bonnet-align" "$d.c.ply" --surface "$d.r.ply" -o "$d.a.ply"
 run "$BIN/bonnet-dirac-reconstruct" "$d.a.ply" --target-surface "$d.r.ply" -o "$d.d.ply"
