@@ -8,9 +8,9 @@ namespace bonnet {
 
 /// Keeps freed memory in the process: without it glibc returns every large buffer to the
 /// kernel (an mmap / munmap per allocation above its threshold), and the page faults of
-/// refilling them dominated a training epoch and a third of a 10k flow step (a CHOLMOD
-/// factorization allocates and frees its workspace every time; docs/results.md, "Reconstruction
-/// speed"). Peak memory is unchanged: what is freed is reused, not returned.
+/// refilling them are paid again on every training batch and every flow step (a CHOLMOD
+/// factorization allocates and frees its workspace each time; docs/design.md#threads). What
+/// is freed is reused, not returned, so the peak stays where it was.
 inline void keep_freed_memory() {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, INT_MAX);

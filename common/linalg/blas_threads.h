@@ -11,10 +11,10 @@ void set_blas_threads(int threads);
 
 /// While alive, OpenMP parallel regions run on the calling thread alone. CHOLMOD's supernodal
 /// factorization opens regions with a fixed thread count compiled into the library (four in
-/// Debian's), which neither OMP_NUM_THREADS nor omp_set_num_threads caps; their wake-ups and
-/// waits cost a third of a 10k flow step's factorization on two cores, and their work (copies
-/// into the supernodes) is the same on one thread. Looked up at run time like the BLAS: nothing
-/// changes where no OpenMP runtime is loaded.
+/// Debian's), which neither OMP_NUM_THREADS nor omp_set_num_threads caps; on few cores their
+/// wake-ups and waits cost more than the copies into the supernodes they share out, and the
+/// result is the same on one thread (docs/design.md#threads). Looked up at run time like the
+/// BLAS: nothing changes where no OpenMP runtime is loaded.
 class SerialOpenMP {
  public:
   SerialOpenMP();

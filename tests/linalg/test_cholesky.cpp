@@ -58,7 +58,6 @@ TEST_CASE("cholesky: CHOLMOD factors and solves on the calling thread alone", "[
   const Eigen::SparseMatrix<double> full =
       Eigen::SparseMatrix<double>(A.selfadjointView<Eigen::Lower>());
   CHECK((full * x - b).norm() <= 1e-12 * b.norm());
-  // No OpenMP worker was started: their wake-ups cost a third of a factorization on two cores
-  // (docs/design.md#threads).
+  // No OpenMP worker was started (docs/design.md#threads).
   CHECK(threads_of_this_process() == threads);
 }
