@@ -93,46 +93,21 @@ if [ -n "${SPINXFORM_SRC:-}" ] && [ -f "$SPINXFORM_SRC/Mesh.h" ]; then
   g++ -O3 -march=native -w -I"$SPINXFORM_SRC" "$(dirname "$0")/spinxform/step.cpp" "${srcs[@]}" \
     -o "$out/spinxform-step"
   for s in armadillo bunny00 sulcal; do
-    python3 - "$out/$s.a.ply" "$out/$s.obj" "$out/$s.rho" <<'PY'
-import math, struct, sys
-src, obj, rho = sys.argv[1:]
-data = open(src, "rb").read()
-head, body = data.split(b"end_header\n", 1)
-lines = head.decode().splitlines()
-nv = int(next(l for l in lines if l.startswith("element vertex")).split()[2])
-nf = int(next(l for l in lines if l.startswith("element face")).split()[2])
-vprops = face_doubles = 0
-section = None
-for l in lines:
-    if l.startswith("element"):
-        section = l.split()[1]
-    elif l.startswith("property double"):
-        if section == "vertex":
-            vprops += 1
-        else:
-            face_doubles += 1
-names = [l.split()[2] for l in lines if l.startswith("property double")][vprops:]
-h_at = names.index("h")
-p = [struct.unpack_from("<3d", body, 8 * vprops * i) for i in range(nv)]
-off = 8 * vprops * nv
-faces, h = [], []
-for _ in range(nf):
-    assert body[off] == 3
-    faces.append(struct.unpack_from("<3i", body, off + 1))
-    h.append(struct.unpack_from(f"<{face_doubles}d", body, off + 13)[h_at])
-    off += 13 + 8 * face_doubles
-def area(f):
-    a, b, c = (p[i] for i in f)
-    u = [b[k] - a[k] for k in range(3)]; v = [c[k] - a[k] for k in range(3)]
-    x = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-    return 0.5 * math.sqrt(sum(t * t for t in x))
-areas = [area(f) for f in faces]
+    python3 - "$(dirname "$0")/../tests/stages" "$out/$s.a.ply" "$out/$s.obj" "$out/$s.rho" <<'PY'
+import math, sys
+sys.path.insert(0, sys.argv[1])
+from plyutil import cross, read_ply_fields, sub  # noqa: E402
+src, obj, rho = sys.argv[2:]
+p, faces, fields = read_ply_fields(src)
+areas = [0.5 * math.sqrt(sum(x * x for x in cross(sub(p[b], p[a]), sub(p[c], p[a]))))
+         for a, b, c in faces]
 radius = math.sqrt(sum(areas) / (4 * math.pi))
 with open(obj, "w") as o:
     o.writelines(f"v {x} {y} {z}\n" for x, y, z in p)
     o.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces)
 with open(rho, "w") as o:
-    o.writelines(f"{0.25 * (hf / math.sqrt(af) - 1 / radius)}\n" for hf, af in zip(h, areas))
+    o.writelines(f"{0.25 * (hf / math.sqrt(af) - 1 / radius)}\n"
+                 for hf, af in zip(fields["h"], areas))
 PY
     printf '%-10s ' "$s"
     "$out/spinxform-step" "$out/$s.obj" "$out/$s.rho" 3 2>&1 >"$out/$s.spinxform.log" | tail -1

@@ -11,30 +11,30 @@ void set_blas_threads(int threads) {
 }
 
 namespace {
-using GetLevels = int (*)();
-using SetLevels = void (*)(int);
-GetLevels get_levels() {
-  static const auto f =
-      reinterpret_cast<GetLevels>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
-  return f;
-}
-SetLevels set_levels() {
-  static const auto f =
-      reinterpret_cast<SetLevels>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+// OpenMP's max-active-levels setter and getter, where an OpenMP runtime is loaded.
+struct ActiveLevels {
+  int (*get)() = nullptr;
+  void (*set)(int) = nullptr;
+};
+const ActiveLevels& active_levels() {
+  static const ActiveLevels f{
+      reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels")),
+      reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"))};
   return f;
 }
 }  // namespace
 
 // No active level allowed: every region, whatever its num_threads clause, gets one thread.
 SerialOpenMP::SerialOpenMP() {
-  if (get_levels() && set_levels()) {
-    saved_levels_ = get_levels()();
-    set_levels()(0);
+  const ActiveLevels& levels = active_levels();
+  if (levels.get && levels.set) {
+    saved_levels_ = levels.get();
+    levels.set(0);
   }
 }
 
 SerialOpenMP::~SerialOpenMP() {
-  if (saved_levels_ >= 0) set_levels()(saved_levels_);
+  if (saved_levels_ >= 0) active_levels().set(saved_levels_);
 }
 
 }  // namespace bonnet

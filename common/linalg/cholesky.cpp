@@ -29,10 +29,8 @@ BasicSparseCholesky<Scalar>::~BasicSparseCholesky() = default;
 
 template <class Scalar>
 void BasicSparseCholesky<Scalar>::compute(const Matrix& A) {
-  {
-    const SerialOpenMP serial;
-    impl_->llt.analyzePattern(A);
-  }
+  const SerialOpenMP serial;
+  impl_->llt.analyzePattern(A);
   impl_->analyzed = true;
   factorize(A);
 }
@@ -43,10 +41,8 @@ void BasicSparseCholesky<Scalar>::factorize(const Matrix& A) {
     compute(A);
     return;
   }
-  {
-    const SerialOpenMP serial;
-    impl_->llt.factorize(A);
-  }
+  const SerialOpenMP serial;
+  impl_->llt.factorize(A);
   if (impl_->llt.info() != Eigen::Success)
     throw SolverError(what_ + ": Cholesky factorization failed (matrix not positive definite)");
 }

@@ -3,6 +3,12 @@ import struct
 
 
 def read_ply(path):
+    V, F, _ = read_ply_fields(path)
+    return V, F
+
+
+def read_ply_fields(path):
+    """Vertices, faces and the per-face scalar fields ({name: [value per face]})."""
     with open(path, "rb") as f:
         data = f.read()
     end = data.index(b"end_header\n") + len(b"end_header\n")
@@ -23,13 +29,16 @@ def read_ply(path):
         vals = struct.unpack_from("<%dd" % len(vprops), data, off)
         off += 8 * len(vprops)
         V.append(vals[:3])
-    F = []
+    F, fields = [], {name: [] for name in fprops}
     for _ in range(nf):
         n = data[off]
         off += 1
         F.append(struct.unpack_from("<%di" % n, data, off))
-        off += 4 * n + 8 * len(fprops)
-    return V, F
+        off += 4 * n
+        for name, value in zip(fprops, struct.unpack_from("<%dd" % len(fprops), data, off)):
+            fields[name].append(value)
+        off += 8 * len(fprops)
+    return V, F, fields
 
 
 def sub(a, b):
