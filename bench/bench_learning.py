@@ -254,6 +254,9 @@ def main():
     ap.add_argument("--train-args", default="", help="extra train-vae flags for every variant")
     ap.add_argument("--variants", default="curvature,curvature-willmore,curvature-willmore-beta100,coords")
     ap.add_argument("--invariant", type=int, default=192, help="pooled latent dimensions of curvature-pooled")
+    ap.add_argument("--cached-tensors", action="store_true",
+                    help="use WORK's tensors as they are, without the pipeline's make (which reruns the "
+                         "stages when --bin's binaries differ from the ones that made them)")
     ap.add_argument("--jobs", type=int, default=2, help="trainings side by side (one thread each)")
     ap.add_argument("--samples", type=int, default=100, help="random codes per prior and curvature model")
     ap.add_argument("--rebuild-bin", help="binaries of the registration, the rebuilds and the evaluation "
@@ -293,8 +296,9 @@ def main():
         if not os.path.exists(path) or json.load(open(path)) != values:
             json.dump(values, open(path, "w"))
     log("pipeline to the tensors (%d shapes)" % len(os.listdir(meshes)))
-    run(["make", "-s", "-f", "Makefile.pipeline", "-j%d" % (os.cpu_count() or 2), "BIN=" + b, "WORK=" + pipe,
-         "DATASET=" + meshes, "PARAMS_OVERLAY=" + overlay, "rasterize", "rasterize-coords"])
+    if not a.cached_tensors:
+        run(["make", "-s", "-f", "Makefile.pipeline", "-j%d" % (os.cpu_count() or 2), "BIN=" + b, "WORK=" + pipe,
+             "DATASET=" + meshes, "PARAMS_OVERLAY=" + overlay, "rasterize", "rasterize-coords"])
     t_pipe = time.time() - t0
 
     names = sorted(os.path.splitext(f)[0] for f in os.listdir(meshes) if f.endswith(".off"))
@@ -452,7 +456,7 @@ def main():
           "KL per shape = spread + narrowness; validation KL, last epoch")
     for v in variants:
         g = results[v].get("latent_aggregate")
-        if g:
+        if g and "widest_variance" in g:  # models before 2026-12-24 lack the later figures
             print("%-26s %3d  %.3g [%.3g, %.3g]  %.3g  %.1f  %.1f + %.1f  %.1f" % (
                 v, g["active"], g["second_moment_median"], g["second_moment_min"], g["second_moment_max"],
                 g["widest_variance"], g["effective_dimensions"], g["kl_spread"], g["kl_narrowness"],

@@ -79,6 +79,10 @@ set_tests_properties(stage_recon PROPERTIES LABELS fast)
 add_test(NAME folded_surfaces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
          ${CMAKE_BINARY_DIR}/bin 3)
 set_tests_properties(folded_surfaces PROPERTIES LABELS real COST 600)
+# Cortex-hard folds at 10k (issue 36's targets), remeshed with --pin-min-slot 1 (label real).
+add_test(NAME cortex_folds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_folded.sh
+         ${CMAKE_BINARY_DIR}/bin 2 cortex)
+set_tests_properties(cortex_folds PROPERTIES LABELS real COST 300)
 # The CGAL disks at 5k: mushroom's round trip at the issue's 1 %, lion-head's and
 # mannequin-devil's at their measured level (label real).
 add_test(NAME disk_round_trips COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/test_disks.sh

@@ -49,6 +49,21 @@ class Remesher {
       for (auto e : input.fe_range(f))
         input_bend_[f.idx()] = std::max(input_bend_[f.idx()], std::abs(theta[e.idx()]));
     bend_limit_ = opt.max_bend_degrees * M_PI / 180.0;
+    // Outward unit normals of a closed input (by the sign of its volume), for the slot test.
+    if (opt.pin_min_slot > 0 && topology(input).boundary_loops == 0) {
+      double volume = 0;
+      input_normal_.resize(input.n_faces());
+      for (auto f : input.faces()) {
+        auto it = input.cfv_begin(f);
+        const Vec3 a = to_eigen(input.point(*it++)), b = to_eigen(input.point(*it++)),
+                   c = to_eigen(input.point(*it));
+        const Vec3 n = (b - a).cross(c - a);
+        volume += a.dot(n);
+        input_normal_[f.idx()] = n.normalized();
+      }
+      if (volume < 0)
+        for (auto& n : input_normal_) n = -n;
+    }
   }
 
   Mesh run(const RemeshProgress& progress) {
@@ -635,6 +650,17 @@ class Remesher {
     return VertexHandle(static_cast<int>(mesh_.n_vertices()) - 1);
   }
 
+  // Whether input point s lies in a slot of the outside narrower than w = pin_min_slot edge
+  // lengths: the point w off the surface along s's outward normal has the input within w/2.
+  // A pin there pulls one vertex between walls its neighbours cannot follow (a spike and
+  // slivers, which the spin flow cannot fit: docs/results.md, the remesh's pins on folds).
+  bool in_narrow_slot(const Vec3& s) const {
+    if (input_normal_.empty()) return false;
+    const double w = opt_.pin_min_slot * length_;
+    const Vec3 q = s + w * input_normal_[static_cast<size_t>(tree_.closest(s).face)];
+    return tree_.closest(q).squared_distance < 0.25 * w * w;
+  }
+
   // Inserts a fixed vertex at input samples farther than the tolerance from the remeshed
   // surface (greedily, at least one edge length apart). Returns how many were inserted.
   int refine_to_tolerance() {
@@ -655,6 +681,7 @@ class Remesher {
       for (const auto& p : picked) near = near || (p - s).norm() < length_;
       if (near) continue;
       picked.push_back(s);
+      if (in_narrow_slot(s)) continue;
       const VertexHandle v = insert_vertex_near(FaceHandle(tree.closest(s).face), s);
       // Pins reproduce tips the input has, so they may bend up to twice the limit.
       if (!v.is_valid() || !move_ok(v, s) || max_bend(faces_around(v), v, s) > 2 * bend_limit_)
@@ -740,6 +767,7 @@ class Remesher {
   Eigen::MatrixXd input_samples_;
   OpenMesh::VPropHandleT<bool> locked_;
   std::vector<double> input_bend_;
+  std::vector<Vec3> input_normal_;  ///< outward, per input face; empty: no slot test
   double bend_limit_;
 };
 
@@ -753,6 +781,7 @@ Mesh remesh(const Mesh& input, const RemeshOptions& options, const RemeshProgres
     throw InvalidInputError("remesh: iteration counts must be non-negative");
   if (!(options.equalize_step > 0 && options.equalize_step <= 1))
     throw InvalidInputError("remesh: equalize_step must be in (0, 1]");
+  if (!(options.pin_min_slot >= 0)) throw InvalidInputError("remesh: pin_min_slot must be >= 0");
   Remesher r(input, options);
   Mesh out = r.run(progress);
   // Every operation is meant to keep the topology; checked because a silent change would

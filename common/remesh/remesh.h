@@ -24,6 +24,7 @@ struct RemeshOptions {
   bool project = true;  ///< project vertices back onto the input surface (not a flag)
   double hausdorff_tolerance = 0.004;
   int refine_rounds = 2;
+  double pin_min_slot = 0;  ///< in edge lengths; 0: no slot test
   double max_bend_degrees = 55;
 };
 
@@ -38,6 +39,9 @@ void for_each_option(RemeshOptions& o, F&& f) {
     "input points farther than this from the output (relative to the bounding-box diagonal) "
     "get a pinned vertex");
   f("refine-rounds", o.refine_rounds, "rounds of that pinning (0 disables)");
+  f("pin-min-slot", o.pin_min_slot,
+    "no pin in a slot of a closed surface narrower than this many edge lengths (the outside "
+    "wall within half of it, one such width off the surface; 0 disables)");
   f("max-bend-degrees", o.max_bend_degrees,
     "no operation creates a sharper bend between neighbouring faces, unless the input is as "
     "sharp there or the bend was already sharper");

@@ -88,6 +88,30 @@ TEST_CASE("remesh: acceptance on CGAL real meshes at N = 5000", "[remesh][real]"
     check_acceptance(name, 5000);
 }
 
+TEST_CASE(
+    "remesh: --pin-min-slot refuses pins in slots narrower than an edge, on closed "
+    "surfaces only",
+    "[remesh][real]") {
+  // hand's pins between its fingers sit in slots narrower than an edge: refused, they leave
+  // no sliver (the pinned remesh's smallest angle is under 5 degrees), at a bounded cost in
+  // Hausdorff distance. A disk has no outside to test: its remesh is unchanged.
+  RemeshOptions slot;
+  slot.target_vertices = 5000;
+  slot.pin_min_slot = 1;
+  const Mesh hand = read_mesh(test::mesh_path("hand"));
+  const RemeshQuality pinned = evaluate_remesh(hand, test::remeshed("hand", 5000));
+  const RemeshQuality q = evaluate_remesh(hand, remesh(hand, slot));
+  CHECK(pinned.triangles.min_angle_deg < 5);
+  CHECK(q.triangles.min_angle_deg > 10);
+  CHECK(q.hausdorff_relative <= 0.0125);
+  CHECK(q.output_topology.vertices == 5000);
+  const Mesh mushroom = read_mesh(test::mesh_path("mushroom"));
+  slot.target_vertices = 1000;
+  const Mesh a = remesh(mushroom, slot);
+  slot.pin_min_slot = 0;
+  CHECK(vertex_matrix(a) == vertex_matrix(remesh(mushroom, slot)));
+}
+
 namespace {
 int count_ears(const Mesh& m) {
   int ears = 0;

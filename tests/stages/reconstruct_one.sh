@@ -40,6 +40,7 @@ if os.path.exists(d + ".ve.json"):
     ve, trip = json.load(open(d + ".ve.json")), m(d + ".vd.ply")
     row.update({"trip_relative_willmore": trip["quality"]["relative_willmore"],
                 "trip_steps": len(trip["quality"]["steps"]),
+                "trip_accepted_steps": sum(st["accepted"] for st in trip["quality"]["steps"]),
                 "trip_chamfer_l1": ve["chamfer_l1"], "trip_hausdorff": ve["hausdorff"],
                 "trip_seconds": trip["wall_time_s"] + m(d + ".vf.ply")["wall_time_s"]})
 json.dump(row, open(d + ".json", "w"))
