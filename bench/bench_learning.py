@@ -35,7 +35,9 @@ two collections as the classes, the disk's free angle in place of the sphere's r
 --rebuild N turns tensors into meshes (cvt, dirac-reconstruct, area-calibrate; cvt alone for
 coordinates): the held-out shapes decoded at z = mu and their own tensors, against their
 remesh (CD-L1, Hausdorff, |W/W_in - 1| per class, validity), and N samples of each prior,
-checked for validity. --rebuild-bin runs those, the registration, the noise floor and the
+checked for validity. The rebuilt samples, the rebuilt decoded held-out shapes and N training
+shapes (a generator that returns its training set) are then judged against the held-out
+remeshes in CD-L1 (bonnet-evaluate --generated: class mix, COV, MMD, 1-NNA). --rebuild-bin runs those, the registration, the noise floor and the
 reference predictors with other binaries than --bin (whose stamps keep the DAG's cached
 tensors).
 
@@ -100,6 +102,15 @@ def rebuild_all(b, jobs, items):
     os.makedirs(os.path.dirname(items[0][1]), exist_ok=True)
     with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
         return list(ex.map(one, items))
+
+
+def chamfer_scores(b, generated, references, path):
+    """Generated meshes against reference meshes in CD-L1 (bonnet-evaluate --generated: class
+    mix, COV, MMD, 1-NNA), cached in `path`."""
+    if not os.path.exists(path):
+        run([b + "/bonnet-evaluate", "--generated"] + generated + ["--references"] + references +
+            ["-o", path, "--quiet"])
+    return json.load(open(path))["samples"]
 
 
 def validity_summary(evals):
@@ -417,6 +428,11 @@ def main():
                     int(n.rsplit("_", 1)[1]) // a.test_every < a.rebuild_heldout]
             log("rebuilding %d held-out shapes of %s" % (len(held), v))
             r["rebuilt_network"] = fidelity_summary(held, rebuild_all(rb, a.jobs, items(rdir, v, held)))
+            refs = [os.path.join(pipe, "remesh", n + ".ply") for n in test]
+            decoded = [m for _, m, _, _ in items(rdir, v, held) if os.path.exists(m)]
+            if not coords and len(decoded) >= 2:  # what a sampler of decoded shapes can reach
+                r["chamfer_reconstruct"] = chamfer_scores(rb, decoded, refs,
+                                                          os.path.join(out, v + "-reconstruct-chamfer.json"))
             r["rebuilt_own"] = fidelity_summary(
                 held, rebuild_all(rb, a.jobs, items(raster[r["channels"]], "own-" + r["channels"], held)))
             for prior in ("standard", "fitted") if not coords else ():
@@ -425,6 +441,10 @@ def main():
                 todo = [(os.path.join(gen, i + ".h5"), os.path.join(out, "rebuilt", v + "-" + prior, i + ".ply"),
                          None, False) for i in ids]
                 r["rebuilt_" + prior] = validity_summary(rebuild_all(rb, a.jobs, todo))
+                meshes = [m for _, m, _, _ in todo if os.path.exists(m)]
+                if len(meshes) >= 2:
+                    r["chamfer_" + prior] = chamfer_scores(
+                        rb, meshes, refs, os.path.join(out, "%s-%s-chamfer.json" % (v, prior)))
         dims = a.invariant if v.startswith("curvature-pooled") else 0
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
@@ -438,10 +458,19 @@ def main():
         r["val_recon_channels_last"] = hist[-1]["val_recon_channels"]
         r["seconds_per_epoch"] = sum(h["seconds"] for h in hist) / len(hist)
     references = held_out_references(a, rb, work, pipe, out, test, results, raster)
+    memorizer = None
+    if a.rebuild > 1:
+        # The training shapes themselves as samples (every k-th, --rebuild of them): what a
+        # generator that returned its training set would score against the held-out shapes.
+        picked = train[::max(1, len(train) // a.rebuild)][:a.rebuild]
+        memorizer = chamfer_scores(rb, [os.path.join(pipe, "remesh", n + ".ply") for n in picked],
+                                   [os.path.join(pipe, "remesh", n + ".ply") for n in test],
+                                   os.path.join(out, "training-shapes-chamfer-%d.json" % len(picked)))
     sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
     summary = {"references": references, "shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
                "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),
-               "variants": results, "histogram_reference": sep["histogram_reference"]}
+               "variants": results, "histogram_reference": sep["histogram_reference"],
+               "training_shapes_as_samples_chamfer": memorizer}
     json.dump(summary, open(os.path.join(work, "summary.json"), "w"), indent=2)
     print("held-out shapes: %d of %d (%d classes), %d epochs of batch %d, P = %d, %d vertices" %
           (len(test), len(names), len(sep["classes"]), a.epochs, a.batch, a.patch, a.vertices))
@@ -485,6 +514,14 @@ def main():
                 g = r.get("rebuilt_" + prior)
                 if g:
                     print("%-26s %-8s samples valid %d/%d %s" % (v, prior, g["valid"], g["count"], g["invalid_reasons"]))
+        print("rebuilt meshes against the held-out remeshes in CD-L1 (unit RMS radius, rigidly aligned): "
+              "class mix / COV / MMD / 1-NNA")
+        rows = [(v, k, results[v].get("chamfer_" + k)) for v in variants for k in ("standard", "fitted", "reconstruct")]
+        for v, k, g in rows + [("training shapes", "(memorizer)", memorizer)]:
+            if g:
+                mix = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in sorted(g["class_mix"].items()))
+                print("%-26s %-12s %s / %.0f%% / %.4f / %.0f%%" % (v, k, mix, 100 * g["coverage"], g["mmd"],
+                                                                  100 * g["one_nna"]))
     print("held-out per-channel MSE (train-vae's normalized units; 1 = the channel's mean), per class:")
     for channels, rows in references.items():
         for row in rows:

@@ -35,6 +35,8 @@ add_library(bonnet_common STATIC
   recon/cvt.cpp
   recon/area_calibration.cpp
   eval/metrics.cpp
+  eval/rigid.cpp
+  eval/generation.cpp
   eval/cluster.cpp
   eval/latent.cpp
   eval/predictors.cpp

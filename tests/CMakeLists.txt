@@ -25,6 +25,7 @@ add_executable(bonnet_tests
   linalg/test_quaternion_matrix.cpp
   render/test_render.cpp
   eval/test_cluster.cpp
+  eval/test_generation.cpp
   eval/test_metrics.cpp
   eval/test_predictors.cpp
   eval/test_validity.cpp

@@ -38,62 +38,11 @@ Eigen::MatrixXd distances(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   return D;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-// Samples S against reference R (rows: codes); labels: R's classes.
-LatentEvaluation::Generated judge_samples(const Eigen::MatrixXd& S, const Eigen::MatrixXd& R,
-                                          const std::vector<int>& labels,
-                                          const std::vector<std::string>& classes, int k) {
-  LatentEvaluation::Generated g;
-  g.count = S.rows();
-  const Eigen::MatrixXd SR = distances(S, R), RR = distances(R, R), SS = distances(S, S);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double ns = static_cast<double>(S.rows()), nr = static_cast<double>(R.rows());
-  std::vector<bool> covered(static_cast<size_t>(R.rows()), false);
-  std::vector<double> s_near, r_near;
-  for (const auto& c : classes) g.class_mix[c] = 0;
-  const int kk = static_cast<int>(std::min<Eigen::Index>(k, R.rows()));
-  for (Eigen::Index i = 0; i < S.rows(); ++i) {
-    std::vector<std::pair<double, Eigen::Index>> d;
-    for (Eigen::Index j = 0; j < R.rows(); ++j) d.emplace_back(SR(i, j), j);
-    std::partial_sort(d.begin(), d.begin() + kk, d.end());
-    covered[static_cast<size_t>(d[0].second)] = true;
-    s_near.push_back(d[0].first);
-    std::vector<int> votes(classes.size(), 0);
-    for (int r = 0; r < kk; ++r) ++votes[static_cast<size_t>(labels[d[r].second])];
-    const int top = *std::max_element(votes.begin(), votes.end());
-    for (int r = 0; r < kk; ++r)  // the majority; a tie to the tied class with the nearest member
-      if (votes[static_cast<size_t>(labels[d[r].second])] == top) {
-        g.class_mix[classes[static_cast<size_t>(labels[d[r].second])]] += 1 / ns;
-        break;
-      }
-  }
-  g.coverage = static_cast<double>(std::count(covered.begin(), covered.end(), true)) / nr;
-  for (Eigen::Index j = 0; j < R.rows(); ++j) {
-    g.mmd += SR.col(j).minCoeff() / nr;
-    double m = inf;
-    for (Eigen::Index i = 0; i < R.rows(); ++i)
-      if (i != j) m = std::min(m, RR(i, j));
-    r_near.push_back(m);
-  }
-  g.sample_to_reference = median(s_near);
-  g.reference_to_reference = median(r_near);
-  // 1-NNA: each pooled point classified by the origin of its nearest other point.
-  int right = 0;
-  for (Eigen::Index i = 0; i < S.rows(); ++i) {
-    double same = inf;
-    for (Eigen::Index j = 0; j < S.rows(); ++j)
-      if (j != i) same = std::min(same, SS(i, j));
-    right += same < SR.row(i).minCoeff();
-  }
-  for (Eigen::Index j = 0; j < R.rows(); ++j)
-    right += r_near[static_cast<size_t>(j)] < SR.col(j).minCoeff();
-  g.one_nna = right / (ns + nr);
-  return g;
+// Samples S against reference R (rows: features, compared by Euclidean distance).
+GenerationScores judge_samples(const Eigen::MatrixXd& S, const Eigen::MatrixXd& R,
+                               const std::vector<int>& labels,
+                               const std::vector<std::string>& classes, int k) {
+  return judge_generation(distances(S, R), distances(R, R), distances(S, S), labels, classes, k);
 }
 
 // The reference predictors of `stack` fit on o.train (eval/predictors.h).
@@ -226,15 +175,7 @@ nlohmann::json to_json(const LatentEvaluation& e) {
   for (const auto& c : e.codes) j["codes"].push_back(entry(c));
   if (e.has_reference) j["histogram_reference"] = entry(e.reference);
   if (e.has_samples) {
-    const auto& g = e.generated;
-    j["samples"] = {{"count", g.count},
-                    {"class_mix", g.class_mix},
-                    {"coverage", g.coverage},
-                    {"mmd", g.mmd},
-                    {"one_nna", g.one_nna},
-                    {"sample_to_reference_median", g.sample_to_reference},
-                    {"reference_to_reference_median", g.reference_to_reference},
-                    {"space", "channel histograms (Euclidean), not Chamfer distance"}};
+    j["samples"] = to_json(e.generated, "channel histograms (Euclidean), not Chamfer distance");
   }
   if (e.has_predictors) j["predictors"] = to_json(e.predictors);
   return j;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/cluster.h"
+#include "eval/generation.h"
 #include "eval/predictors.h"
 
 namespace bonnet {
@@ -57,17 +58,9 @@ struct LatentEvaluation {
   bool has_reference = false;
   Entry reference;  ///< the channel histograms of `stack`
   /// Generated tensors against the stack's, both as channel histograms (Euclidean): a
-  /// rotation-invariant stand-in for the Chamfer-distance figures of Achlioptas et al. 2018
-  /// and Yang et al. 2019 that needs no meshes.
-  struct Generated {
-    int64_t count = 0;
-    std::map<std::string, double> class_mix;  ///< share of samples per nearest-neighbour class
-    double coverage = 0;  ///< share of reference shapes nearest to some sample (COV)
-    double mmd = 0;       ///< mean over the reference of the distance to the nearest sample
-    double one_nna = 0;   ///< leave-one-out 1-NN accuracy of sample vs reference (0.5 ideal)
-    double sample_to_reference = 0;     ///< median distance of a sample to its nearest reference
-    double reference_to_reference = 0;  ///< median of the same among the reference shapes
-  };
+  /// rotation-invariant stand-in for the Chamfer-distance figures that needs no meshes
+  /// (those: bonnet-evaluate --generated, eval/generation.h).
+  using Generated = GenerationScores;
   bool has_samples = false;
   Generated generated;
   bool has_predictors = false;

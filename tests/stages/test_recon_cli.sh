@@ -95,7 +95,24 @@ auto, one = (json.load(open(t + f + ".manifest.json"))["quality"] for f in ("/cv
 assert auto["vertices"] == one["vertices"], (auto, one)
 PY
 
+# Generated meshes against references (the set figures): two copies of the rebuilt hand, in
+# another name's class, against the remeshed hand and the round trip's cvt mesh.
+cp "$T/hand.ply" "$T/handA_000.ply" && cp "$T/cvt.ply" "$T/cvtB_000.ply"
+"$BIN/bonnet-evaluate" --generated "$T/final.ply" "$T/rec.ply" --references "$T/handA_000.ply" \
+  "$T/cvtB_000.ply" -o "$T/set.json" --quiet && ok || bad "evaluate --generated"
+python3 - "$T/set.json" <<'PY' && ok || bad "set figures"
+import json, sys
+g = json.load(open(sys.argv[1]))["samples"]
+assert g["count"] == 2 and abs(sum(g["class_mix"].values()) - 1) < 1e-9, g
+assert sorted(g["class_mix"]) == ["cvtB", "handA"] and 0 < g["coverage"] <= 1, g
+assert 0 < g["mmd"] < 0.1 and 0 <= g["one_nna"] <= 1, g
+PY
+
 # Bad input: exit 3 / 4 with one line, no output left behind.
+expect_exit 3 "fewer than 2 classes" "$BIN/bonnet-evaluate" --generated "$T/final.ply" "$T/rec.ply" \
+  --references "$T/handA_000.ply" "$T/handA_000.ply" -o "$T/bad.ply"
+expect_exit 3 "either A" "$BIN/bonnet-evaluate" "$T/hand.ply" --generated "$T/final.ply" \
+  "$T/rec.ply" --references "$T/handA_000.ply" "$T/cvtB_000.ply" -o "$T/bad.ply"
 expect_exit 3 "connectivity" "$BIN/bonnet-place" "$T/cvt.ply" "$T/cvt.ply" "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "no face field" "$BIN/bonnet-place" "$T/hand.ply" "$T/hand.a.ply" "$T/hand.ply" -o "$T/bad.ply"
 expect_exit 3 "subdivision" "$BIN/bonnet-cvt" "$T/hand.h5" --h-subdivision -1 -o "$T/bad.ply"
