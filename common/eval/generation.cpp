@@ -113,6 +113,8 @@ GenerationScores judge_generation(const Eigen::MatrixXd& SR, const Eigen::Matrix
     std::partial_sort(d.begin(), d.begin() + kk, d.end());
     covered[static_cast<size_t>(d[0].second)] = true;
     s_near.push_back(d[0].first);
+    g.nearest.push_back(d[0].second);
+    g.nearest_distance.push_back(d[0].first);
     std::vector<int> votes(classes.size(), 0);
     for (int r = 0; r < kk; ++r) ++votes[static_cast<size_t>(labels[d[r].second])];
     const int top = *std::max_element(votes.begin(), votes.end());
@@ -148,38 +150,57 @@ GenerationScores judge_generation(const Eigen::MatrixXd& SR, const Eigen::Matrix
   return g;
 }
 
-nlohmann::json to_json(const GenerationScores& g, const std::string& space) {
-  return {{"count", g.count},
-          {"class_mix", g.class_mix},
-          {"coverage", g.coverage},
-          {"mmd", g.mmd},
-          {"one_nna", g.one_nna},
-          {"sample_to_reference_median", g.sample_to_reference},
-          {"reference_to_reference_median", g.reference_to_reference},
-          {"space", space}};
+GenerationScores nearest_references(const Eigen::MatrixXd& SR) {
+  GenerationScores g;
+  g.count = SR.rows();
+  for (Eigen::Index i = 0; i < SR.rows(); ++i) {
+    Eigen::Index j;
+    g.nearest_distance.push_back(SR.row(i).minCoeff(&j));
+    g.nearest.push_back(j);
+  }
+  g.sample_to_reference = median(g.nearest_distance);
+  return g;
 }
 
-Eigen::MatrixXd pairwise_chamfer(const std::vector<Mesh>& meshes, const SetChamferOptions& o,
-                                 const PairProgress& progress) {
+nlohmann::json to_json(const GenerationScores& g, const std::string& space) {
+  nlohmann::json j = {
+      {"count", g.count}, {"sample_to_reference_median", g.sample_to_reference}, {"space", space}};
+  if (!g.class_mix.empty())
+    j.update({{"class_mix", g.class_mix},
+              {"coverage", g.coverage},
+              {"mmd", g.mmd},
+              {"one_nna", g.one_nna},
+              {"reference_to_reference_median", g.reference_to_reference}});
+  if (!g.nearest_name.empty()) {
+    j["nearest"] = nlohmann::json::array();
+    for (size_t i = 0; i < g.nearest_name.size(); ++i)
+      j["nearest"].push_back(
+          {{"reference", g.nearest_name[i]}, {"distance", g.nearest_distance[i]}});
+  }
+  return j;
+}
+
+namespace {
+
+void check(const SetChamferOptions& o) {
   if (o.points < 128 || o.rotations < 0 || o.icp_iterations < 0)
     throw InvalidInputError(
         "evaluate: --set-points >= 128, --set-rotations >= 0 and --set-icp-iterations >= 0 "
         "are required");
-  const Eigen::Index n = static_cast<Eigen::Index>(meshes.size());
-  std::vector<Cloud> clouds(meshes.size());
-  for (size_t i = 0; i < meshes.size(); ++i) build_cloud(clouds[i], meshes[i], o.points);
+}
+
+// D(i, j) for the given pairs of clouds a[i], b[j], spread over o.threads.
+void chamfer_pairs(const std::vector<Cloud>& a, const std::vector<Cloud>& b,
+                   const std::vector<std::pair<Eigen::Index, Eigen::Index>>& pairs,
+                   const SetChamferOptions& o, const PairProgress& progress, Eigen::MatrixXd& D) {
   const std::vector<Eigen::Matrix3d> grid = uniform_rotations(o.rotations);
-  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = i + 1; j < n; ++j) pairs.push_back({i, j});
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   std::atomic<size_t> next{0}, done{0};
   std::mutex report;
   auto work = [&] {
     for (size_t p; (p = next++) < pairs.size();) {
       const auto [i, j] = pairs[p];
-      D(i, j) = D(j, i) = aligned_chamfer(clouds[static_cast<size_t>(i)],
-                                          clouds[static_cast<size_t>(j)], grid, o.icp_iterations);
+      D(i, j) = aligned_chamfer(a[static_cast<size_t>(i)], b[static_cast<size_t>(j)], grid,
+                                o.icp_iterations);
       const size_t d = ++done;
       if (progress && (d % 1000 == 0 || d == pairs.size())) {
         std::lock_guard<std::mutex> lock(report);
@@ -191,16 +212,56 @@ Eigen::MatrixXd pairwise_chamfer(const std::vector<Mesh>& meshes, const SetChamf
   for (int t = 1; t < std::max(1, o.threads); ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+}
+
+std::vector<Cloud> clouds_of(const std::vector<Mesh>& meshes, int points) {
+  std::vector<Cloud> clouds(meshes.size());
+  for (size_t i = 0; i < meshes.size(); ++i) build_cloud(clouds[i], meshes[i], points);
+  return clouds;
+}
+
+}  // namespace
+
+Eigen::MatrixXd pairwise_chamfer(const std::vector<Mesh>& meshes, const SetChamferOptions& o,
+                                 const PairProgress& progress) {
+  check(o);
+  const Eigen::Index n = static_cast<Eigen::Index>(meshes.size());
+  const std::vector<Cloud> clouds = clouds_of(meshes, o.points);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j) pairs.push_back({i, j});
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  chamfer_pairs(clouds, clouds, pairs, o, progress, D);
+  return D.triangularView<Eigen::StrictlyUpper>().toDenseMatrix() +
+         D.triangularView<Eigen::StrictlyUpper>().transpose().toDenseMatrix();
+}
+
+Eigen::MatrixXd cross_chamfer(const std::vector<Mesh>& a, const std::vector<Mesh>& b,
+                              const SetChamferOptions& o, const PairProgress& progress) {
+  check(o);
+  const std::vector<Cloud> ca = clouds_of(a, o.points), cb = clouds_of(b, o.points);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j)
+      pairs.push_back({static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)});
+  Eigen::MatrixXd D(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
+  chamfer_pairs(ca, cb, pairs, o, progress, D);
   return D;
 }
 
 GenerationScores judge_generated_meshes(const std::vector<Mesh>& samples,
                                         const std::vector<Mesh>& references,
                                         const std::vector<std::string>& names,
-                                        const SetChamferOptions& o, const PairProgress& progress) {
+                                        const SetChamferOptions& o, bool nearest_only,
+                                        const PairProgress& progress) {
   if (samples.size() < 2 || references.size() < 2)
     throw InvalidInputError("evaluate: --generated and --references need at least 2 meshes each");
   if (o.k < 1) throw InvalidInputError("evaluate: --k must be >= 1");
+  if (nearest_only) {
+    GenerationScores g = nearest_references(cross_chamfer(samples, references, o, progress));
+    for (const Eigen::Index j : g.nearest) g.nearest_name.push_back(names[static_cast<size_t>(j)]);
+    return g;
+  }
   const ShapeClasses class_of(o.classes);
   std::vector<std::string> classes;
   for (const auto& n : names) classes.push_back(class_of(n));
@@ -217,8 +278,10 @@ GenerationScores judge_generated_meshes(const std::vector<Mesh>& samples,
   const Eigen::MatrixXd D = pairwise_chamfer(all, o, progress);
   const Eigen::Index nr = static_cast<Eigen::Index>(references.size()),
                      ns = static_cast<Eigen::Index>(samples.size());
-  return judge_generation(D.bottomLeftCorner(ns, nr), D.topLeftCorner(nr, nr),
-                          D.bottomRightCorner(ns, ns), labels, classes, o.k);
+  GenerationScores g = judge_generation(D.bottomLeftCorner(ns, nr), D.topLeftCorner(nr, nr),
+                                        D.bottomRightCorner(ns, ns), labels, classes, o.k);
+  for (const Eigen::Index j : g.nearest) g.nearest_name.push_back(names[static_cast<size_t>(j)]);
+  return g;
 }
 
 }  // namespace bonnet

@@ -23,6 +23,9 @@ struct GenerationScores {
   double one_nna = 0;   ///< leave-one-out 1-NN accuracy of sample against reference (0.5 ideal)
   double sample_to_reference = 0;     ///< median distance of a sample to its nearest reference
   double reference_to_reference = 0;  ///< median of the same among the reference shapes
+  std::vector<Eigen::Index> nearest;  ///< per sample, its nearest reference
+  std::vector<double> nearest_distance;
+  std::vector<std::string> nearest_name;  ///< the nearest references' names, where known
 };
 
 /// The scores from distances: SR [samples x reference], RR [reference x reference], SS
@@ -31,6 +34,10 @@ struct GenerationScores {
 GenerationScores judge_generation(const Eigen::MatrixXd& SR, const Eigen::MatrixXd& RR,
                                   const Eigen::MatrixXd& SS, const std::vector<int>& labels,
                                   const std::vector<std::string>& classes, int k);
+
+/// Per sample, its nearest reference and the distance, from SR [samples x reference] alone
+/// (the other fields but count and sample_to_reference left empty).
+GenerationScores nearest_references(const Eigen::MatrixXd& SR);
 
 nlohmann::json to_json(const GenerationScores& g, const std::string& space);
 
@@ -67,13 +74,20 @@ using PairProgress = std::function<void(int64_t, int64_t)>;
 Eigen::MatrixXd pairwise_chamfer(const std::vector<Mesh>& meshes, const SetChamferOptions& options,
                                  const PairProgress& progress = {});
 
+/// The same distance between every mesh of `a` and every mesh of `b`: [a x b].
+Eigen::MatrixXd cross_chamfer(const std::vector<Mesh>& a, const std::vector<Mesh>& b,
+                              const SetChamferOptions& options, const PairProgress& progress = {});
+
 /// Generated meshes against reference meshes (named by `reference_names`, their classes by
-/// options.classes) in CD-L1 (pairwise_chamfer over both sets together). Throws
-/// InvalidInputError for fewer than 2 samples or references, or fewer than 2 classes.
+/// options.classes) in CD-L1 (pairwise_chamfer over both sets together); with `nearest_only`
+/// only each sample's nearest reference (cross_chamfer: for a large reference set such as a
+/// training set, where the pairs among the references would cost the most). Throws
+/// InvalidInputError for fewer than 2 samples or references, or (unless nearest_only) fewer
+/// than 2 classes.
 GenerationScores judge_generated_meshes(const std::vector<Mesh>& samples,
                                         const std::vector<Mesh>& references,
                                         const std::vector<std::string>& reference_names,
-                                        const SetChamferOptions& options,
+                                        const SetChamferOptions& options, bool nearest_only = false,
                                         const PairProgress& progress = {});
 
 }  // namespace bonnet

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
                        "generated meshes, judged against --references in CD-L1 (instead of A, B)");
   app.cli().add_option("--references", references,
                        "reference meshes of --generated (e.g. held-out remeshes; class by name)");
+  bool nearest_only = false;
+  app.cli().add_flag("--nearest-only", nearest_only,
+                     "with --generated: only each sample's nearest reference and its distance "
+                     "(no pairs among the references: for a training set)");
   app.options(opt);
   app.options(set);
   app.cli().get_option("--output")->required(false);
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
           run.threads > 0 ? run.threads : static_cast<int>(std::thread::hardware_concurrency());
       Progress progress("pairwise Chamfer distances (permille)", 1000, !run.quiet);
       j["samples"] = to_json(
-          judge_generated_meshes(s, r, names, set,
+          judge_generated_meshes(s, r, names, set, nearest_only,
                                  [&](int64_t done, int64_t total) {
                                    if (done == total)
                                      progress.finish();

@@ -71,6 +71,9 @@ TEST_CASE("pairwise Chamfer: pose-free, symmetric, deterministic for any thread 
   CHECK(D(0, 2) > 0.05);
   CHECK(D(0, 3) > D(0, 2));
   CHECK(D(2, 3) > D(0, 2));
+  // The cross distances are the same pairs, aligned the same way round.
+  const Eigen::MatrixXd C = cross_chamfer({meshes[0], meshes[1]}, {meshes[2], meshes[3]}, o);
+  CHECK(C == D.topRightCorner(2, 2));
 }
 
 TEST_CASE("generated meshes: the references' classes by name, too few refused", "[eval]") {

@@ -12,7 +12,7 @@ P=$ROOT/pipelines/params
 . "$(dirname "$0")/stage_commands.sh"
 # Flags of --help that are not parameters: common ones and a few stage switches.
 NOT_PARAMS="help version output params print-params threads quiet surface json inputs resume describe
-  stack generated references"
+  stack generated references nearest-only"
 
 for s in $ORDER; do
   stage_built "$s" || continue

@@ -106,7 +106,12 @@ g = json.load(open(sys.argv[1]))["samples"]
 assert g["count"] == 2 and abs(sum(g["class_mix"].values()) - 1) < 1e-9, g
 assert sorted(g["class_mix"]) == ["cvtB", "handA"] and 0 < g["coverage"] <= 1, g
 assert 0 < g["mmd"] < 0.1 and 0 <= g["one_nna"] <= 1, g
+assert len(g["nearest"]) == 2 and all(n["reference"] in ("handA_000", "cvtB_000") for n in g["nearest"]), g
 PY
+"$BIN/bonnet-evaluate" --generated "$T/final.ply" "$T/rec.ply" --references "$T/handA_000.ply" \
+  "$T/handA_000.ply" --nearest-only -o "$T/near.json" --quiet && ok || bad "evaluate --nearest-only"
+python3 -c 'import json, sys; g = json.load(open(sys.argv[1]))["samples"]; assert len(g["nearest"]) == 2 and "coverage" not in g, g' \
+  "$T/near.json" && ok || bad "nearest-only figures"
 
 # Bad input: exit 3 / 4 with one line, no output left behind.
 expect_exit 3 "fewer than 2 classes" "$BIN/bonnet-evaluate" --generated "$T/final.ply" "$T/rec.ply" \
