@@ -380,10 +380,12 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
         "dirac: step length, curvature smoothing or tolerance unset (-1): resolve_options() "
         "decides them");
   if (o.steps < 0 || !(o.step_length > 0) || o.curvature_smoothing < 0 ||
-      o.max_inverse_iterations < 1 || o.max_halvings < 0 || !(o.regularization >= 0) ||
-      !(o.tolerance >= 0) || !(o.density_weight >= 0) || o.density_iterations < 0)
+      o.max_inverse_iterations < 1 || o.max_halvings < 0 || !(o.halving_min_gain >= 0) ||
+      !(o.regularization >= 0) || !(o.tolerance >= 0) || !(o.density_weight >= 0) ||
+      o.density_iterations < 0)
     throw InvalidInputError(
-        "dirac: steps >= 0, step length > 0, curvature smoothing >= 0, halvings >= 0, "
+        "dirac: steps >= 0, step length > 0, curvature smoothing >= 0, halvings >= 0, halving "
+        "min gain >= 0, "
         "regularization >= 0, tolerance >= 0, density weight >= 0, density iterations >= 0 and "
         "iterations >= 1 are required");
 
@@ -415,6 +417,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   const double initial_c = c;
   int halvings = 0;
+  double last_gain = 1;  // of the last accepted step; the start counts as a large gain
   // The current surface's area misfit, std log(A/A*), where target areas are known.
   const auto area_misfit_of = [&](const Mesh& m) {
     return has_target_areas ? log_area_std(face_areas(m).cwiseQuotient(o.target_face_areas)) : NAN;
@@ -427,6 +430,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     c *= 4;
     t = full_step;
     halvings = 0;
+    last_gain = 1;  // a new operator: its first rejected step may be retried shorter
     return true;
   };
   for (int accepted = 0; accepted < o.steps;) {
@@ -457,14 +461,15 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
     if (metric_worse) break;
     if (rep.accepted) {
       area_misfit = rep.area_log_std;
-      const double gain = (rw - rw_next) / rw;
+      const double gain = last_gain = (rw - rw_next) / rw;
       mesh = std::move(next);
       rw = rw_next;
       ++accepted;
       halvings = 0;
       t = std::min(full_step, 2 * t);  // after a shortened step, try the full one again
       if (gain < o.tolerance && !stiffen()) break;  // converged
-    } else if (halvings < o.max_halvings) {
+    } else if (halvings < o.max_halvings &&
+               (o.op != SpinOperator::kFace || last_gain >= o.halving_min_gain)) {
       t *= 0.5;  // overshoot: retry the step shorter
       ++halvings;
     } else if (!stiffen()) {

@@ -68,6 +68,10 @@ struct DiracOptions {
   /// (recon/targets.h). dirac_reconstruct takes resolved options only.
   double step_length = -1;
   int max_halvings = 2;
+  /// Face operator: a rejected step is retried shorter only after an accepted step that
+  /// lowered r.W/W by at least this fraction (0: always); below it the flow stiffens or stops
+  /// at once, as when the halvings run out (a flow that slow gains little from a half step).
+  double halving_min_gain = 0.01;
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
   double max_regularization = 16e-3;
@@ -101,6 +105,9 @@ void for_each_option(DiracOptions& o, F&& f) {
     "t, the fraction of (h* - h) one step prescribes (-1: 0.25 when h and h* are compared "
     "unsmoothed, 0.5 after the averaging)");
   f("max-halvings", o.max_halvings, "retries with t/2 when a step raises r.W");
+  f("halving-min-gain", o.halving_min_gain,
+    "face operator: retry a rejected step shorter only if the last accepted step lowered r.W/W "
+    "by at least this fraction (0: always)");
   f("regularization", o.regularization,
     "face operator: c / max|e| on domains with compressed limbs (kept fixed)");
   f("limb-free-regularization", o.limb_free_regularization,
