@@ -112,11 +112,20 @@ CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
         const double len = c.norm();
         if (!(len > 0)) return false;
         c *= std::tanh(std::min(len, 2.0)) / len;
-        const double c2 = c.squaredNorm();
-        for (Eigen::Index i = 0; i < S.rows(); ++i) {
-          const Eigen::Vector3d p = S.row(i).transpose() + c;
-          S.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
+        // Backtracking: a step that does not lower |μ| is shortened (the weights can sit on
+        // faces the map compressed a millionfold, where the linearization is poor).
+        Eigen::MatrixXd T(S.rows(), 3);
+        for (int tries = 0;; ++tries) {
+          const double c2 = c.squaredNorm();
+          for (Eigen::Index i = 0; i < S.rows(); ++i) {
+            const Eigen::Vector3d p = S.row(i).transpose() + c;
+            T.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
+          }
+          const Eigen::Vector3d next = face_centres(mesh, T, true).transpose() * m;
+          if (next.norm() < mu.norm() || tries == 20) break;
+          c *= 0.5;
         }
+        S = T;
         return true;
       });
 }

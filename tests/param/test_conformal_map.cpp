@@ -176,6 +176,23 @@ TEST_CASE("sphere map on CGAL meshes at 5000 vertices", "[param][real]") {
   }
 }
 
+TEST_CASE("sphere centering converges where the map compresses limbs a millionfold",
+          "[param][real]") {
+  // homer remeshed with --pin-min-slot 1: its map puts most of the area weight on faces a
+  // Möbius step moves far past the centre. Without the step's backtracking, |μ| was 0.96
+  // after 50 iterations.
+  RemeshOptions ro;
+  ro.target_vertices = 5000;
+  ro.pin_min_slot = 1;
+  const Mesh m = remesh(read_mesh(test::mesh_path("homer")), ro);
+  const Parameterization p = parameterize(m, {}, "homer");
+  const AlignResult r =
+      align_parameterization(mesh_from_matrices(p.uv, face_matrix(m)), m, p.domain, {});
+  CHECK(r.report["centering"]["final_mu"].get<double>() <= 1e-8);
+  CHECK(r.report["centering"]["iterations"].get<int>() <= 20);
+  CHECK(r.report["flipped_after"].get<int>() == 0);
+}
+
 TEST_CASE("disk map on CGAL meshes at 5000 vertices", "[param][real]") {
   const std::map<std::string, double> mean_bound = {
       {"mushroom", 1.5}, {"nefertiti", 1.0}, {"lion-head", 3.0}, {"mannequin-devil", 3.0}};
