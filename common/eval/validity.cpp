@@ -51,14 +51,7 @@ MeshValidity check_validity(const Mesh& mesh, int expected_boundary_loops) {
   }
   const double diag = bounding_box_diagonal(mesh);
   r.degenerate_faces = (face_areas(mesh).array() < 1e-14 * diag * diag).count();
-  double volume = 0;  // Σ over faces of the signed tetrahedron to the origin
-  for (auto f : mesh.faces()) {
-    auto it = mesh.cfv_begin(f);
-    const Eigen::Vector3d a = to_eigen(mesh.point(*it++)), b = to_eigen(mesh.point(*it++)),
-                          c = to_eigen(mesh.point(*it));
-    volume += a.dot(b.cross(c)) / 6;
-  }
-  if (t.boundary_loops == 0 && diag > 0) r.volume = volume / (diag * diag * diag);
+  if (t.boundary_loops == 0 && diag > 0) r.volume = signed_volume(mesh) / (diag * diag * diag);
   r.self_intersections = count_self_intersections(mesh);
 
   if (t.components != 1) fail(std::to_string(t.components) + " components");

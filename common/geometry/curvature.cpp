@@ -22,6 +22,17 @@ Eigen::VectorXd face_areas(const Mesh& mesh) {
   return A;
 }
 
+double signed_volume(const Mesh& mesh) {
+  double volume = 0;
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_begin(f);
+    const Eigen::Vector3d a = to_eigen(mesh.point(*it++)), b = to_eigen(mesh.point(*it++)),
+                          c = to_eigen(mesh.point(*it));
+    volume += a.dot(b.cross(c)) / 6;
+  }
+  return volume;
+}
+
 Eigen::VectorXd vertex_areas(const Mesh& mesh) {
   const Eigen::VectorXd A = face_areas(mesh);
   Eigen::VectorXd a = Eigen::VectorXd::Zero(mesh.n_vertices());

@@ -14,6 +14,10 @@ namespace bonnet {
 /// Triangle areas, #F.
 Eigen::VectorXd face_areas(const Mesh& mesh);
 
+/// Σ over faces of the signed volume of the tetrahedron to the origin: the enclosed volume of
+/// a closed mesh, positive when its faces are oriented outward.
+double signed_volume(const Mesh& mesh);
+
 /// Barycentric vertex areas (one third of the adjacent triangle areas), #V.
 Eigen::VectorXd vertex_areas(const Mesh& mesh);
 

@@ -51,18 +51,8 @@ class Remesher {
     bend_limit_ = opt.max_bend_degrees * M_PI / 180.0;
     // Outward unit normals of a closed input (by the sign of its volume), for the slot test.
     if (opt.pin_min_slot > 0 && topology(input).boundary_loops == 0) {
-      double volume = 0;
-      input_normal_.resize(input.n_faces());
-      for (auto f : input.faces()) {
-        auto it = input.cfv_begin(f);
-        const Vec3 a = to_eigen(input.point(*it++)), b = to_eigen(input.point(*it++)),
-                   c = to_eigen(input.point(*it));
-        const Vec3 n = (b - a).cross(c - a);
-        volume += a.dot(n);
-        input_normal_[f.idx()] = n.normalized();
-      }
-      if (volume < 0)
-        for (auto& n : input_normal_) n = -n;
+      input_normal_ = face_normals(input);
+      if (signed_volume(input) < 0) input_normal_ *= -1;
     }
   }
 
@@ -655,9 +645,9 @@ class Remesher {
   // A pin there pulls one vertex between walls its neighbours cannot follow (a spike and
   // slivers, which the spin flow cannot fit: docs/results.md, the remesh's pins on folds).
   bool in_narrow_slot(const Vec3& s) const {
-    if (input_normal_.empty()) return false;
+    if (input_normal_.size() == 0) return false;
     const double w = opt_.pin_min_slot * length_;
-    const Vec3 q = s + w * input_normal_[static_cast<size_t>(tree_.closest(s).face)];
+    const Vec3 q = s + w * input_normal_.row(tree_.closest(s).face).transpose();
     return tree_.closest(q).squared_distance < 0.25 * w * w;
   }
 
@@ -767,7 +757,7 @@ class Remesher {
   Eigen::MatrixXd input_samples_;
   OpenMesh::VPropHandleT<bool> locked_;
   std::vector<double> input_bend_;
-  std::vector<Vec3> input_normal_;  ///< outward, per input face; empty: no slot test
+  Eigen::MatrixXd input_normal_;  ///< outward unit normals, #F x 3; empty: no slot test
   double bend_limit_;
 };
 
