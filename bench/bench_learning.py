@@ -315,6 +315,7 @@ def main():
     names = sorted(os.path.splitext(f)[0] for f in os.listdir(meshes) if f.endswith(".off"))
     test = [n for n in names if int(n.rsplit("_", 1)[1]) % a.test_every == a.test_every - 1]
     train = [n for n in names if n not in test]
+    held_out_remeshes = [os.path.join(pipe, "remesh", n + ".ply") for n in test]  # the CD references
     variants = a.variants.split(",")
 
     raster = {"curvature": os.path.join(pipe, "rasterize-to-icosphere"),
@@ -428,10 +429,9 @@ def main():
                     int(n.rsplit("_", 1)[1]) // a.test_every < a.rebuild_heldout]
             log("rebuilding %d held-out shapes of %s" % (len(held), v))
             r["rebuilt_network"] = fidelity_summary(held, rebuild_all(rb, a.jobs, items(rdir, v, held)))
-            refs = [os.path.join(pipe, "remesh", n + ".ply") for n in test]
             decoded = [m for _, m, _, _ in items(rdir, v, held) if os.path.exists(m)]
             if not coords and len(decoded) >= 2:  # what a sampler of decoded shapes can reach
-                r["chamfer_reconstruct"] = chamfer_scores(rb, decoded, refs,
+                r["chamfer_reconstruct"] = chamfer_scores(rb, decoded, held_out_remeshes,
                                                           os.path.join(out, v + "-reconstruct-chamfer.json"))
             r["rebuilt_own"] = fidelity_summary(
                 held, rebuild_all(rb, a.jobs, items(raster[r["channels"]], "own-" + r["channels"], held)))
@@ -444,7 +444,7 @@ def main():
                 meshes = [m for _, m, _, _ in todo if os.path.exists(m)]
                 if len(meshes) >= 2:
                     r["chamfer_" + prior] = chamfer_scores(
-                        rb, meshes, refs, os.path.join(out, "%s-%s-chamfer.json" % (v, prior)))
+                        rb, meshes, held_out_remeshes, os.path.join(out, "%s-%s-chamfer.json" % (v, prior)))
         dims = a.invariant if v.startswith("curvature-pooled") else 0
         sep = json.loads(run([b + "/bonnet-evaluate-latent", os.path.join(enc, "latent.h5"), "--stack",
                               r["test_stack"], "--dims", str(dims), "--quiet"]))
@@ -464,7 +464,7 @@ def main():
         # generator that returned its training set would score against the held-out shapes.
         picked = train[::max(1, len(train) // a.rebuild)][:a.rebuild]
         memorizer = chamfer_scores(rb, [os.path.join(pipe, "remesh", n + ".ply") for n in picked],
-                                   [os.path.join(pipe, "remesh", n + ".ply") for n in test],
+                                   held_out_remeshes,
                                    os.path.join(out, "training-shapes-chamfer-%d.json" % len(picked)))
     sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
     summary = {"references": references, "shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],

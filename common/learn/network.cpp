@@ -1,13 +1,12 @@
 #include "learn/network.h"
 
-#include <sched.h>
-
 #include <chrono>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/threads.h"
 #include "linalg/blas_threads.h"
 
 namespace bonnet {
@@ -421,16 +420,7 @@ std::string describe_vae(const VaeConfig& config) {
 }
 
 int set_learning_threads(int requested) {
-  int n = requested;
-  if (n <= 0) {
-    const char* omp = std::getenv("OMP_NUM_THREADS");
-    n = omp ? std::atoi(omp) : 0;
-  }
-  if (n <= 0) {
-    cpu_set_t cpus;
-    n = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
-  }
-  n = std::max(1, n);
+  const int n = available_threads(requested);
   torch::set_num_threads(n);
   return n;
 }

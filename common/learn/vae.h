@@ -83,9 +83,9 @@ double gemm_gflops(int64_t n, int threads, double seconds);
 /// kernels may use wider vectors than the BLAS): 3×3, 128 → 128 channels, 64 maps of 32².
 double conv_gflops(int threads, double seconds);
 
-/// Sets LibTorch's intra-op threads for a learning stage and returns the count: `requested`
-/// when positive, else OMP_NUM_THREADS when set, else every CPU this process may run on (its
-/// affinity mask: a Slurm job's allocation). LibTorch's own default is one thread.
+/// Sets LibTorch's intra-op threads for a learning stage to available_threads(requested)
+/// (core/threads.h: `requested` when positive, else OMP_NUM_THREADS, else the affinity mask)
+/// and returns the count. LibTorch's own default is one thread.
 int set_learning_threads(int requested);
 
 /// The learning rate over the run: constant, or a cosine from lr down to lr / 100 over all

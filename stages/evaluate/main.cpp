@@ -8,11 +8,11 @@
 // writes it (and a manifest) instead, as a pipeline output (--json prints it as well).
 #include <filesystem>
 #include <iostream>
-#include <thread>
 
 #include "cli/progress.h"
 #include "cli/stage_app.h"
 #include "core/files.h"
+#include "core/threads.h"
 #include "eval/generation.h"
 #include "eval/metrics.h"
 #include "eval/validity.h"
@@ -63,8 +63,7 @@ int main(int argc, char** argv) {
         r.push_back(read_mesh(p, nullptr, checks));
         names.push_back(std::filesystem::path(p).stem().string());
       }
-      set.threads =
-          run.threads > 0 ? run.threads : static_cast<int>(std::thread::hardware_concurrency());
+      set.threads = available_threads(run.threads);
       Progress progress("pairwise Chamfer distances (permille)", 1000, !run.quiet);
       j["samples"] = to_json(
           judge_generated_meshes(s, r, names, set, nearest_only,
