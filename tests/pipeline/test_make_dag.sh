@@ -101,10 +101,9 @@ rm -f "$T/work/remesh/mushroom.ply" "$T/work/remesh/mushroom.ply.manifest.json"
 run >/dev/null 2>&1 &
 mk=$!
 # The pattern names this test's own work dir: other tests may run bonnet-remesh beside it.
-victim="bonnet-remesh .*$T/raw/mushroom"
-for _ in $(seq 100); do pgrep -f "$victim" >/dev/null && break; sleep 0.05; done
+for _ in $(seq 100); do pgrep -f "^[^ ]*/bonnet-remesh .*$T/raw/mushroom" >/dev/null && break; sleep 0.05; done
 sleep 0.2
-pkill -9 -f "$victim"
+kill_stage remesh ".*$T/raw/mushroom" 1 || bad "mushroom's remesh was never seen running"
 wait $mk
 [ ! -e "$T/work/remesh/mushroom.ply" ] && ok || bad "killed stage left an output"
 echo "partial" >"$T/work/remesh/mushroom.ply.tmp.99999"

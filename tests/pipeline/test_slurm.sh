@@ -36,9 +36,9 @@ wait_idle() {  # until the queue is empty (at most $1 seconds)
 bash "$ROOT/pipelines/slurm/submit.sh" --train "${vars[@]}" >"$T/submit.out" 2>&1 && ok || bad "submit: $(cat "$T/submit.out")"
 # One running task killed as the OOM killer would (SIGKILL to its stage): nefertiti's
 # reconstruction. Its chain stops like a failing shape's, and the resubmission below finds it.
-victim="bonnet-dirac-reconstruct $T/work/cvt/nefertiti.ply"
-for _ in $(seq 3000); do pgrep -f "$victim" >/dev/null && break; sleep 0.05; done
-pkill -9 -f "$victim" && ok || bad "nefertiti's dirac-reconstruct task was never seen running"
+# (The baseline row runs the same binary on the same CVT mesh with --operator vertex.)
+kill_stage dirac-reconstruct "$T/work/cvt/nefertiti.ply -o $T/work/dirac-reconstruct/" 3000 && ok ||
+  bad "nefertiti's dirac-reconstruct task was never seen running"
 grep -q "train: job .* (afterok: [0-9]" "$T/submit.out" && ok || bad "no train job after the raster arrays: $(cat "$T/submit.out")"
 grep -q "4 shape(s) out of date" "$T/submit.out" && ok || bad "stale shapes: $(cat "$T/submit.out")"
 wait_idle 600 && ok || bad "jobs did not finish: $(squeue)"

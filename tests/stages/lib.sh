@@ -43,3 +43,17 @@ slurm_queue_empty() {
   local q
   q=$(squeue -h 2>/dev/null) && [ -z "$q" ]
 }
+
+# kill_stage STAGE ARGS_REGEX TRIES: SIGKILL the running bonnet-STAGE whose arguments start with
+# ARGS_REGEX, as the OOM killer would, waiting up to TRIES × 50 ms for it. Only the stage
+# binary itself matches (its argv[0] is the binary): make's shell around it carries the same
+# text, and a kill that lands on that shell before it forks leaves an orphan that finishes the
+# output. False if it was never seen.
+kill_stage() {
+  local pattern="^[^ ]*/bonnet-$1 $2"
+  for _ in $(seq "$3"); do
+    pgrep -f "$pattern" >/dev/null && { pkill -9 -f "$pattern"; return 0; }
+    sleep 0.05
+  done
+  return 1
+}

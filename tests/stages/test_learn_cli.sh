@@ -188,19 +188,26 @@ PY
 
 # SIGKILL at random moments (mid-epoch, or while a checkpoint is written), three times over one
 # run, each time resumed: no model file appears before the end, the checkpoint left is always
-# a complete one, and the resumed run ends on the uninterrupted run's curve.
+# a complete one, and the resumed run ends on the uninterrupted run's curve. Each kill waits for
+# the run's own progress line (20-39 epochs past the last kill's), then a random part of two
+# epochs: a delay by the clock alone let the three kills run past the end on a faster machine.
 RANDOM=31
 t0=$(date +%s%N)
 train -o "$T/long" --epochs 150 --lr-schedule constant || bad "train 150 epochs"
-ms=$((($(date +%s%N) - t0) / 1000000))
+epoch_ms=$(((($(date +%s%N) - t0) / 1000000 + 149) / 150))
+reached=0
 for k in 1 2 3; do
-  train -o "$T/killed" --epochs 150 --lr-schedule constant --resume &
+  target=$((reached + 20 + RANDOM % 20))
+  "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 \
+    -o "$T/killed" --epochs 150 --lr-schedule constant --resume 2>"$T/killed.log" &
   pid=$!
-  delay=$((ms / 8 + RANDOM % (ms / 5)))  # three kills stay within one run's length
+  until grep -q "epoch $target/150" "$T/killed.log" || ! kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
+  delay=$((RANDOM % (2 * epoch_ms + 1)))
   sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
-  kill -9 "$pid" 2>/dev/null
+  kill -9 "$pid" 2>/dev/null && ok || bad "kill $k: the run had ended before epoch $target"
   wait "$pid" 2>/dev/null
-  [ ! -e "$T/killed/model.pt" ] && ok || bad "kill $k after $delay ms: model.pt written already"
+  reached=$target
+  [ ! -e "$T/killed/model.pt" ] && ok || bad "kill $k after epoch $target + $delay ms: model.pt written already"
 done
 train -o "$T/killed" --epochs 150 --lr-schedule constant --resume && ok || bad "resume after the kills"
 same_curve "$T/long" "$T/killed" 150 && ok || bad "the killed and resumed run's curve"
