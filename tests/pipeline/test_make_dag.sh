@@ -101,9 +101,8 @@ rm -f "$T/work/remesh/mushroom.ply" "$T/work/remesh/mushroom.ply.manifest.json"
 run >/dev/null 2>&1 &
 mk=$!
 # The pattern names this test's own work dir: other tests may run bonnet-remesh beside it.
-for _ in $(seq 100); do pgrep -f "^[^ ]*/bonnet-remesh .*$T/raw/mushroom" >/dev/null && break; sleep 0.05; done
-sleep 0.2
-kill_stage remesh ".*$T/raw/mushroom" 1 || bad "mushroom's remesh was never seen running"
+# (Killed when first seen: the run takes a few tenths of a second.)
+kill_stage remesh ".*$T/raw/mushroom" 100 || bad "mushroom's remesh was never seen running"
 wait $mk
 [ ! -e "$T/work/remesh/mushroom.ply" ] && ok || bad "killed stage left an output"
 echo "partial" >"$T/work/remesh/mushroom.ply.tmp.99999"
