@@ -35,9 +35,11 @@ two collections as the classes, the disk's free angle in place of the sphere's r
 --rebuild N turns tensors into meshes (cvt, dirac-reconstruct, area-calibrate; cvt alone for
 coordinates): the held-out shapes decoded at z = mu and their own tensors, against their
 remesh (CD-L1, Hausdorff, |W/W_in - 1| per class, validity), and N samples of each prior,
-checked for validity. The rebuilt samples, the rebuilt decoded held-out shapes and N training
-shapes (a generator that returns its training set) are then judged against the held-out
-remeshes in CD-L1 (bonnet-evaluate --generated: class mix, COV, MMD, 1-NNA). --rebuild-bin runs those, the registration, the noise floor and the
+checked for validity. The rebuilt samples, the rebuilt decoded held-out shapes, N training
+shapes (a generator that returns its training set) and the same N training shapes decoded at
+z = mu (what a prior that drew exactly where the training codes are could reach with this
+decoder) are then judged against the held-out remeshes in CD-L1 (bonnet-evaluate --generated:
+class mix, COV, MMD, 1-NNA). --rebuild-bin runs those, the registration, the noise floor and the
 reference predictors with other binaries than --bin (whose stamps keep the DAG's cached
 tensors).
 
@@ -45,7 +47,7 @@ The reference predictors (bonnet-evaluate-latent --train) give the held-out per-
 the training mean, the class mean, PCA per channel and each decoder, beside the noise floor
 (--noise shapes per class sampled again, see noise_floor).
 
-usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 60] ...
+usage: bench_learning.py [--bin build/bin] [--work DIR] [--per-class 120] [--epochs 300] ...
 Prints one table and writes WORK/summary.json. Nothing here is a test: figures, not bounds.
 """
 import argparse
@@ -259,7 +261,9 @@ def main():
     ap.add_argument("--vertices", type=int, help="remesh target (default 1000; teeth 5000)")
     ap.add_argument("--patch", type=int, default=16)
     ap.add_argument("--test-every", type=int, default=5, help="every n-th shape of a class is held out")
-    ap.add_argument("--epochs", type=int, default=60)
+    # The held-out loss of set A flattens after about 35 epochs, but the rebuilt samples and
+    # decoded shapes keep improving to 300 (docs/results.md, "Longer training").
+    ap.add_argument("--epochs", type=int, default=300)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--train-args", default="", help="extra train-vae flags for every variant")
@@ -466,6 +470,23 @@ def main():
         memorizer = chamfer_scores(rb, [os.path.join(pipe, "remesh", n + ".ply") for n in picked],
                                    held_out_remeshes,
                                    os.path.join(out, "training-shapes-chamfer-%d.json" % len(picked)))
+        # The same training shapes decoded at z = mu and rebuilt: what a prior that matched the
+        # codes exactly could reach with this decoder (it draws from where those codes are).
+        for v, r in results.items():
+            if r["channels"].startswith("coords"):
+                continue
+            ddir = os.path.join(out, v + "-decoded-training-%d" % len(picked))
+            if not os.path.exists(os.path.join(ddir, "samples.json")):
+                run([b + "/bonnet-sample", r["model"], "-o", ddir, "--seed", "1", "--quiet", "--mode", "reconstruct",
+                     "--inputs"] + [os.path.join(raster[r["channels"]], n + ".h5") for n in picked])
+            todo = [(os.path.join(ddir, n + ".h5"), os.path.join(out, "rebuilt", v + "-training", n + ".ply"),
+                     os.path.join(pipe, "remesh", n + ".ply"), False) for n in picked]
+            log("rebuilding %d decoded training shapes of %s" % (len(picked), v))
+            r["rebuilt_training"] = fidelity_summary(picked, rebuild_all(rb, a.jobs, todo))
+            meshes = [m for _, m, _, _ in todo if os.path.exists(m)]
+            if len(meshes) >= 2:
+                r["chamfer_training"] = chamfer_scores(rb, meshes, held_out_remeshes,
+                                                       os.path.join(out, v + "-training-chamfer.json"))
     sep = json.loads(run([b + "/bonnet-evaluate-latent", "--stack", results[variants[0]]["test_stack"], "--quiet"]))
     summary = {"references": references, "shapes": len(names), "train": len(train), "test": len(test), "classes": sep["classes"],
                "args": vars(a), "pipeline_seconds": round(t_pipe), "training_seconds": round(t_train),
@@ -500,12 +521,15 @@ def main():
                 print("%-26s %-20s %s / %.0f%% / %.3f / %.0f%%" % (v, prior, mix, 100 * g["coverage"], g["mmd"],
                                                                100 * g["one_nna"]))
     if a.rebuild > 0:
-        print("rebuilt meshes (cvt, dirac, calibrate): held-out decoded at z = mu against their remesh, and their own")
-        print("tensors' round trip; median CD-L1 / Hausdorff (% of the diagonal), median |W/W_in - 1| per class; valid")
+        print("rebuilt meshes (cvt, dirac, calibrate): held-out decoded at z = mu against their remesh, their own")
+        print("tensors' round trip, and --rebuild training shapes decoded at z = mu; median CD-L1 / Hausdorff (% of")
+        print("the diagonal), median |W/W_in - 1| per class; valid")
         for v in variants:
             r = results[v]
-            for kind in ("network", "own"):
-                f = r["rebuilt_" + kind]
+            for kind in ("network", "own", "training"):
+                f = r.get("rebuilt_" + kind)
+                if not f:
+                    continue
                 w = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in f["willmore_error_median"].items())
                 print("%-26s %-8s %.2f%% / %.2f%%  W: %s  valid %d/%d" % (
                     v, kind, 100 * f["chamfer_l1_median"], 100 * f["hausdorff_median"], w,
@@ -516,7 +540,8 @@ def main():
                     print("%-26s %-8s samples valid %d/%d %s" % (v, prior, g["valid"], g["count"], g["invalid_reasons"]))
         print("rebuilt meshes against the held-out remeshes in CD-L1 (unit RMS radius, rigidly aligned): "
               "class mix / COV / MMD / 1-NNA")
-        rows = [(v, k, results[v].get("chamfer_" + k)) for v in variants for k in ("standard", "fitted", "reconstruct")]
+        rows = [(v, k, results[v].get("chamfer_" + k)) for v in variants
+                for k in ("standard", "fitted", "reconstruct", "training")]
         for v, k, g in rows + [("training shapes", "(memorizer)", memorizer)]:
             if g:
                 mix = " ".join("%s %.0f%%" % (c[:5], 100 * x) for c, x in sorted(g["class_mix"].items()))
