@@ -93,6 +93,14 @@ def rebuild(b, tensor, mesh, reference, coords):
     return json.loads(r.stdout)
 
 
+def decode(b, model, out_dir, inputs):
+    """The inputs (tensor files or stacks) encoded and decoded at z = mu into out_dir, unless
+    it holds them already."""
+    if not os.path.exists(os.path.join(out_dir, "samples.json")):
+        run([b + "/bonnet-sample", model, "-o", out_dir, "--seed", "1", "--quiet", "--mode", "reconstruct",
+             "--inputs"] + inputs)
+
+
 def rebuild_all(b, jobs, items):
     """items: (tensor, mesh, reference or None, coords); the evaluations in the same order, each
     cached beside its mesh."""
@@ -412,8 +420,7 @@ def main():
                     rec = os.path.join(out, "%s-reconstruct-samples.h5" % v)
                     if not os.path.exists(rec):
                         rdir = rec[:-3]
-                        run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
-                             "reconstruct", "--inputs", r["test_stack"]])
+                        decode(b, r["model"], rdir, [r["test_stack"]])
                         run([b + "/bonnet-stack"] + [os.path.join(rdir, f) for f in sorted(os.listdir(rdir))
                                                      if f.endswith(".h5")] + ["-o", rec, "--quiet"])
                     r["samples_%s_vs_decoded" % prior] = json.loads(run(
@@ -423,9 +430,7 @@ def main():
             # trip's floor), against their remesh; and --rebuild samples of each prior, checked.
             coords = r["channels"].startswith("coords")
             rdir = os.path.join(out, v + "-reconstruct-samples")
-            if not os.path.exists(os.path.join(rdir, "samples.json")):
-                run([b + "/bonnet-sample", r["model"], "-o", rdir, "--seed", "1", "--quiet", "--mode",
-                     "reconstruct", "--inputs", r["test_stack"]])
+            decode(b, r["model"], rdir, [r["test_stack"]])
             def items(src, dst, refs):
                 return [(os.path.join(src, n + ".h5"), os.path.join(out, "rebuilt", dst, n + ".ply"),
                          os.path.join(pipe, "remesh", n + ".ply") if refs else None, coords) for n in refs or []]
@@ -476,9 +481,7 @@ def main():
             if r["channels"].startswith("coords"):
                 continue
             ddir = os.path.join(out, v + "-decoded-training-%d" % len(picked))
-            if not os.path.exists(os.path.join(ddir, "samples.json")):
-                run([b + "/bonnet-sample", r["model"], "-o", ddir, "--seed", "1", "--quiet", "--mode", "reconstruct",
-                     "--inputs"] + [os.path.join(raster[r["channels"]], n + ".h5") for n in picked])
+            decode(b, r["model"], ddir, [os.path.join(raster[r["channels"]], n + ".h5") for n in picked])
             todo = [(os.path.join(ddir, n + ".h5"), os.path.join(out, "rebuilt", v + "-training", n + ".ply"),
                      os.path.join(pipe, "remesh", n + ".ply"), False) for n in picked]
             log("rebuilding %d decoded training shapes of %s" % (len(picked), v))

@@ -52,7 +52,7 @@ slurm_queue_empty() {
 kill_stage() {
   local pattern="^[^ ]*/bonnet-$1 $2"
   for _ in $(seq "$3"); do
-    pgrep -f "$pattern" >/dev/null && { pkill -9 -f "$pattern"; return 0; }
+    pkill -9 -f "$pattern" && return 0
     sleep 0.05
   done
   return 1

@@ -97,7 +97,8 @@ grep -q "MFLOP per item: forward 59.44, training step 174.1[34]" "$T/describe_di
 
 # Training; resume after 2 of 4 epochs reproduces the uninterrupted curve (one thread; a
 # constant learning rate, since a cosine schedule spans --epochs and so is refused below).
-train() { "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 --quiet "$@"; }
+train_verbose() { "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 "$@"; }
+train() { train_verbose --quiet "$@"; }
 train -o "$T/full" --epochs 4 --lr-schedule constant && ok || bad "train"
 train -o "$T/part" --epochs 2 --lr-schedule constant &&
   train -o "$T/part" --epochs 4 --lr-schedule constant --resume && ok || bad "train + resume"
@@ -198,8 +199,7 @@ epoch_ms=$(((($(date +%s%N) - t0) / 1000000 + 149) / 150))
 reached=0
 for k in 1 2 3; do
   target=$((reached + 20 + RANDOM % 20))
-  "$BIN/bonnet-train-vae" "$T/train.h5" --batch 3 --latent 16 --val-split 0.25 --threads 1 \
-    -o "$T/killed" --epochs 150 --lr-schedule constant --resume 2>"$T/killed.log" &
+  train_verbose -o "$T/killed" --epochs 150 --lr-schedule constant --resume 2>"$T/killed.log" &
   pid=$!
   until grep -q "epoch $target/150" "$T/killed.log" || ! kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
   delay=$((RANDOM % (2 * epoch_ms + 1)))
