@@ -367,6 +367,16 @@ Eigen::Array<bool, Eigen::Dynamic, 1> flow_compressed_faces(
   return compressed_faces(domain_areas, known ? target_face_areas : Eigen::VectorXd::Ones(F));
 }
 
+double predicted_step_gain(double f0, double f_full, double f_half) {
+  if (!std::isfinite(f_full) || !std::isfinite(f_half)) return INFINITY;
+  if (!(f0 > 0)) return 0;
+  // f(s) = f0 + g s + a s², s in units of t
+  const double a = 2 * f_full - 4 * f_half + 2 * f0;
+  const double g = f_full - f0 - a;
+  if (!(g < 0) || !(a > 0)) return 0;
+  return g * g / (4 * a) / f0;
+}
+
 DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_h,
                               const DiracOptions& o, const DiracProgress& progress) {
   const int F = static_cast<int>(domain.n_faces());
@@ -417,7 +427,8 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   double t = full_step, c = limb_free ? o.limb_free_regularization : o.regularization;
   const double initial_c = c;
   int halvings = 0;
-  double last_gain = 1;  // of the last accepted step; the start counts as a large gain
+  double last_gain = 1;   // of the last accepted step; the start counts as a large gain
+  double rejected = NAN;  // r.W/W of the last rejected try of this step (at twice today's t)
   // The current surface's area misfit, std log(A/A*), where target areas are known.
   const auto area_misfit_of = [&](const Mesh& m) {
     return has_target_areas ? log_area_std(face_areas(m).cwiseQuotient(o.target_face_areas)) : NAN;
@@ -469,7 +480,11 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
       t = std::min(full_step, 2 * t);  // after a shortened step, try the full one again
       if (gain < o.tolerance && !stiffen()) break;  // converged
     } else if (halvings < o.max_halvings &&
-               (o.op != SpinOperator::kFace || last_gain >= o.halving_min_gain)) {
+               (o.op != SpinOperator::kFace ||
+                (last_gain >= o.halving_min_gain &&
+                 (halvings == 0 ||
+                  predicted_step_gain(rw, rejected, rw_next) >= o.halving_min_gain)))) {
+      rejected = rw_next;
       t *= 0.5;  // overshoot: retry the step shorter
       ++halvings;
     } else if (!stiffen()) {

@@ -69,8 +69,9 @@ struct DiracOptions {
   double step_length = -1;
   int max_halvings = 2;
   /// Face operator: a rejected step is retried shorter only after an accepted step that
-  /// lowered r.W/W by at least this fraction (0: always); below it the flow stiffens or stops
-  /// at once, as when the halvings run out (a flow that slow gains little from a half step).
+  /// lowered r.W/W by at least this fraction (0: always), and retried shorter again only where
+  /// the quadratic through r.W/W at 0, t/2 and t predicts a gain of at least this fraction;
+  /// otherwise the flow stiffens or stops at once, as when the halvings run out.
   double halving_min_gain = 0.01;
   double regularization = 0.25e-3;  // the paper's D_f convention; 1e-3 in Ye's 2·D_f
   double limb_free_regularization = 4e-3;
@@ -107,7 +108,8 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("max-halvings", o.max_halvings, "retries with t/2 when a step raises r.W");
   f("halving-min-gain", o.halving_min_gain,
     "face operator: retry a rejected step shorter only if the last accepted step lowered r.W/W "
-    "by at least this fraction (0: always)");
+    "by at least this fraction, and again only if the quadratic through the two tries predicts "
+    "that gain (0: always)");
   f("regularization", o.regularization,
     "face operator: c / max|e| on domains with compressed limbs (kept fixed)");
   f("limb-free-regularization", o.limb_free_regularization,
@@ -184,6 +186,12 @@ using DiracProgress = std::function<void(const DiracStepReport&)>;
 /// domain limb-free.
 Eigen::Array<bool, Eigen::Dynamic, 1> flow_compressed_faces(
     const Eigen::VectorXd& domain_areas, const Eigen::VectorXd& target_face_areas);
+
+/// The best relative gain a step shorter than t/2 could still bring, from the quadratic through
+/// the flow error at 0 (f0), t/2 (f_half) and t (f_full), both tries rejected: 0 where the model
+/// does not descend at 0 or has no minimum, infinite where a try was not finite (no model). The
+/// flow's second halving needs at least halving_min_gain of it.
+double predicted_step_gain(double f0, double f_full, double f_half);
 
 /// Runs the flow from `domain` (e.g. a spherical parameterization or a CVT mesh) toward
 /// `target_h` (#F), with options resolved by resolve_options() (recon/targets.h) or set in

@@ -268,3 +268,16 @@ TEST_CASE("dirac: a stalled flow stiffens as --stiffening says", "[recon]") {
   CHECK(stopped.steps.back().area_log_std > stopped.steps[stopped.steps.size() - 2].area_log_std);
   CHECK(stopped.final_relative_willmore == off.final_relative_willmore);
 }
+
+TEST_CASE("dirac: a second halving only where the two rejected tries predict a gain", "[recon]") {
+  // f(s) = 1 − 0.2 s + 0.5 s²: both tries (s = 1/2, 1) above f(0), its minimum 2 % below at s =
+  // 0.2.
+  const auto f = [](double s) { return 1 - 0.2 * s + 0.5 * s * s; };
+  CHECK(predicted_step_gain(1, f(1), f(0.5)) == Approx(0.02).epsilon(1e-12));
+  // Armadillo's last three tries at 10k (r.W/W 0.4383, then 0.5361 at t, 0.4615 at t/2): the
+  // model's best is under 0.02 % (the quarter step, tried before, was rejected too).
+  CHECK(predicted_step_gain(0.4383, 0.5361, 0.4615) < 2e-4);
+  CHECK(predicted_step_gain(1, 1.5, 1.2) == 0);         // ascends at 0 (g > 0)
+  CHECK(predicted_step_gain(0.58, 0.94, 2.36) == 0);    // concave through the tries: no minimum
+  CHECK(std::isinf(predicted_step_gain(1, NAN, 1.1)));  // a non-finite try: no model, retry
+}
