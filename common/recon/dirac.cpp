@@ -226,16 +226,16 @@ struct StepTarget {
   int smoothing = 0;      ///< rounds of face averaging of h and h* before ρ (>= 0)
 };
 
-// On a disk: the φ near `phi` whose modulus makes the face areas t of the way to the target,
-// (E + w M/F) φ = (w M/F) s∘φ/|φ| with s = (A*/A)^{t/4} (area scales as |φ|⁴), a few
+// On a disk: the φ near `phi` whose modulus asks for the part p of the log area misfit,
+// (E + w M/F) φ = (w M/F) s∘φ/|φ| with s = (A*/A)^{p/4} (area scales as |φ|⁴), a few
 // alternations (docs/design.md#disks).
 Eigen::VectorXcd pin_density(const ComplexSparse& E, const Eigen::VectorXd& m,
                              const Eigen::VectorXd& A, const Eigen::VectorXd& target_areas,
-                             double t, Eigen::VectorXcd phi, const DiracOptions& o,
+                             double p, Eigen::VectorXcd phi, const DiracOptions& o,
                              Solvers& solvers) {
   const auto F = A.size();
   const Eigen::VectorXd goal = target_areas * (A.sum() / target_areas.sum());
-  const Eigen::ArrayXd scale = (goal.array() / A.array()).pow(0.25 * t);
+  const Eigen::ArrayXd scale = (goal.array() / A.array()).pow(0.25 * p);
   const double w = o.density_weight / static_cast<double>(F);
   ComplexSparse K = E;
   for (Eigen::Index i = 0; i < 2 * F; ++i) K.coeffRef(i, i) += w * m[i];
@@ -282,7 +282,8 @@ Eigen::MatrixXd spin_step(const Mesh& mesh, const StepTarget& target, double t, 
     Eigen::VectorXcd phi = solve(E, m, ones(F), solvers, o, rep).vector;
     if (target.areas.size() > 0) {
       const auto t1 = Clock::now();
-      phi = pin_density(E, m, A, target.areas, t, std::move(phi), o, solvers);
+      phi = pin_density(E, m, A, target.areas, o.density_step > 0 ? o.density_step : t,
+                        std::move(phi), o, solvers);
       rep.density_seconds = seconds_since(t1);
     }
     edges = face_edges(mesh, phi, He);
@@ -385,19 +386,20 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
                             " values for " + std::to_string(F) + " faces");
   if (!target_h.allFinite()) throw InvalidInputError("dirac: target h has non-finite values");
   if (!(target_h.squaredNorm() > 0)) throw InvalidInputError("dirac: target h is zero");
-  if (o.step_length == -1 || o.curvature_smoothing == -1 || o.tolerance == -1)
+  if (o.step_length == -1 || o.curvature_smoothing == -1 || o.tolerance == -1 ||
+      o.density_step == -1)
     throw InvalidInputError(
-        "dirac: step length, curvature smoothing or tolerance unset (-1): resolve_options() "
-        "decides them");
+        "dirac: step length, curvature smoothing, tolerance or density step unset (-1): "
+        "resolve_options() decides them");
   if (o.steps < 0 || !(o.step_length > 0) || o.curvature_smoothing < 0 ||
       o.max_inverse_iterations < 1 || o.max_halvings < 0 || !(o.halving_min_gain >= 0) ||
       !(o.regularization >= 0) || !(o.tolerance >= 0) || !(o.density_weight >= 0) ||
-      o.density_iterations < 0)
+      o.density_iterations < 0 || !(o.density_step >= 0))
     throw InvalidInputError(
         "dirac: steps >= 0, step length > 0, curvature smoothing >= 0, halvings >= 0, halving "
         "min gain >= 0, "
-        "regularization >= 0, tolerance >= 0, density weight >= 0, density iterations >= 0 and "
-        "iterations >= 1 are required");
+        "regularization >= 0, tolerance >= 0, density weight >= 0, density iterations >= 0, "
+        "density step >= 0 and iterations >= 1 are required");
 
   Mesh mesh = domain;
   const Eigen::VectorXd domain_areas = face_areas(domain);

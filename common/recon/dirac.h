@@ -24,9 +24,9 @@
 // face areas, `stiffening` area-guarded: only while each step also lowers the area misfit
 // std log(A/A*), docs/design.md#spin-flow). Boundaries are
 // allowed (disk domains): a boundary edge couples its face to itself, ρ keeps its mean (the bending
-// of a cap), and with target face areas the face operator pins |φ|⁴ to the area ratio, t of the way
-// per step: (E + w M/F) φ = (w M/F) s∘φ/|φ|, alternated from the eigenvector
-// (docs/design.md#disks).
+// of a cap), and with target face areas the face operator pins |φ|⁴ to the area ratio, a part p
+// of the way per step (density_step): (E + w M/F) φ = (w M/F) s∘φ/|φ|, alternated from the
+// eigenvector (docs/design.md#disks).
 //
 // Both quaternion systems are assembled into a pattern fixed per flow and solved in their
 // complex form (linalg/quaternion_matrix.h, docs/design.md#complex-form).
@@ -88,6 +88,9 @@ struct DiracOptions {
   Eigen::VectorXd target_face_areas;
   double density_weight = 1;   ///< disks: w of the target-area pin on |φ| (0: off)
   int density_iterations = 3;  ///< disks: alternations of the pin per step
+  /// Disks: the part p of the log area misfit one step's pin asks for, s = (A*/A)^(p/4); 0: the
+  /// step's own t (shortened with it); -1 (unset): resolve_options() decides (recon/targets.h).
+  double density_step = -1;
   /// Rounds of area-weighted face averaging of h and h* before the flow compares them
   /// (docs/design.md#smoothed-comparison); -1 (unset): resolve_options() decides.
   int curvature_smoothing = -1;
@@ -130,10 +133,13 @@ void for_each_option(DiracOptions& o, F&& f) {
   f("density-weight", o.density_weight,
     "face operator, disks with target areas: weight w of the pin of |phi| to the areas (0: off)");
   f("curvature-smoothing", o.curvature_smoothing,
-    "rounds of area-weighted face averaging of h and h* before they are compared (-1: 1 for a "
-    "target from a tensor, 0 for --target-surface)");
+    "rounds of area-weighted face averaging of h and h* before they are compared (-1: 0 for "
+    "--target-surface, 2 for a tensor's target on a limb-free disk, else 1)");
   f("density-iterations", o.density_iterations,
     "face operator, disks: alternations of the area pin per step");
+  f("density-step", o.density_step,
+    "face operator, disks: the part of the log area misfit one step's pin asks for (0: the "
+    "step's own t; -1: 2 for a tensor's target on a limb-free disk, else 0)");
   f("surface-area", o.target_area,
     "total area of the result (0: the domain's face field target_area summed, else the "
     "target surface's area, else the domain's)");

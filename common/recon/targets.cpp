@@ -17,6 +17,9 @@ namespace {
 // trip's tolerance"). On disks the late steps still fix the metric, and a target of the
 // domain's own tessellation is reachable, so both keep the finer tolerance.
 constexpr double kTensorTargetTolerance = 5e-3, kOwnTargetTolerance = 1e-3;
+// The pin's part on a limb-free disk with a tensor's target: twice the log area misfit, since
+// the least-squares pin realizes only part of what it asks against E.
+constexpr double kTensorDiskDensityStep = 2;
 }  // namespace
 
 DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
@@ -63,16 +66,20 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
 }
 
 DiracOptions resolve_options(DiracOptions o, const DiracTarget& target) {
-  if (o.curvature_smoothing < 0) o.curvature_smoothing = target.own_tessellation ? 0 : 1;
+  const bool limb_free = target.compressed_share < o.limb_free_below;
+  // A tensor's h on a limb-free disk loses the crests' sharpness, while its density keeps the
+  // metric: the flow compares h after two rounds and pins the areas harder (docs/design.md#disks).
+  const bool tensor_disk = !target.own_tessellation && !target.closed && limb_free;
+  if (o.curvature_smoothing < 0)
+    o.curvature_smoothing = target.own_tessellation ? 0 : tensor_disk ? 2 : 1;
+  if (o.density_step < 0) o.density_step = tensor_disk ? kTensorDiskDensityStep : 0;
   // Unsmoothed, ρ carries the face-to-face part of the error at full weight, where SᵀS damps
   // it; a step of 0.5 there moves the metric too far on disks and folds (docs/notes.md).
   if (o.step_length == -1) o.step_length = o.curvature_smoothing == 0 ? 0.25 : 0.5;
   if (o.target_area <= 0) o.target_area = target.face_areas.sum();  // 0 when empty
   if (o.tolerance < 0)
-    o.tolerance =
-        !target.own_tessellation && target.closed && target.compressed_share < o.limb_free_below
-            ? kTensorTargetTolerance
-            : kOwnTargetTolerance;
+    o.tolerance = !target.own_tessellation && target.closed && limb_free ? kTensorTargetTolerance
+                                                                         : kOwnTargetTolerance;
   o.target_face_areas = target.face_areas;
   return o;
 }

@@ -50,7 +50,9 @@ DiracTarget resolve_dirac_target(const Mesh& domain, const MeshFields& fields,
                                  const std::string& domain_path, const DiracTargetFiles& files);
 
 /// `options` as the flow runs them for `target`, the one place unset values are decided:
-/// curvature_smoothing -1 becomes 0 for a target of the domain's own tessellation, else 1;
+/// curvature_smoothing -1 becomes 0 for a target of the domain's own tessellation, 2 for a
+/// tensor's target on a limb-free disk, else 1; density_step -1 becomes 2 for a tensor's target
+/// on a limb-free disk, else 0 (the step's own t);
 /// step_length -1 becomes 0.25 unsmoothed, 0.5 after the averaging (docs/design.md#spin-flow);
 /// target_area 0 becomes the sum of the target's face areas (still 0 without them: the
 /// domain's area is kept); target_face_areas are the target's; tolerance -1 becomes 5e-3 for

@@ -111,22 +111,36 @@ TEST_CASE("dirac: an ellipsoid rebuilt from its conformal sphere and its h", "[r
 TEST_CASE("dirac: unset options are resolved in one place, and the flow takes no -1", "[recon]") {
   // Unsmoothed, ρ carries the face-to-face part of the error at full weight and a step of 0.5
   // moved the metric too far on the worst tooth (docs/notes.md): 0.25 there, 0.5 after the
-  // averaging. A target from a tensor is compared after one round, one of the domain's own
-  // tessellation without.
+  // averaging. A target from a tensor is compared after one round (two on a limb-free disk,
+  // whose areas are then pinned twice the misfit), one of the domain's own tessellation
+  // without.
   const Mesh m = ellipsoid();
   const Eigen::VectorXd h = mean_curvature_half_density(m);
   DiracTarget own;
   own.h = h;
   own.own_tessellation = true;
+  own.closed = true;
   DiracTarget tensor = own;
   tensor.own_tessellation = false;
   tensor.face_areas = face_areas(m);
   const DiracOptions a = resolve_options({}, own), b = resolve_options({}, tensor);
   CHECK(a.curvature_smoothing == 0);
   CHECK(a.step_length == 0.25);
-  CHECK(a.target_area == 0);  // no target areas: the domain's area is kept
+  CHECK(a.density_step == 0);  // the pin follows the step
+  CHECK(a.target_area == 0);   // no target areas: the domain's area is kept
   CHECK(b.curvature_smoothing == 1);
   CHECK(b.step_length == 0.5);
+  CHECK(b.density_step == 0);
+  DiracTarget disk = tensor;
+  disk.closed = false;
+  const DiracOptions d = resolve_options({}, disk);
+  CHECK(d.curvature_smoothing == 2);
+  CHECK(d.step_length == 0.5);
+  CHECK(d.density_step == 2);
+  disk.compressed_share = 0.1;  // compressed parts: the sphere's rule
+  const DiracOptions e = resolve_options({}, disk);
+  CHECK(e.curvature_smoothing == 1);
+  CHECK(e.density_step == 0);
   CHECK(b.target_area == Approx(face_areas(m).sum()));
   CHECK(b.target_face_areas.size() == static_cast<Eigen::Index>(m.n_faces()));
   DiracOptions given;
