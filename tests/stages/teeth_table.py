@@ -26,7 +26,7 @@ if col("trip_chamfer_l1"):
     fig["trip median CD-L1 %"] = 100 * med(col("trip_chamfer_l1"))
     fig["trip worst CD-L1 %"] = 100 * worst(col("trip_chamfer_l1"))
 targets = {"direct median CD-L1 %": 0.5, "direct worst CD-L1 %": 1.0, "direct median r.W/W": 0.01,
-           "trip median CD-L1 %": 1.0, "trip worst CD-L1 %": 2.0}
+           "trip median CD-L1 %": 0.5, "trip worst CD-L1 %": 1.5}  # issue 36
 print("%d teeth (%d with the round trip); median direct %.1f s%s" % (
     len(rows), len(col("trip_seconds")), med(col("seconds")),
     ", round trip %.1f s" % med(col("trip_seconds")) if col("trip_seconds") else ""))
