@@ -430,7 +430,16 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
   const double initial_c = c;
   int halvings = 0;
   double last_gain = 1;   // of the last accepted step; the start counts as a large gain
-  double rejected = NAN;  // r.W/W of the last rejected try of this step (at twice today's t)
+  double rejected = NAN;  // r.W/W of the last rejected try of this step (at twice the current t)
+  // Whether a try that raised r.W/W to `rw_next` is retried with t/2: the face operator only
+  // after an accepted step that gained halving_min_gain, and a second time only where the two
+  // rejected tries predict that gain.
+  const auto retry_shorter = [&](double rw_next) {
+    if (halvings >= o.max_halvings) return false;
+    if (o.op != SpinOperator::kFace) return true;
+    return last_gain >= o.halving_min_gain &&
+           (halvings == 0 || predicted_step_gain(rw, rejected, rw_next) >= o.halving_min_gain);
+  };
   // The current surface's area misfit, std log(A/A*), where target areas are known.
   const auto area_misfit_of = [&](const Mesh& m) {
     return has_target_areas ? log_area_std(face_areas(m).cwiseQuotient(o.target_face_areas)) : NAN;
@@ -481,11 +490,7 @@ DiracResult dirac_reconstruct(const Mesh& domain, const Eigen::VectorXd& target_
       halvings = 0;
       t = std::min(full_step, 2 * t);  // after a shortened step, try the full one again
       if (gain < o.tolerance && !stiffen()) break;  // converged
-    } else if (halvings < o.max_halvings &&
-               (o.op != SpinOperator::kFace ||
-                (last_gain >= o.halving_min_gain &&
-                 (halvings == 0 ||
-                  predicted_step_gain(rw, rejected, rw_next) >= o.halving_min_gain)))) {
+    } else if (retry_shorter(rw_next)) {
       rejected = rw_next;
       t *= 0.5;  // overshoot: retry the step shorter
       ++halvings;
