@@ -73,16 +73,17 @@ Mat2c to_standard(const std::array<std::array<cd, 2>, 3>& P) {
 
 namespace {
 
-// The iteration both centerings share: μ = Σ m_T c_T over the face centres (normalized to the
-// sphere when `on_sphere`), stop below the tolerance, otherwise `step(C, m, μ)` moves X.
+// The iteration both centerings share: μ = Σ m_T c_T over the face centres C (normalized to the
+// sphere when `on_sphere`), stop below the tolerance, otherwise `step(C, m, μ)` moves X and
+// leaves in C the face centres of the moved X.
 template <class Step>
 CenteringReport centering_loop(const Mesh& mesh, Eigen::MatrixXd& X,
                                const Eigen::VectorXd& face_weights, const CenteringOptions& options,
                                bool on_sphere, const char* what, const Step& step) {
   const Eigen::VectorXd m = normalized_weights(mesh, face_weights);
   CenteringReport r;
+  Eigen::MatrixXd C = face_centres(mesh, X, on_sphere);
   for (int it = 0;; ++it) {
-    const Eigen::MatrixXd C = face_centres(mesh, X, on_sphere);
     const Eigen::Vector3d mu = C.transpose() * m;
     if (it == 0) r.initial_mu = mu.norm();
     r.final_mu = mu.norm();
@@ -102,7 +103,7 @@ CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
                               const CenteringOptions& options) {
   return centering_loop(
       mesh, S, face_weights, options, true, "Möbius centering",
-      [&](const Eigen::MatrixXd& C, const Eigen::VectorXd& m, const Eigen::Vector3d& mu) {
+      [&](Eigen::MatrixXd& C, const Eigen::VectorXd& m, const Eigen::Vector3d& mu) {
         Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
         for (Eigen::Index f = 0; f < C.rows(); ++f) {
           const Eigen::Vector3d c = C.row(f).transpose();
@@ -114,41 +115,42 @@ CenteringReport center_sphere(const Mesh& mesh, Eigen::MatrixXd& S,
         c *= std::tanh(std::min(len, 2.0)) / len;
         // Backtracking: a step that does not lower |μ| is shortened (the weights can sit on
         // faces the map compressed a millionfold, where the linearization is poor).
-        Eigen::MatrixXd T(S.rows(), 3);
+        Eigen::MatrixXd T(S.rows(), 3), CT;
         for (int tries = 0;; ++tries) {
           const double c2 = c.squaredNorm();
           for (Eigen::Index i = 0; i < S.rows(); ++i) {
             const Eigen::Vector3d p = S.row(i).transpose() + c;
             T.row(i) = ((1 - c2) * p / p.squaredNorm() + c).normalized().transpose();
           }
-          const Eigen::Vector3d next = face_centres(mesh, T, true).transpose() * m;
+          CT = face_centres(mesh, T, true);
+          const Eigen::Vector3d next = CT.transpose() * m;
           if (next.norm() < mu.norm() || tries == 20) break;
           c *= 0.5;
         }
-        S = T;
+        S = std::move(T);
+        C = std::move(CT);
         return true;
       });
 }
 
 CenteringReport center_disk(const Mesh& mesh, Eigen::MatrixXd& D,
                             const Eigen::VectorXd& face_weights, const CenteringOptions& options) {
-  return centering_loop(
-      mesh, D, face_weights, options, false, "disk centering",
-      [&](const Eigen::MatrixXd&, const Eigen::VectorXd&, const Eigen::Vector3d& mu) {
-        // Moving a to the current centroid is a Newton-like step (the
-        // automorphism's derivative at 0 is ≈ identity for small a); damped
-        // so that |a| stays well inside.
-        cd a(mu[0], mu[1]);
-        if (std::abs(a) > 0.5) a *= 0.5 / std::abs(a);
-        for (Eigen::Index i = 0; i < D.rows(); ++i) {
-          const cd z(D(i, 0), D(i, 1));
-          cd w = (z - a) / (1.0 - std::conj(a) * z);
-          if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);  // keep the circle exact
-          D(i, 0) = w.real();
-          D(i, 1) = w.imag();
-        }
-        return true;
-      });
+  const auto step = [&](Eigen::MatrixXd& C, const Eigen::VectorXd&, const Eigen::Vector3d& mu) {
+    // Moving a to the current centroid is a Newton-like step (the automorphism's derivative at
+    // 0 is ≈ identity for small a); damped so that |a| stays well inside.
+    cd a(mu[0], mu[1]);
+    if (std::abs(a) > 0.5) a *= 0.5 / std::abs(a);
+    for (Eigen::Index i = 0; i < D.rows(); ++i) {
+      const cd z(D(i, 0), D(i, 1));
+      cd w = (z - a) / (1.0 - std::conj(a) * z);
+      if (std::abs(std::abs(z) - 1) < 1e-12) w /= std::abs(w);  // keep the circle exact
+      D(i, 0) = w.real();
+      D(i, 1) = w.imag();
+    }
+    C = face_centres(mesh, D, false);
+    return true;
+  };
+  return centering_loop(mesh, D, face_weights, options, false, "disk centering", step);
 }
 
 MomentFrame moment_frame(const Mesh& mesh, const Eigen::MatrixXd& X,
