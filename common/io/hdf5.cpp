@@ -108,7 +108,7 @@ class CrashGuard {
     }();
     (void)installed;
   }
-  static inline int depth_ = 0;
+  [[maybe_unused]] static inline int depth_ = 0;  // unused under AddressSanitizer
   static inline char line_[1024];
   static inline volatile sig_atomic_t length_ = 0;
 };
