@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <CLI/CLI.hpp>
+
 #include "cli/progress.h"
 #include "core/errors.h"
 #include "core/memory.h"
@@ -19,31 +21,94 @@ void StageRun::add_input(const std::string& path) {
   manifest.inputs.push_back(file_record(path));
 }
 
+struct StageApp::Cli {
+  CLI::App app;
+  std::vector<CLI::Option*> options;  ///< the parameters' options, by Binding::option
+
+  template <class T>
+  size_t add(const std::string& flag, T& value, const std::string& help) {
+    options.push_back(app.add_option(flag, value, help)->capture_default_str());
+    return options.size() - 1;
+  }
+};
+
 StageApp::StageApp(std::string stage, std::string description)
-    : stage_(std::move(stage)), app_(std::move(description), "bonnet-" + stage_) {
-  app_.set_version_flag("--version", std::string("bonnet-") + stage_ + " " + kVersion);
-  app_.add_option("-o,--output", run_.output, "output file")->required();
-  app_.add_option("--params", params_files_,
-                  "JSON file of parameters; repeatable, later files win, flags win over all")
+    : stage_(std::move(stage)),
+      cli_(new Cli{CLI::App(std::move(description), "bonnet-" + stage_), {}}) {
+  CLI::App& app = cli_->app;
+  app.set_version_flag("--version", std::string("bonnet-") + stage_ + " " + kVersion);
+  app.add_option("-o,--output", run_.output, "output file")->required();
+  app.add_option("--params", params_files_,
+                 "JSON file of parameters; repeatable, later files win, flags win over all")
       ->allow_extra_args(false)
       ->take_all();
-  app_.add_flag("--print-params", print_params_,
-                "print the parameters (defaults, --params, flags) as JSON and exit");
+  app.add_flag("--print-params", print_params_,
+               "print the parameters (defaults, --params, flags) as JSON and exit");
   param("--seed", run_.seed, "random seed (runs are deterministic given the seed)");
-  app_.add_option("--threads", run_.threads,
-                  "worker threads (0 = the stage's default, docs/design.md#threads)");
-  app_.add_flag("--quiet", run_.quiet, "no progress or log lines on stderr");
+  app.add_option("--threads", run_.threads,
+                 "worker threads (0 = the stage's default, docs/design.md#threads)");
+  app.add_flag("--quiet", run_.quiet, "no progress or log lines on stderr");
 }
 
-std::string StageApp::key_of(const CLI::Option* opt) {
+StageApp::~StageApp() = default;
+
+size_t StageApp::add_cli_option(const std::string& flag, bool& value, const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, int& value, const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, int64_t& value, const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, uint64_t& value, const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, double& value, const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, std::string& value,
+                                const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, std::vector<double>& value,
+                                const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+size_t StageApp::add_cli_option(const std::string& flag, std::vector<std::string>& value,
+                                const std::string& help) {
+  return cli_->add(flag, value, help);
+}
+
+std::string StageApp::key_of(size_t option) const {
+  const CLI::Option* opt = cli_->options[option];
   std::string key = opt->get_lnames().empty() ? opt->get_name() : opt->get_lnames().front();
   for (auto& c : key)
     if (c == '-') c = '_';
   return key;
 }
 
-CLI::Option* StageApp::input(const std::string& name, std::string& path, const std::string& help) {
-  return app_.add_option(name, path, help)->required();
+void StageApp::input(const std::string& name, std::string& path, const std::string& help,
+                     bool required) {
+  cli_->app.add_option(name, path, help)->required(required);
+}
+
+void StageApp::inputs(const std::string& name, std::vector<std::string>& paths,
+                      const std::string& help, bool required) {
+  cli_->app.add_option(name, paths, help)->required(required);
+}
+
+void StageApp::option(const std::string& flag, std::string& value, const std::string& help,
+                      bool required) {
+  cli_->app.add_option(flag, value, help)->required(required);
+}
+
+void StageApp::flag(const std::string& flag, bool& value, const std::string& help) {
+  cli_->app.add_flag(flag, value, help);
+}
+
+void StageApp::optional_output() {
+  cli_->app.get_option("--output")->required(false);
 }
 
 namespace {
@@ -87,7 +152,7 @@ int StageApp::resolve_params() {
                      it.key().c_str());
         return kExitUsage;
       }
-      if (b->option->count() > 0) continue;  // the flag wins
+      if (cli_->options[b->option]->count() > 0) continue;  // the flag wins
       try {
         b->from_json(it.value());
       } catch (const InvalidInputError& e) {
@@ -115,11 +180,11 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   // --print-params needs no inputs: nothing is required then.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--print-params")
-      for (CLI::Option* o : app_.get_options()) o->required(false);
+      for (CLI::Option* o : cli_->app.get_options()) o->required(false);
   try {
-    app_.parse(argc, argv);
+    cli_->app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app_.exit(e);
+    const int code = cli_->app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
   if (const int rc = resolve_params(); rc != kExitOk) return rc;

@@ -8,14 +8,15 @@
 // and --help, --params, --print-params and the manifest's "params" all come from it.
 // Exit codes: 0 ok, 1 file-system or internal error, 2 usage, 3 invalid input,
 // 4 numerical failure. Errors are one line on stderr naming the file and the problem.
+// The parser (CLI11) stays in stage_app.cpp: its header costs every stage main that includes
+// it several seconds of compile time (about ten under the sanitizers).
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/enum_names.h"
 #include "core/errors.h"
@@ -76,30 +77,29 @@ T from_json_value(const Json& j) {
 class StageApp {
  public:
   StageApp(std::string stage, std::string description);
-
-  CLI::App& cli() { return app_; }
+  ~StageApp();
+  StageApp(const StageApp&) = delete;
+  StageApp& operator=(const StageApp&) = delete;
 
   /// A parameter: a CLI option whose value may also come from the --params JSON file (key =
   /// flag name without leading dashes, '-' -> '_') and is recorded in the manifest. Enums
   /// take their names from their NLOHMANN_JSON_SERIALIZE_ENUM table; an unknown name is an
-  /// invalid input (exit 3), like any other bad value.
+  /// invalid input (exit 3), like any other bad value. T: bool, int, int64_t, uint64_t,
+  /// double, std::string, a vector of doubles or strings, or an enum.
   template <class T>
-  CLI::Option* param(const std::string& flag, T& value, const std::string& help) {
+  void param(const std::string& flag, T& value, const std::string& help) {
     if constexpr (std::is_enum_v<T>) {
       auto name = std::make_shared<std::string>(enum_name(value));
-      CLI::Option* opt = app_.add_option(flag, *name, help)->capture_default_str();
-      const std::string key = key_of(opt);
-      params_.push_back({key, opt,
+      const size_t opt = add_cli_option(flag, *name, help);
+      params_.push_back({key_of(opt), opt,
                          [name](const Json& j) { *name = from_json_value<std::string>(j); },
                          [&value]() { return Json(value); },
                          [name, &value, flag]() { value = parse_enum<T>(*name, flag); }});
-      return opt;
     } else {
-      CLI::Option* opt = app_.add_option(flag, value, help)->capture_default_str();
+      const size_t opt = add_cli_option(flag, value, help);
       params_.push_back({key_of(opt), opt,
                          [&value](const Json& j) { value = from_json_value<T>(j); },
                          [&value]() { return Json(value); }, nullptr});
-      return opt;
     }
   }
 
@@ -111,27 +111,52 @@ class StageApp {
     });
   }
 
-  /// A required positional input file.
-  CLI::Option* input(const std::string& name, std::string& path, const std::string& help);
+  /// A positional input file, required unless told otherwise.
+  void input(const std::string& name, std::string& path, const std::string& help,
+             bool required = true);
+  /// Positional input files (a name without dashes) or a repeatable option (--name); neither
+  /// is a parameter (not in --params or the manifest's params).
+  void inputs(const std::string& name, std::vector<std::string>& paths, const std::string& help,
+              bool required = false);
+  /// An option that is not a parameter, e.g. a second input file.
+  void option(const std::string& flag, std::string& value, const std::string& help,
+              bool required = false);
+  /// An on/off flag that is not a parameter.
+  void flag(const std::string& flag, bool& value, const std::string& help);
+  /// -o/--output becomes optional (a stage that may only print, or checks it itself).
+  void optional_output();
 
   /// Parses argv, resolves parameters, runs `body`, then commits outputs and the manifest.
   /// Returns the process exit code.
   int run(int argc, char** argv, const std::function<void(StageRun&)>& body);
 
  private:
+  struct Cli;  // the parser and its options
   struct Binding {
     std::string key;
-    CLI::Option* option;
+    size_t option;  ///< index of its CLI option (to ask whether the flag was given)
     std::function<void(const Json&)> from_json;
     std::function<Json()> to_json;
     std::function<void()> finish;  ///< converts what was given (enum names); may throw
   };
-  static std::string key_of(const CLI::Option* opt);
+  // The CLI option bound to a parameter's value, its default shown in --help; returns its
+  // index. One overload per value type a parameter may have.
+  size_t add_cli_option(const std::string& flag, bool& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, int& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, int64_t& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, uint64_t& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, double& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, std::string& value, const std::string& help);
+  size_t add_cli_option(const std::string& flag, std::vector<double>& value,
+                        const std::string& help);
+  size_t add_cli_option(const std::string& flag, std::vector<std::string>& value,
+                        const std::string& help);
+  std::string key_of(size_t option) const;
   int resolve_params();
   Json params_json() const;
 
   std::string stage_;
-  CLI::App app_;
+  std::unique_ptr<Cli> cli_;
   std::vector<Binding> params_;
   std::vector<std::string> params_files_;
   bool print_params_ = false;

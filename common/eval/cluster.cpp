@@ -107,15 +107,23 @@ double silhouette_score(const Eigen::MatrixXd& X, const std::vector<int>& labels
 
 PcaPlane pca_plane(const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd C = X.rowwise() - X.colwise().mean();
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  const double total = sv.squaredNorm();
+  // The components are the eigenvectors of the smaller of CᵀC and CCᵀ (for the latter
+  // v = Cᵀu / |Cᵀu|), not an SVD of C: the same two directions for a plot, and Eigen's
+  // dense SVD costs this file most of its compile time.
+  const bool gram = C.rows() < C.cols();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      gram ? Eigen::MatrixXd(C * C.transpose()) : Eigen::MatrixXd(C.transpose() * C));
+  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  const double total = lambda.cwiseMax(0.0).sum();
   PcaPlane out;
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(X.cols(), 2);
   for (int k = 0; k < 2; ++k) {
-    out.variance.push_back(k < sv.size() && total > 0 ? sv[k] * sv[k] / total : 0.0);
-    if (k >= svd.matrixV().cols()) continue;
-    V.col(k) = svd.matrixV().col(k);
+    const Eigen::Index j = lambda.size() - 1 - k;
+    const double l = j >= 0 ? std::max(0.0, lambda[j]) : 0.0;
+    out.variance.push_back(total > 0 ? l / total : 0.0);
+    if (j < 0 || !(l > 0)) continue;
+    V.col(k) = gram ? Eigen::VectorXd((C.transpose() * eig.eigenvectors().col(j)).normalized())
+                    : Eigen::VectorXd(eig.eigenvectors().col(j));
     Eigen::Index arg;
     V.col(k).cwiseAbs().maxCoeff(&arg);
     if (V(arg, k) < 0) V.col(k) *= -1;

@@ -50,7 +50,7 @@ struct PcaPlane {
   std::vector<double> variance;  ///< share of the total variance of PC1, PC2 (0 if absent)
 };
 
-/// PCA of the centred rows by SVD. Sign convention: each component's largest |loading| is
+/// PCA of the centred rows (the two leading components). Sign convention: each component's largest |loading| is
 /// positive, so a projection does not flip between runs or tools.
 PcaPlane pca_plane(const Eigen::MatrixXd& X);
 

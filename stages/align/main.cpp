@@ -13,9 +13,7 @@ int main(int argc, char** argv) {
   std::string input, surface_path;
   AlignOptions opt;
   app.input("input", input, "parameterization from bonnet-conformal-map");
-  app.cli()
-      .add_option("--surface", surface_path, "the remeshed surface it parameterizes")
-      ->required();
+  app.option("--surface", surface_path, "the remeshed surface it parameterizes", true);
   app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {

@@ -15,10 +15,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string stack;
   LatentEvalOptions opt;
-  app.cli().add_option("latent", inputs, "latent files (latent.h5 of bonnet-sample --mode encode)");
-  app.cli().add_option("--stack", stack, "the same shapes' tensors: the histogram reference");
+  app.inputs("latent", inputs, "latent files (latent.h5 of bonnet-sample --mode encode)");
+  app.option("--stack", stack, "the same shapes' tensors: the histogram reference");
   app.options(opt);
-  app.cli().get_option("--output")->required(false);
+  app.optional_output();
   return app.run(argc, argv, [&](StageRun& run) {
     for (const auto& p : inputs) run.add_input(p);
     if (!stack.empty()) run.add_input(stack);

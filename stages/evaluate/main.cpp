@@ -27,20 +27,20 @@ int main(int argc, char** argv) {
   EvalOptions opt;
   SetChamferOptions set;
   std::vector<std::string> samples, references;
-  app.input("reference", a_path, "reference mesh A (e.g. the remeshed input)")->required(false);
-  app.input("result", b_path, "reconstruction B (without it: A's validity only)")->required(false);
-  app.cli().add_flag("--json", json_only, "print the JSON to stdout even with -o");
-  app.cli().add_option("--generated", samples,
-                       "generated meshes, judged against --references in CD-L1 (instead of A, B)");
-  app.cli().add_option("--references", references,
-                       "reference meshes of --generated (e.g. held-out remeshes; class by name)");
+  app.input("reference", a_path, "reference mesh A (e.g. the remeshed input)", false);
+  app.input("result", b_path, "reconstruction B (without it: A's validity only)", false);
+  app.flag("--json", json_only, "print the JSON to stdout even with -o");
+  app.inputs("--generated", samples,
+             "generated meshes, judged against --references in CD-L1 (instead of A, B)");
+  app.inputs("--references", references,
+             "reference meshes of --generated (e.g. held-out remeshes; class by name)");
   bool nearest_only = false;
-  app.cli().add_flag("--nearest-only", nearest_only,
-                     "with --generated: only each sample's nearest reference and its distance "
-                     "(no pairs among the references: for a training set)");
+  app.flag("--nearest-only", nearest_only,
+           "with --generated: only each sample's nearest reference and its distance "
+           "(no pairs among the references: for a training set)");
   app.options(opt);
   app.options(set);
-  app.cli().get_option("--output")->required(false);
+  app.optional_output();
 
   return app.run(argc, argv, [&](StageRun& run) {
     MeshChecks checks;

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   SheetOptions sheet;
   TensorPictureOptions tensor;
   LatentPictureOptions latent;
-  app.cli().add_option("inputs", inputs, "meshes (.ply .off .obj .stl)");
+  app.inputs("inputs", inputs, "meshes (.ply .off .obj .stl)");
   app.options(sheet);
   app.options(tensor);
   app.options(latent);

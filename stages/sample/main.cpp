@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   SampleOptions opt;
   app.input("model", model_dir, "model directory of bonnet-train-vae");
   app.options(opt);
-  app.cli().add_option("--inputs", opt.inputs, "representation files or stacks");
+  app.inputs("--inputs", opt.inputs, "representation files or stacks");
 
   return app.run(argc, argv, [&](StageRun& run) {
     opt.seed = run.seed;

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   StageApp app("stack", "Stack representation tensors into one dataset");
   std::vector<std::string> inputs;
   StackOptions opt;
-  app.cli().add_option("inputs", inputs, "representation files (.h5)")->required();
+  app.inputs("inputs", inputs, "representation files (.h5)", true);
   app.options(opt);
   return app.run(argc, argv, [&](StageRun& run) {
     std::vector<std::string> names;

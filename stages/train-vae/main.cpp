@@ -44,9 +44,9 @@ int main(int argc, char** argv) {
   bool describe = false;
   app.input("input", input, "stacked tensors (.h5) from bonnet-stack");
   app.options(opt);
-  app.cli().add_flag("--resume", opt.resume, "continue from MODEL_DIR/checkpoint.pt");
-  app.cli().add_flag("--describe", describe, "print the layers and their shapes, then exit");
-  app.cli().get_option("--output")->required(false);  // checked below: --describe needs none
+  app.flag("--resume", opt.resume, "continue from MODEL_DIR/checkpoint.pt");
+  app.flag("--describe", describe, "print the layers and their shapes, then exit");
+  app.optional_output();  // checked below: --describe needs none
 
   return app.run(argc, argv, [&](StageRun& run) {
     const StackRows data(input);

@@ -70,3 +70,55 @@ TEST_CASE("separation: k-NN accuracy, linear probe and channel histograms", "[ev
   CHECK(H.row(0).tail(4) == H.row(1).tail(4));  // channel 1 equal
   CHECK_THROWS_AS(channel_histograms(shape, data, 4, 4), InvalidInputError);
 }
+
+TEST_CASE("pca_plane: the two leading directions, their shares and the sign rule", "[eval]") {
+  // Points at 3 cos t, 2 sin t and ±1 along three orthonormal directions a, b, c of R^4 (plus
+  // an offset the centring removes): variances 4.5 : 2 : 1, so PC1 = a and PC2 = b up to
+  // sign, with shares 3/5 and 4/15.
+  const Eigen::Vector4d a = Eigen::Vector4d(1, 1, 0, 0).normalized();
+  const Eigen::Vector4d b = Eigen::Vector4d(1, -1, 0, 1).normalized();
+  const Eigen::Vector4d c = a.cross3(b).normalized();
+  const Eigen::Vector4d offset(5, -2, 7, 1);
+  auto cloud = [&](int n) {
+    Eigen::MatrixXd X(n, 4);
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * M_PI * i / n;  // coordinates with zero mean and no cross terms
+      X.row(i) = (offset + 3 * std::cos(t) * a + 2 * std::sin(t) * b + (i % 2 ? 1.0 : -1.0) * c)
+                     .transpose();
+    }
+    return X;
+  };
+  for (int n : {3, 8, 40}) {  // n = 3: fewer points than dimensions (the Gram side)
+    INFO("n = " << n);
+    const Eigen::MatrixXd X = cloud(n);
+    const PcaPlane p = pca_plane(X);
+    REQUIRE(p.points.rows() == n);
+    REQUIRE(p.points.cols() == 2);
+    const Eigen::MatrixXd C = X.rowwise() - X.colwise().mean();
+    Eigen::Vector4d v1 = C.transpose() * p.points.col(0), v2 = C.transpose() * p.points.col(1);
+    v1.normalize();
+    v2.normalize();
+    if (n > 3) {
+      CHECK(std::abs(v1.dot(a)) == Approx(1).epsilon(1e-9));
+      CHECK(std::abs(v2.dot(b)) == Approx(1).epsilon(1e-9));
+      CHECK(p.variance[0] == Approx(3.0 / 5).epsilon(1e-9));
+      CHECK(p.variance[1] == Approx(4.0 / 15).epsilon(1e-9));
+    }
+    // The projection keeps the distances within the plane: the points' spread along PC1 and
+    // PC2 is the variance share of the whole.
+    const double total = C.squaredNorm();
+    CHECK(p.points.col(0).squaredNorm() / total == Approx(p.variance[0]).epsilon(1e-9));
+    CHECK(p.points.col(1).squaredNorm() / total == Approx(p.variance[1]).epsilon(1e-9));
+    CHECK(p.variance[0] >= p.variance[1]);
+    // Sign rule: the largest |loading| of each direction is positive; v_k ∝ Cᵀ points_k.
+    for (const Eigen::Vector4d& v : {v1, v2}) {
+      Eigen::Index arg;
+      v.cwiseAbs().maxCoeff(&arg);
+      CHECK(v[arg] > 0);
+    }
+  }
+  // One point: no spread, no direction.
+  const PcaPlane one = pca_plane(Eigen::MatrixXd::Ones(1, 4));
+  CHECK(one.variance == std::vector<double>{0, 0});
+  CHECK(one.points.isZero());
+}
