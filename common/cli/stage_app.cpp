@@ -24,12 +24,6 @@ void StageRun::add_input(const std::string& path) {
 struct StageApp::Cli {
   CLI::App app;
   std::vector<CLI::Option*> options;  ///< the parameters' options, by Binding::option
-
-  template <class T>
-  size_t add(const std::string& flag, T& value, const std::string& help) {
-    options.push_back(app.add_option(flag, value, help)->capture_default_str());
-    return options.size() - 1;
-  }
 };
 
 StageApp::StageApp(std::string stage, std::string description)
@@ -52,33 +46,21 @@ StageApp::StageApp(std::string stage, std::string description)
 
 StageApp::~StageApp() = default;
 
-size_t StageApp::add_cli_option(const std::string& flag, bool& value, const std::string& help) {
-  return cli_->add(flag, value, help);
+template <class T>
+size_t StageApp::add_cli_option(const std::string& flag, T& value, const std::string& help) {
+  cli_->options.push_back(cli_->app.add_option(flag, value, help)->capture_default_str());
+  return cli_->options.size() - 1;
 }
-size_t StageApp::add_cli_option(const std::string& flag, int& value, const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, int64_t& value, const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, uint64_t& value, const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, double& value, const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, std::string& value,
-                                const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, std::vector<double>& value,
-                                const std::string& help) {
-  return cli_->add(flag, value, help);
-}
-size_t StageApp::add_cli_option(const std::string& flag, std::vector<std::string>& value,
-                                const std::string& help) {
-  return cli_->add(flag, value, help);
-}
+template size_t StageApp::add_cli_option(const std::string&, bool&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, int&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, int64_t&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, uint64_t&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, double&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, std::string&, const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, std::vector<double>&,
+                                         const std::string&);
+template size_t StageApp::add_cli_option(const std::string&, std::vector<std::string>&,
+                                         const std::string&);
 
 std::string StageApp::key_of(size_t option) const {
   const CLI::Option* opt = cli_->options[option];

@@ -140,17 +140,9 @@ class StageApp {
     std::function<void()> finish;  ///< converts what was given (enum names); may throw
   };
   // The CLI option bound to a parameter's value, its default shown in --help; returns its
-  // index. One overload per value type a parameter may have.
-  size_t add_cli_option(const std::string& flag, bool& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, int& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, int64_t& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, uint64_t& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, double& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, std::string& value, const std::string& help);
-  size_t add_cli_option(const std::string& flag, std::vector<double>& value,
-                        const std::string& help);
-  size_t add_cli_option(const std::string& flag, std::vector<std::string>& value,
-                        const std::string& help);
+  // index. Defined in stage_app.cpp, for the value types param() lists.
+  template <class T>
+  size_t add_cli_option(const std::string& flag, T& value, const std::string& help);
   std::string key_of(size_t option) const;
   int resolve_params();
   Json params_json() const;
