@@ -50,8 +50,8 @@ struct PcaPlane {
   std::vector<double> variance;  ///< share of the total variance of PC1, PC2 (0 if absent)
 };
 
-/// PCA of the centred rows (the two leading components). Sign convention: each component's largest |loading| is
-/// positive, so a projection does not flip between runs or tools.
+/// PCA of the centred rows: the two leading components. Sign convention: each component's
+/// largest |loading| is positive, so a projection does not flip between runs or tools.
 PcaPlane pca_plane(const Eigen::MatrixXd& X);
 
 /// Leave-one-out k-nearest-neighbour accuracy (Euclidean): each point takes the majority
