@@ -21,15 +21,10 @@ void StageRun::add_input(const std::string& path) {
   manifest.inputs.push_back(file_record(path));
 }
 
-struct StageApp::Cli {
-  CLI::App app;
-  std::vector<CLI::Option*> options;  ///< the parameters' options, by Binding::option
-};
-
 StageApp::StageApp(std::string stage, std::string description)
     : stage_(std::move(stage)),
-      cli_(new Cli{CLI::App(std::move(description), "bonnet-" + stage_), {}}) {
-  CLI::App& app = cli_->app;
+      cli_(std::make_unique<CLI::App>(std::move(description), "bonnet-" + stage_)) {
+  CLI::App& app = *cli_;
   app.set_version_flag("--version", std::string("bonnet-") + stage_ + " " + kVersion);
   app.add_option("-o,--output", run_.output, "output file")->required();
   app.add_option("--params", params_files_,
@@ -47,23 +42,22 @@ StageApp::StageApp(std::string stage, std::string description)
 StageApp::~StageApp() = default;
 
 template <class T>
-size_t StageApp::add_cli_option(const std::string& flag, T& value, const std::string& help) {
-  cli_->options.push_back(cli_->app.add_option(flag, value, help)->capture_default_str());
-  return cli_->options.size() - 1;
+CLI::Option* StageApp::add_cli_option(const std::string& flag, T& value, const std::string& help) {
+  return cli_->add_option(flag, value, help)->capture_default_str();
 }
-template size_t StageApp::add_cli_option(const std::string&, bool&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, int&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, int64_t&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, uint64_t&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, double&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, std::string&, const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, std::vector<double>&,
-                                         const std::string&);
-template size_t StageApp::add_cli_option(const std::string&, std::vector<std::string>&,
-                                         const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, bool&, const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, int&, const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, int64_t&, const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, uint64_t&, const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, double&, const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, std::string&,
+                                               const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, std::vector<double>&,
+                                               const std::string&);
+template CLI::Option* StageApp::add_cli_option(const std::string&, std::vector<std::string>&,
+                                               const std::string&);
 
-std::string StageApp::key_of(size_t option) const {
-  const CLI::Option* opt = cli_->options[option];
+std::string StageApp::key_of(const CLI::Option* opt) {
   std::string key = opt->get_lnames().empty() ? opt->get_name() : opt->get_lnames().front();
   for (auto& c : key)
     if (c == '-') c = '_';
@@ -72,25 +66,20 @@ std::string StageApp::key_of(size_t option) const {
 
 void StageApp::input(const std::string& name, std::string& path, const std::string& help,
                      bool required) {
-  cli_->app.add_option(name, path, help)->required(required);
+  cli_->add_option(name, path, help)->required(required);
 }
 
 void StageApp::inputs(const std::string& name, std::vector<std::string>& paths,
                       const std::string& help, bool required) {
-  cli_->app.add_option(name, paths, help)->required(required);
-}
-
-void StageApp::option(const std::string& flag, std::string& value, const std::string& help,
-                      bool required) {
-  cli_->app.add_option(flag, value, help)->required(required);
+  cli_->add_option(name, paths, help)->required(required);
 }
 
 void StageApp::flag(const std::string& flag, bool& value, const std::string& help) {
-  cli_->app.add_flag(flag, value, help);
+  cli_->add_flag(flag, value, help);
 }
 
 void StageApp::optional_output() {
-  cli_->app.get_option("--output")->required(false);
+  cli_->get_option("--output")->required(false);
 }
 
 namespace {
@@ -134,7 +123,7 @@ int StageApp::resolve_params() {
                      it.key().c_str());
         return kExitUsage;
       }
-      if (cli_->options[b->option]->count() > 0) continue;  // the flag wins
+      if (b->option->count() > 0) continue;  // the flag wins
       try {
         b->from_json(it.value());
       } catch (const InvalidInputError& e) {
@@ -162,11 +151,11 @@ int StageApp::run(int argc, char** argv, const std::function<void(StageRun&)>& b
   // --print-params needs no inputs: nothing is required then.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--print-params")
-      for (CLI::Option* o : cli_->app.get_options()) o->required(false);
+      for (CLI::Option* o : cli_->get_options()) o->required(false);
   try {
-    cli_->app.parse(argc, argv);
+    cli_->parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cli_->app.exit(e);
+    const int code = cli_->exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
   if (const int rc = resolve_params(); rc != kExitOk) return rc;

@@ -23,6 +23,11 @@
 #include "io/manifest.h"
 #include "io/staged_outputs.h"
 
+namespace CLI {  // CLI11's own forward declarations; its header is left to stage_app.cpp
+class App;
+class Option;
+}  // namespace CLI
+
 namespace bonnet {
 
 enum ExitCode : int {
@@ -90,13 +95,13 @@ class StageApp {
   void param(const std::string& flag, T& value, const std::string& help) {
     if constexpr (std::is_enum_v<T>) {
       auto name = std::make_shared<std::string>(enum_name(value));
-      const size_t opt = add_cli_option(flag, *name, help);
+      CLI::Option* opt = add_cli_option(flag, *name, help);
       params_.push_back({key_of(opt), opt,
                          [name](const Json& j) { *name = from_json_value<std::string>(j); },
                          [&value]() { return Json(value); },
                          [name, &value, flag]() { value = parse_enum<T>(*name, flag); }});
     } else {
-      const size_t opt = add_cli_option(flag, value, help);
+      CLI::Option* opt = add_cli_option(flag, value, help);
       params_.push_back({key_of(opt), opt,
                          [&value](const Json& j) { value = from_json_value<T>(j); },
                          [&value]() { return Json(value); }, nullptr});
@@ -111,15 +116,13 @@ class StageApp {
     });
   }
 
-  /// A positional input file, required unless told otherwise.
+  /// An input file, positional (a name without dashes) or an option (--name), required
+  /// unless told otherwise. Inputs are not parameters (not in --params or the manifest's
+  /// params).
   void input(const std::string& name, std::string& path, const std::string& help,
              bool required = true);
-  /// Positional input files (a name without dashes) or a repeatable option (--name); neither
-  /// is a parameter (not in --params or the manifest's params).
+  /// Input files: positional or a repeatable option, optional unless told otherwise.
   void inputs(const std::string& name, std::vector<std::string>& paths, const std::string& help,
-              bool required = false);
-  /// An option that is not a parameter, e.g. a second input file.
-  void option(const std::string& flag, std::string& value, const std::string& help,
               bool required = false);
   /// An on/off flag that is not a parameter.
   void flag(const std::string& flag, bool& value, const std::string& help);
@@ -131,24 +134,23 @@ class StageApp {
   int run(int argc, char** argv, const std::function<void(StageRun&)>& body);
 
  private:
-  struct Cli;  // the parser and its options
   struct Binding {
     std::string key;
-    size_t option;  ///< index of its CLI option (to ask whether the flag was given)
+    CLI::Option* option;  ///< its CLI option (to ask whether the flag was given)
     std::function<void(const Json&)> from_json;
     std::function<Json()> to_json;
     std::function<void()> finish;  ///< converts what was given (enum names); may throw
   };
-  // The CLI option bound to a parameter's value, its default shown in --help; returns its
-  // index. Defined in stage_app.cpp, for the value types param() lists.
+  // The CLI option bound to a parameter's value, its default shown in --help. Defined in
+  // stage_app.cpp, for the value types param() lists.
   template <class T>
-  size_t add_cli_option(const std::string& flag, T& value, const std::string& help);
-  std::string key_of(size_t option) const;
+  CLI::Option* add_cli_option(const std::string& flag, T& value, const std::string& help);
+  static std::string key_of(const CLI::Option* opt);
   int resolve_params();
   Json params_json() const;
 
   std::string stage_;
-  std::unique_ptr<Cli> cli_;
+  std::unique_ptr<CLI::App> cli_;
   std::vector<Binding> params_;
   std::vector<std::string> params_files_;
   bool print_params_ = false;

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   std::string input, surface_path;
   AlignOptions opt;
   app.input("input", input, "parameterization from bonnet-conformal-map");
-  app.option("--surface", surface_path, "the remeshed surface it parameterizes", true);
+  app.input("--surface", surface_path, "the remeshed surface it parameterizes");
   app.options(opt);
 
   return app.run(argc, argv, [&](StageRun& run) {

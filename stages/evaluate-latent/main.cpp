@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   std::string stack;
   LatentEvalOptions opt;
   app.inputs("latent", inputs, "latent files (latent.h5 of bonnet-sample --mode encode)");
-  app.option("--stack", stack, "the same shapes' tensors: the histogram reference");
+  app.input("--stack", stack, "the same shapes' tensors: the histogram reference", false);
   app.options(opt);
   app.optional_output();
   return app.run(argc, argv, [&](StageRun& run) {
